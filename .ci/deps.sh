@@ -1,0 +1,20 @@
+#!/bin/sh
+# Install what the build, the tests and validation need, from Debian only.
+# As root: apt-get update once, then install what is missing.  Otherwise:
+# print the exact command and stop.
+set -e
+need=""
+command -v povray >/dev/null 2>&1 || need="$need povray"
+pkg-config --exists libpng 2>/dev/null || need="$need libpng-dev"
+pkg-config --exists cmocka 2>/dev/null || need="$need libcmocka-dev"
+command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
+[ -z "$need" ] && exit 0
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+  echo "deps: installing$need"
+  apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $need >/dev/null
+else
+  echo "deps: missing$need; run:" >&2
+  echo "  sudo apt-get update && sudo apt-get install -y$need" >&2
+  exit 1
+fi

@@ -1,0 +1,110 @@
+# raylab build.
+#
+#   make              library (build/libraylab.a) and CLI (build/raylab)
+#   make test         deps, then every cmocka test in tests/
+#   make test SANITIZE=1   the same under ASan + UBSan (build-san/)
+#   make validate     deps, then the main job over scenes/
+#   make bench        benchmarks (not part of test)
+#   make docs         POV-Ray gallery in docs/gallery/
+#   make install PREFIX=/usr/local DESTDIR=
+#
+# Sources are found by wildcard: a new module is a new file, not a Makefile
+# edit.  solver/ is the library proper; povgen/ and compare/ are tool modules
+# linked into the CLI and the tests.
+
+CC      ?= cc
+PREFIX  ?= /usr/local
+DESTDIR ?=
+VERSION := 0.1.0
+
+ifeq ($(SANITIZE),1)
+BUILD   ?= build-san
+OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+LDSAN   := -fsanitize=address,undefined
+else
+BUILD   ?= build
+OPT     := -O2 -g
+LDSAN   :=
+endif
+
+PNG_CFLAGS := $(shell pkg-config --cflags libpng 2>/dev/null)
+PNG_LIBS   := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)
+CMOCKA_LIBS := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
+
+CFLAGS  ?=
+CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -Wall -Wextra -Werror \
+           -Isolver -Ipovgen -Icompare $(PNG_CFLAGS)
+LDLIBS  := $(PNG_LIBS) -lm
+
+SOLVER_SRC := $(wildcard solver/*.c)
+TOOLS_SRC  := $(wildcard povgen/*.c compare/*.c)
+CLI_SRC    := $(wildcard cli/*.c)
+TEST_SRC   := $(wildcard tests/test_*.c)
+TEST_UTIL  := $(wildcard tests/util_*.c)
+BENCH_SRC  := $(wildcard bench/bench_*.c)
+
+SOLVER_OBJ := $(SOLVER_SRC:%.c=$(BUILD)/%.o)
+TOOLS_OBJ  := $(TOOLS_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ    := $(CLI_SRC:%.c=$(BUILD)/%.o)
+TEST_UTIL_OBJ := $(TEST_UTIL:%.c=$(BUILD)/%.o)
+TEST_BIN   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+BENCH_BIN  := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+
+LIB   := $(BUILD)/libraylab.a
+TLIB  := $(BUILD)/libraylab_tools.a
+RAYLAB := $(BUILD)/raylab
+
+.PHONY: all test validate bench docs deps install clean baseline
+all: $(RAYLAB) $(LIB)
+
+$(BUILD)/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(LIB): $(SOLVER_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(TLIB): $(TOOLS_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $(TOOLS_OBJ)
+
+$(RAYLAB): $(CLI_OBJ) $(TLIB) $(LIB)
+	$(CC) $(LDSAN) -o $@ $(CLI_OBJ) $(TLIB) $(LIB) $(LDLIBS)
+
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_UTIL_OBJ) $(TLIB) $(LIB)
+	$(CC) $(LDSAN) -o $@ $< $(TEST_UTIL_OBJ) $(TLIB) $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
+
+$(BUILD)/bench/%: $(BUILD)/bench/%.o $(TLIB) $(LIB)
+	$(CC) $(LDSAN) -o $@ $< $(TLIB) $(LIB) $(LDLIBS) $(BENCH_LIBS)
+
+deps:
+	@sh .ci/deps.sh
+
+# Each test binary runs from the repository root so that it finds scenes/.
+test: deps
+	@$(MAKE) --no-print-directory $(RAYLAB) $(TEST_BIN)
+	@RAYLAB=$(RAYLAB) sh tests/run.sh $(TEST_BIN)
+
+validate: deps $(RAYLAB)
+	@RAYLAB=$(RAYLAB) sh tests/validate.sh
+
+bench: $(RAYLAB) $(BENCH_BIN)
+	@RAYLAB=$(RAYLAB) BUILD=$(BUILD) sh bench/run.sh
+
+docs: deps $(RAYLAB)
+	@RAYLAB=$(RAYLAB) sh docs/make-gallery.sh
+
+install: $(RAYLAB) $(LIB)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib \
+	  $(DESTDIR)$(PREFIX)/include/raylab $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 755 $(RAYLAB) $(DESTDIR)$(PREFIX)/bin/raylab
+	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libraylab.a
+	install -m 644 solver/rl_*.h $(DESTDIR)$(PREFIX)/include/raylab/
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' \
+	  solver/raylab.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/raylab.pc
+
+clean:
+	rm -rf build build-san
+
+-include $(SOLVER_OBJ:.o=.d) $(TOOLS_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d)

@@ -1,0 +1,64 @@
+/* rl_expr.h: expressions f(x,y,z), f(x,z), p(u,v) components.
+ *
+ * One parsed tree per expression serves four evaluators: value, value plus
+ * exact gradient (forward-mode, no finite differences), interval (inclusion,
+ * outward rounded) with interval gradient, and printing in POV-Ray function
+ * syntax.  The tree is compiled once to a flat instruction array with
+ * constants folded; evaluation allocates nothing and is thread-safe.
+ *
+ * Grammar: numbers (C syntax: 1, 1.5, 2e-3), variables (names given by the
+ * caller, at most RL_EXPR_MAXVARS), named constants (resolved at parse time
+ * through the lookup callback; they become numbers in the tree), `pi`,
+ * + - * / ^ (right-assoc, binds tighter than unary minus: -x^2 = -(x^2)),
+ * unary minus and plus, parentheses, and the functions
+ * sqrt exp log sin cos tan asin acos atan atan2(y,x) abs min(a,b) max(a,b)
+ * pow(a,b).  `^` with a constant integer exponent is an integer power
+ * (defined for negative bases); otherwise a real power.
+ *
+ *   rl_expr_parse(text, env, &e, diag)   parse; on error diag->col is the
+ *                                        1-based column in text, exit RL_ESYNTAX
+ *   rl_expr_free(e)                      NULL is fine
+ *   rl_expr_nvars(e)
+ *   rl_expr_is_const(e, &value)          true when no variable occurs
+ *   rl_expr_eval(e, vars)                value
+ *   rl_expr_eval_grad(e, vars, grad)     value; grad[i] = df/dvar_i (exact)
+ *   rl_expr_eval_iv(e, vars, grad)       interval value over the box `vars`;
+ *                                        grad (may be NULL) gets interval
+ *                                        enclosures of each partial
+ *   rl_expr_print_pov(e, names, buf, n)  POV-Ray SDL function text with the
+ *                                        variables renamed to names[i];
+ *                                        returns the length it needs (like
+ *                                        snprintf); numbers printed %.17g
+ */
+#ifndef RL_EXPR_H
+#define RL_EXPR_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "rl_interval.h"
+#include "rl_status.h"
+
+#define RL_EXPR_MAXVARS 4
+
+typedef struct rl_expr rl_expr;
+
+typedef struct rl_expr_env {
+    const char *const *vars; /* variable names, e.g. {"x","y","z"} */
+    int nvars;
+    /* Named constants: return true and set *value when `name` (not
+     * NUL-terminated, `len` bytes) is known.  May be NULL. */
+    bool (*lookup)(void *ctx, const char *name, size_t len, double *value);
+    void *ctx;
+} rl_expr_env;
+
+rl_status rl_expr_parse(const char *text, const rl_expr_env *env, rl_expr **out, rl_diag *diag);
+void rl_expr_free(rl_expr *e);
+int rl_expr_nvars(const rl_expr *e);
+bool rl_expr_is_const(const rl_expr *e, double *value);
+double rl_expr_eval(const rl_expr *e, const double *vars);
+double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
+rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
+size_t rl_expr_print_pov(const rl_expr *e, const char *const *names, char *buf, size_t n);
+
+#endif

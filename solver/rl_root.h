@@ -1,0 +1,83 @@
+/* rl_root.h: root finders for h(t) = f(q + V t) on a span [t0, t1].
+ *
+ * A type table, one file per method (root_march.c, root_bisect.c,
+ * root_interval.c), so tests and benchmarks loop over rl_root_methods[].
+ * The caller supplies h as callbacks: value, value with exact derivative,
+ * and an interval enclosure of value and derivative over a t-interval.
+ * Methods that need only values ignore the rest.
+ *
+ * Contract of solve(): writes at most `max` roots to `roots`, sorted by t,
+ * each inside [t0, t1], and returns how many it found (it never writes past
+ * `max`; if there were more, stats->truncated is set).  Counts of function
+ * evaluations and iterations go to *stats (which may be NULL).
+ *   march:    the book's marching with step opts->dt and regula falsi
+ *             (SPEC section 2): returns the roots of the sign-change intervals
+ *             in order; with opts->first_only the first one only.  Stops a
+ *             refinement when |tau_{k+1} - tau_k| <= eps or |h| <= eps
+ *             (opts->stop selects either or both).  stats: steps, divisions.
+ *   bisect:   the same brackets, refined by halving to width <= eps.
+ *   interval: subdivision of [t0,t1] with interval Newton where the
+ *             derivative enclosure excludes 0; isolates every root to width
+ *             <= eps, flags each certified simple root RL_ROOT_CERTIFIED, and
+ *             reports unresolved boxes (tangency, clusters, width <= eps with 0
+ *             in the derivative) flagged RL_ROOT_UNRESOLVED, midpoint as t.
+ *             Never misses a root of the real function (inclusion property).
+ */
+#ifndef RL_ROOT_H
+#define RL_ROOT_H
+
+#include <stdbool.h>
+
+#include "rl_interval.h"
+
+typedef struct rl_root_fn {
+    double (*h)(void *ctx, double t);
+    double (*hd)(void *ctx, double t, double *dh);                        /* value, dh/dt */
+    rl_interval (*hiv)(void *ctx, rl_interval t, rl_interval *dh);        /* dh may be NULL */
+    void *ctx;
+} rl_root_fn;
+
+enum { RL_STOP_DELTA = 1, RL_STOP_RESIDUAL = 2 };   /* opts.stop bits: any set bit that holds stops */
+
+typedef struct rl_root_opts {
+    double dt;        /* march/bisect step; <= 0: (t1 - t0) / 1000 */
+    double eps;       /* tolerance in t (and |h| for the residual test) */
+    int stop;         /* RL_STOP_* bits; 0 means both */
+    int max_iter;     /* per root refinement; 0: 200 */
+    bool first_only;  /* stop after the first root */
+} rl_root_opts;
+
+enum {
+    RL_ROOT_CERTIFIED = 1,   /* a unique simple root proven in [t - err, t + err] */
+    RL_ROOT_UNRESOLVED = 2   /* cannot exclude a root here, nor prove one */
+};
+
+typedef struct rl_root {
+    double t;
+    double err;  /* half-width of the bracket that holds the root */
+    int flags;
+} rl_root;
+
+typedef struct rl_root_stats {
+    long evals;      /* point evaluations of h (and hd) */
+    long iv_evals;   /* interval evaluations */
+    long steps;      /* march steps */
+    long divisions;  /* bracket refinements (regula falsi / halvings / Newton) */
+    bool truncated;  /* more roots than `max` */
+} rl_root_stats;
+
+typedef struct rl_root_method {
+    const char *name;
+    bool needs_interval;   /* uses fn->hiv */
+    int (*solve)(const rl_root_fn *fn, double t0, double t1, const rl_root_opts *opts,
+                 rl_root *roots, int max, rl_root_stats *stats);
+} rl_root_method;
+
+extern const rl_root_method rl_root_march;
+extern const rl_root_method rl_root_bisect;
+extern const rl_root_method rl_root_interval;
+extern const rl_root_method *const rl_root_methods[]; /* NULL-terminated */
+
+const rl_root_method *rl_root_method_find(const char *name);
+
+#endif

@@ -1,0 +1,33 @@
+/* rl_vec.h: 3-vectors as rows [x y z] (SPEC notation), by value, inline.
+ *
+ *   rl_v3(x,y,z)  add sub scale dot cross len len2 norm (unit; zero stays zero)
+ *   rl_v3_madd(a, b, s) = a + b s      rl_v3_at(q, V, t) = q + V t
+ */
+#ifndef RL_VEC_H
+#define RL_VEC_H
+
+#include <math.h>
+
+typedef struct rl_vec3 { double x, y, z; } rl_vec3;
+
+static inline rl_vec3 rl_v3(double x, double y, double z) { rl_vec3 r = {x, y, z}; return r; }
+static inline rl_vec3 rl_v3_add(rl_vec3 a, rl_vec3 b) { return rl_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
+static inline rl_vec3 rl_v3_sub(rl_vec3 a, rl_vec3 b) { return rl_v3(a.x - b.x, a.y - b.y, a.z - b.z); }
+static inline rl_vec3 rl_v3_scale(rl_vec3 a, double s) { return rl_v3(a.x * s, a.y * s, a.z * s); }
+static inline rl_vec3 rl_v3_madd(rl_vec3 a, rl_vec3 b, double s) { return rl_v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s); }
+static inline rl_vec3 rl_v3_at(rl_vec3 q, rl_vec3 v, double t) { return rl_v3_madd(q, v, t); }
+static inline double rl_v3_dot(rl_vec3 a, rl_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static inline rl_vec3 rl_v3_cross(rl_vec3 a, rl_vec3 b)
+{
+    return rl_v3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+static inline double rl_v3_len2(rl_vec3 a) { return rl_v3_dot(a, a); }
+static inline double rl_v3_len(rl_vec3 a) { return sqrt(rl_v3_dot(a, a)); }
+static inline rl_vec3 rl_v3_norm(rl_vec3 a)
+{
+    double l = rl_v3_len(a);
+    return l > 0 ? rl_v3_scale(a, 1.0 / l) : a;
+}
+static inline double rl_v3_get(rl_vec3 a, int i) { return i == 0 ? a.x : i == 1 ? a.y : a.z; }
+
+#endif
