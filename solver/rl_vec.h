@@ -1,6 +1,7 @@
 /* rl_vec.h: 3-vectors as rows [x y z] (SPEC notation), by value, inline.
  *
  *   rl_v3(x,y,z)  add sub scale dot cross len len2 norm (unit; zero stays zero)
+ *   rl_ray {q, v}: p(t) = q + V t
  *   rl_v3_madd(a, b, s) = a + b s      rl_v3_at(q, V, t) = q + V t
  */
 #ifndef RL_VEC_H
@@ -9,6 +10,9 @@
 #include <math.h>
 
 typedef struct rl_vec3 { double x, y, z; } rl_vec3;
+
+/* A ray p(t) = q + V t, t >= 0; V need not be unit (the book's rays are not). */
+typedef struct rl_ray { rl_vec3 q, v; } rl_ray;
 
 static inline rl_vec3 rl_v3(double x, double y, double z) { rl_vec3 r = {x, y, z}; return r; }
 static inline rl_vec3 rl_v3_add(rl_vec3 a, rl_vec3 b) { return rl_v3(a.x + b.x, a.y + b.y, a.z + b.z); }
