@@ -2,11 +2,14 @@
  *
  * Contract: every operation returns an interval that contains f(x) for every
  * x in the inputs (inclusion property), widened outward by one ulp per
- * rounded operation (nextafter), so it holds in floating point, not only in
- * real arithmetic.  An empty result (sqrt or log of a negative interval) has
- * lo > hi (rl_iv_empty); division by an interval holding 0 gives the whole
- * line [-inf, +inf] (or a half-line where the sign is known).  Periodic
- * functions are exact over any width (sin of a wide interval is [-1, 1]).
+ * correctly rounded operation (+ - * / sqrt) and two ulps per libm function
+ * (nextafter), so it holds in floating point, not only in real arithmetic.
+ * Domains are clipped: sqrt([-1, 4]) = [0, 2+]; a result with nothing in the
+ * domain (sqrt, log of a negative interval; asin, acos outside [-1, 1]) is
+ * empty, lo > hi (rl_iv_empty), and an empty input gives an empty output.
+ * Division by an interval holding 0 gives the whole line [-inf, +inf] (or a
+ * half-line where the signs are known).  Periodic functions are correct over
+ * any width (sin of a wide interval is [-1, 1]).
  * Implementation: solver/interval.c (helper-owned module, see rl_expr.h).
  */
 #ifndef RL_INTERVAL_H
