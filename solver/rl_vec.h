@@ -9,6 +9,8 @@
 
 #include <math.h>
 
+#define RL_PI 3.14159265358979323846
+
 typedef struct rl_vec3 { double x, y, z; } rl_vec3;
 
 /* A ray p(t) = q + V t, t >= 0; V need not be unit (the book's rays are not). */

@@ -1,0 +1,237 @@
+/* Quadric construction, transformation and evaluation.  A quadric is kept
+ * as F11 (A), F21 (b) and D; transforms go through the homogeneous 4x4
+ * matrix Q = [[A, b], [b^T, -D]], f(p) = [p 1] Q [p 1]^T, and a surface moved
+ * by p' = M p + s has Q' = T^-T Q T^-1. */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "rl_quadric.h"
+
+#define U (DBL_EPSILON / 2)
+
+static rl_quadric make(double A[3][3], rl_vec3 b, double D)
+{
+    rl_quadric Q;
+    memcpy(Q.A, A, sizeof Q.A);
+    Q.b = b;
+    Q.D = D;
+    return Q;
+}
+
+static double vAv(const double A[3][3], rl_vec3 u, rl_vec3 v)
+{
+    double uu[3] = {u.x, u.y, u.z}, vv[3] = {v.x, v.y, v.z}, s = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            s += uu[i] * A[i][j] * vv[j];
+    return s;
+}
+
+static rl_vec3 Av(const double A[3][3], rl_vec3 v)
+{
+    return rl_v3(A[0][0] * v.x + A[0][1] * v.y + A[0][2] * v.z,
+                 A[1][0] * v.x + A[1][1] * v.y + A[1][2] * v.z,
+                 A[2][0] * v.x + A[2][1] * v.y + A[2][2] * v.z);
+}
+
+/* The quadric |p - c|^2 (perp part weights) built from A acting on w = p - c:
+ * f = w A w^T + k0, returned in the p form. */
+static rl_quadric centred(double A[3][3], rl_vec3 c, rl_vec3 lin, double k0)
+{
+    /* f = (p-c) A (p-c) + lin o (p-c) + k0
+     *   = p A p - 2 (A c) o p + c A c + lin o p - lin o c + k0 */
+    rl_vec3 Ac = Av(A, c);
+    rl_vec3 b = rl_v3_scale(rl_v3_sub(lin, rl_v3_scale(Ac, 2)), 0.5);
+    double D = -(vAv(A, c, c) - rl_v3_dot(lin, c) + k0);
+    return make(A, b, D);
+}
+
+rl_quadric rl_quadric_sphere(rl_vec3 c, double r)
+{
+    double A[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    return centred(A, c, rl_v3(0, 0, 0), -r * r);
+}
+
+rl_quadric rl_quadric_ellipsoid(rl_vec3 c, rl_vec3 r)
+{
+    double sx = r.y * r.z, sy = r.x * r.z, sz = r.x * r.y;
+    double A[3][3] = {{sx * sx, 0, 0}, {0, sy * sy, 0}, {0, 0, sz * sz}};
+    double k = r.x * r.y * r.z;
+    return centred(A, c, rl_v3(0, 0, 0), -k * k);
+}
+
+/* A = s I - (1 + m) a a^T pattern for the axis-symmetric kinds. */
+static void axial(double A[3][3], rl_vec3 a, double diag, double along)
+{
+    double v[3] = {a.x, a.y, a.z};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            A[i][j] = (i == j ? diag : 0) - along * v[i] * v[j];
+}
+
+rl_quadric rl_quadric_cylinder(rl_vec3 c, rl_vec3 axis, double r)
+{
+    double A[3][3];
+    axial(A, rl_v3_norm(axis), 1, 1);
+    return centred(A, c, rl_v3(0, 0, 0), -r * r);
+}
+
+rl_quadric rl_quadric_cone(rl_vec3 apex, rl_vec3 axis, double half_angle)
+{
+    /* cos^2 |w|^2 - (w o a)^2: positive outside the cone. */
+    double A[3][3], c2 = cos(half_angle) * cos(half_angle);
+    axial(A, rl_v3_norm(axis), c2, 1);
+    return centred(A, apex, rl_v3(0, 0, 0), 0);
+}
+
+rl_quadric rl_quadric_paraboloid(rl_vec3 vertex, rl_vec3 axis, double k)
+{
+    double A[3][3];
+    rl_vec3 a = rl_v3_norm(axis);
+    axial(A, a, 1, 1);
+    return centred(A, vertex, rl_v3_scale(a, -k), 0);
+}
+
+rl_quadric rl_quadric_hyperboloid(rl_vec3 c, rl_vec3 axis, double r, double slope, int sheets)
+{
+    double A[3][3];
+    axial(A, rl_v3_norm(axis), 1, 1 + slope * slope);
+    return centred(A, c, rl_v3(0, 0, 0), sheets == 2 ? r * r : -r * r);
+}
+
+rl_quadric rl_quadric_from_coeffs(const double k[10])
+{
+    double A[3][3] = {{k[0], k[3] / 2, k[4] / 2}, {k[3] / 2, k[1], k[5] / 2}, {k[4] / 2, k[5] / 2, k[2]}};
+    return make(A, rl_v3(k[6] / 2, k[7] / 2, k[8] / 2), -k[9]);
+}
+
+void rl_quadric_to_coeffs(const rl_quadric *Q, double k[10])
+{
+    k[0] = Q->A[0][0];
+    k[1] = Q->A[1][1];
+    k[2] = Q->A[2][2];
+    k[3] = Q->A[0][1] + Q->A[1][0];
+    k[4] = Q->A[0][2] + Q->A[2][0];
+    k[5] = Q->A[1][2] + Q->A[2][1];
+    k[6] = 2 * Q->b.x;
+    k[7] = 2 * Q->b.y;
+    k[8] = 2 * Q->b.z;
+    k[9] = -Q->D;
+}
+
+/* Apply p_old = Minv p_new + s_inv to f: Q' = T^T Q T with T = [[Minv, s],[0,1]]. */
+static rl_quadric pull_back(const rl_quadric *Q, const double Mi[3][3], rl_vec3 s)
+{
+    double H[4][4], T[4][4] = {{0}}, R[4][4] = {{0}}, out[4][4] = {{0}};
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            H[i][j] = Q->A[i][j];
+            T[i][j] = Mi[i][j];
+        }
+    }
+    H[0][3] = H[3][0] = Q->b.x;
+    H[1][3] = H[3][1] = Q->b.y;
+    H[2][3] = H[3][2] = Q->b.z;
+    H[3][3] = -Q->D;
+    T[0][3] = s.x;
+    T[1][3] = s.y;
+    T[2][3] = s.z;
+    T[3][3] = 1;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            for (int k = 0; k < 4; k++)
+                R[i][j] += H[i][k] * T[k][j];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            for (int k = 0; k < 4; k++)
+                out[i][j] += T[k][i] * R[k][j];
+    double A[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            A[i][j] = 0.5 * (out[i][j] + out[j][i]);
+    return make(A, rl_v3(0.5 * (out[0][3] + out[3][0]), 0.5 * (out[1][3] + out[3][1]),
+                         0.5 * (out[2][3] + out[3][2])),
+                -out[3][3]);
+}
+
+rl_quadric rl_quadric_translate(const rl_quadric *Q, rl_vec3 d)
+{
+    double I[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    return pull_back(Q, I, rl_v3_scale(d, -1));
+}
+
+rl_quadric rl_quadric_scale(const rl_quadric *Q, rl_vec3 s)
+{
+    double M[3][3] = {{1 / s.x, 0, 0}, {0, 1 / s.y, 0}, {0, 0, 1 / s.z}};
+    return pull_back(Q, M, rl_v3(0, 0, 0));
+}
+
+rl_quadric rl_quadric_rotate(const rl_quadric *Q, rl_vec3 deg)
+{
+    /* Rotation R = Rz Ry Rx; its inverse is the transpose. */
+    double ax = deg.x * RL_PI / 180, ay = deg.y * RL_PI / 180, az = deg.z * RL_PI / 180;
+    double cx = cos(ax), sx = sin(ax), cy = cos(ay), sy = sin(ay), cz = cos(az), sz = sin(az);
+    double Rx[3][3] = {{1, 0, 0}, {0, cx, -sx}, {0, sx, cx}};
+    double Ry[3][3] = {{cy, 0, sy}, {0, 1, 0}, {-sy, 0, cy}};
+    double Rz[3][3] = {{cz, -sz, 0}, {sz, cz, 0}, {0, 0, 1}};
+    double T1[3][3] = {{0}}, R[3][3] = {{0}}, Ri[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 3; k++)
+                T1[i][j] += Ry[i][k] * Rx[k][j];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            for (int k = 0; k < 3; k++)
+                R[i][j] += Rz[i][k] * T1[k][j];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            Ri[i][j] = R[j][i];
+    return pull_back(Q, Ri, rl_v3(0, 0, 0));
+}
+
+double rl_quadric_eval(const rl_quadric *Q, rl_vec3 p)
+{
+    return vAv(Q->A, p, p) + 2 * rl_v3_dot(Q->b, p) - Q->D;
+}
+
+rl_vec3 rl_quadric_grad(const rl_quadric *Q, rl_vec3 p)
+{
+    return rl_v3_scale(rl_v3_add(Av(Q->A, p), Q->b), 2);
+}
+
+/* Coefficients with magnitudes: m* are the same sums over |terms|, so the
+ * rounding error of each is at most gamma_k m* with k ~ the term count. */
+static void line_coeffs(const rl_quadric *Q, rl_ray r, double *a, double *b, double *c,
+                        double *ma, double *mb, double *mc)
+{
+    double absA[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            absA[i][j] = fabs(Q->A[i][j]);
+    rl_vec3 av = rl_v3(fabs(r.v.x), fabs(r.v.y), fabs(r.v.z));
+    rl_vec3 aq = rl_v3(fabs(r.q.x), fabs(r.q.y), fabs(r.q.z));
+    rl_vec3 ab = rl_v3(fabs(Q->b.x), fabs(Q->b.y), fabs(Q->b.z));
+    *a = vAv(Q->A, r.v, r.v);
+    *b = vAv(Q->A, r.v, r.q) + rl_v3_dot(Q->b, r.v);
+    *c = vAv(Q->A, r.q, r.q) + 2 * rl_v3_dot(Q->b, r.q) - Q->D;
+    *ma = vAv(absA, av, av);
+    *mb = vAv(absA, av, aq) + rl_v3_dot(ab, av);
+    *mc = vAv(absA, aq, aq) + 2 * rl_v3_dot(ab, aq) + fabs(Q->D);
+}
+
+void rl_quadric_line(const rl_quadric *Q, rl_ray r, double *a, double *b, double *c)
+{
+    double ma, mb, mc;
+    line_coeffs(Q, r, a, b, c, &ma, &mb, &mc);
+}
+
+int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
+{
+    double a, b, c, ma, mb, mc;
+    line_coeffs(Q, r, &a, &b, &c, &ma, &mb, &mc);
+    /* 9 products and 12 sums at most per coefficient: gamma_16 covers it,
+     * plus the error of the input numbers themselves (one ulp each). */
+    const double g = 20 * U;
+    return rl_quadratic_solve(a, b, c, g * ma, g * mb, g * mc, t, err, tangent);
+}
