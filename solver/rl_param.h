@@ -10,16 +10,31 @@
  * The caller gives p as callbacks (value with exact partials; an interval
  * enclosure of value and partials over a (u,v) box) and the domain.
  *
- * Contract of solve(): every solution with t in [t0, t1] and (u, v) inside
- * the domain after periodic wrap (1.139), J <= eps at convergence (local
- * minima with J > eps rejected and counted), duplicates along the ray merged
- * (|t_i - t_j| <= merge_tol), sorted by t; at most `max` written, count
- * returned.  The multi-start methods start at t = t_start (opts), on an
+ * Contract of solve(): solutions with t in [t0, t1] (t1 may be +INFINITY),
+ * J <= eps at convergence (local minima with J > eps rejected and counted),
+ * periodic parameters wrapped (1.139) into [min, min + period), duplicates
+ * along the ray merged (|t_i - t_j| <= merge_tol; an in-domain
+ * representative is kept over an outside one), sorted by t; at most `max`
+ * written (the smallest t kept, stats->truncated set), count returned.  A
+ * negative return is -RL_EINVAL: eps not positive, t0 > t1 or NaN, or (for
+ * the interval method) an infinite span the surface's enclosure cannot close.
+ * opts may be NULL (book defaults: eps 1e-6, t_start 0, default grid).
+ *
+ * The multi-start methods (newton, gradient) start at t = t_start, on an
  * nu x nv grid of (u0, v0) over the domain (both ends included, as the book's
- * nine starts); nu = nv = 0 picks the grid by the sampling rule in the
- * implementation file.  Solutions whose (u,v) leave the non-periodic domain
- * are still returned, flagged RL_PSOL_OUTSIDE, so the caller can apply the
- * bound check (SPEC step 3) and report them, as the book does.
+ * nine starts; a periodic parameter whose domain spans a whole period drops
+ * the end that repeats the start); nu = nv = 0 picks the grid by the sampling
+ * rule in param.c.  They are local: they find the solutions whose basin holds
+ * a start, on the whole line in u where u is not periodic, so solutions whose
+ * (u,v) leave the domain are returned too, flagged RL_PSOL_OUTSIDE, for the
+ * caller's bound check (SPEC step 3) and to report them, as the book does.
+ * The interval method searches the box [t0,t1] x domain only: it returns
+ * every solution there (none flagged OUTSIDE), each RL_PSOL_CERTIFIED (a
+ * unique solution proven within t +- err) or RL_PSOL_UNRESOLVED (a box of
+ * width <= eps, or left when the box budget ran out, that could be neither
+ * excluded nor certified: tangency, a singular point of p, a cluster).
+ * run() is one local run of a multi-start method from x = [t u v], the
+ * caller owning the loop over starts (tests and the book's start table).
  */
 #ifndef RL_PARAM_H
 #define RL_PARAM_H
@@ -42,10 +57,13 @@ typedef struct rl_param_fn {
 
 typedef struct rl_param_opts {
     double eps;        /* step and residual tolerance (book: 1e-6) */
-    int max_iter;      /* per start; 0: 100 */
+    int max_iter;      /* per start; 0: the method's own (newton 100, gradient 5000);
+                          interval: box budget in thousands, 0: 200 */
     int nu, nv;        /* start grid; 0: sampling rule */
     double t_start;    /* t0 of every start (book: 0) */
     double merge_tol;  /* 0: 1e3 * eps */
+    bool damped;       /* newton: Levenberg-Marquardt step where a Newton step would
+                          raise J; false: the book's undamped iteration */
 } rl_param_opts;
 
 enum { RL_PSOL_OUTSIDE = 1, RL_PSOL_CERTIFIED = 2, RL_PSOL_UNRESOLVED = 4 };
@@ -64,11 +82,24 @@ typedef struct rl_param_stats {
     bool truncated;
 } rl_param_stats;
 
+/* Outcome of one local run. */
+enum {
+    RL_PRUN_CONVERGED = 0,  /* J <= eps: a solution */
+    RL_PRUN_LOCAL_MIN,      /* settled at J > eps: steps vanished, or a period-2 cycle
+                               (the book's "relative convergence", J = 3.827) */
+    RL_PRUN_DIVERGED        /* iteration budget spent, or the iterate left the finite numbers */
+};
+
 typedef struct rl_param_method {
     const char *name;
     bool guaranteed;
     int (*solve)(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0, double t1,
                  const rl_param_opts *opts, rl_param_sol *sols, int max, rl_param_stats *stats);
+    /* one local run from x = [t u v], updated in place (periodic parameters
+     * wrapped); *J gets the final residual, *iters (may be NULL) the steps;
+     * returns RL_PRUN_*.  NULL for the interval method.  stats may be NULL. */
+    int (*run)(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, const rl_param_opts *opts,
+               double x[3], double *J, int *iters, rl_param_stats *stats);
 } rl_param_method;
 
 extern const rl_param_method rl_param_newton;
@@ -76,6 +107,7 @@ extern const rl_param_method rl_param_gradient;
 extern const rl_param_method rl_param_interval;
 extern const rl_param_method *const rl_param_methods[]; /* NULL-terminated */
 
+/* The method of that name, or NULL. */
 const rl_param_method *rl_param_method_find(const char *name);
 
 #endif

@@ -1,0 +1,215 @@
+/* param.c: what every ray / parametric-surface solver shares.
+ *
+ * The method table, the defaults, the periodic wrap (1.139), the grid of
+ * starts and its sampling rule, and the list of solutions kept sorted by t
+ * with duplicates merged.  The multi-start driver runs a method's local run
+ * from each start and applies the contract of rl_param.h to what comes back,
+ * so newton and gradient differ only in their step.
+ */
+#include "param_impl.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "rl_status.h"
+
+const rl_param_method *const rl_param_methods[] = {
+    &rl_param_newton,
+    &rl_param_gradient,
+
+    NULL,
+};
+
+const rl_param_method *rl_param_method_find(const char *name)
+{
+    for (int i = 0; name && rl_param_methods[i]; i++)
+        if (strcmp(rl_param_methods[i]->name, name) == 0)
+            return rl_param_methods[i];
+    return NULL;
+}
+
+rl_param_opts rl_param_opts_resolve(const rl_param_opts *o, int default_iter)
+{
+    rl_param_opts r = {.eps = 1e-6};
+    if (o)
+        r = *o;
+    if (r.max_iter <= 0)
+        r.max_iter = default_iter;
+    if (!(r.merge_tol > 0))
+        r.merge_tol = 1e3 * r.eps;
+    return r;
+}
+
+/* 1.139 with the domain's lower end as origin: without it a run that crosses
+ * the seam lands outside [min, max] and is lost at the bound check. */
+static double wrap1(double x, double lo, double m)
+{
+    if (!(m > 0) || !isfinite(x))
+        return x;
+    double y = fmod(fmod(x - lo, m) + m, m);
+    if (y >= m) /* fmod(-tiny + m, m) rounds to m */
+        y = 0;
+    return lo + y;
+}
+
+void rl_param_wrap(const rl_param_fn *fn, double *u, double *v)
+{
+    *u = wrap1(*u, fn->umin, fn->uperiod);
+    *v = wrap1(*v, fn->vmin, fn->vperiod);
+}
+
+/* Wrapped into [min, min + m), a point just below min sits near min + m;
+ * so for a domain that spans a whole period the wrapped value is always in. */
+static bool inside1(double x, double lo, double hi, double m, double tol)
+{
+    if (x >= lo - tol && x <= hi + tol)
+        return true;
+    return m > 0 && x - m >= lo - tol && x - m <= hi + tol;
+}
+
+bool rl_param_inside(const rl_param_fn *fn, double u, double v, double tol)
+{
+    return inside1(u, fn->umin, fn->umax, fn->uperiod, tol) &&
+           inside1(v, fn->vmin, fn->vmax, fn->vperiod, tol);
+}
+
+/* Sampling rule for nu = nv = 0.  A periodic parameter gets a start every
+ * eighth of its period (8 over a full turn: enough for the surfaces of
+ * revolution of the book, whose basins are about a quarter turn wide); a
+ * non-periodic one gets 7 starts over its range, which is the same density
+ * for the book's angle-like parameters (Example 1.8: 1.3 pi in 6 steps).
+ * The bench measures what a coarser grid misses. */
+static int grid_rule(double lo, double hi, double m)
+{
+    double ext = hi - lo;
+    if (!(ext > 0))
+        return 1;
+    if (m > 0) {
+        int n = (int)ceil(8.0 * fmin(ext, m) / m - 1e-9) + 1;
+        return n < 3 ? 3 : n;
+    }
+    return 7;
+}
+
+void rl_param_grid(const rl_param_fn *fn, const rl_param_opts *o, int *nu, int *nv)
+{
+    *nu = o->nu > 0 ? o->nu : grid_rule(fn->umin, fn->umax, fn->uperiod);
+    *nv = o->nv > 0 ? o->nv : grid_rule(fn->vmin, fn->vmax, fn->vperiod);
+}
+
+/* i-th of n points over [lo, hi], both ends included (the book's starts);
+ * over a whole period the upper end is the lower one again, so it is left
+ * out and the n points spread over [lo, lo + m). */
+static double grid1(double lo, double hi, double m, int n, int i)
+{
+    if (n <= 1)
+        return 0.5 * (lo + hi);
+    if (m > 0 && hi - lo >= m)
+        return lo + m * i / n;
+    return lo + (hi - lo) * i / (n - 1);
+}
+
+void rl_param_grid_point(const rl_param_fn *fn, int nu, int nv, int k, double *u, double *v)
+{
+    *u = grid1(fn->umin, fn->umax, fn->uperiod, nu, k / nv);
+    *v = grid1(fn->vmin, fn->vmax, fn->vperiod, nv, k % nv);
+}
+
+double rl_param_residual(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, const double x[3],
+                         double r[3], rl_vec3 *pu, rl_vec3 *pv, rl_param_stats *st)
+{
+    rl_vec3 p;
+    fn->eval(fn->ctx, x[1], x[2], &p, pu, pv);
+    if (st)
+        st->evals++;
+    rl_vec3 d = rl_v3_sub(p, rl_v3_at(q, V, x[0]));
+    r[0] = d.x;
+    r[1] = d.y;
+    r[2] = d.z;
+    return rl_v3_len2(d);
+}
+
+/* Keep the representative the bound check can use: in the domain first,
+ * then the smaller residual. */
+static bool better(const rl_param_sol *a, const rl_param_sol *b)
+{
+    bool ain = !(a->flags & RL_PSOL_OUTSIDE), bin = !(b->flags & RL_PSOL_OUTSIDE);
+    if (ain != bin)
+        return ain;
+    return a->J < b->J;
+}
+
+int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, double tol,
+                    rl_param_stats *st)
+{
+    for (int i = 0; i < n; i++) {
+        if (fabs(sols[i].t - s->t) <= tol) {
+            if (st)
+                st->merged++;
+            if (better(s, &sols[i])) {
+                int start = sols[i].start;
+                sols[i] = *s;
+                /* "first start that reached it" survives a better representative */
+                if (start >= 0 && (s->start < 0 || start < s->start))
+                    sols[i].start = start;
+            }
+            return n;
+        }
+    }
+    int k = n;
+    while (k > 0 && sols[k - 1].t > s->t)
+        k--;
+    if (n == max) {
+        if (st)
+            st->truncated = true;
+        if (k == max || max == 0)
+            return n;
+        n--; /* the largest t goes: the first hits matter most */
+    }
+    memmove(sols + k + 1, sols + k, (size_t)(n - k) * sizeof *sols);
+    sols[k] = *s;
+    return n + 1;
+}
+
+int rl_param_multistart(const rl_param_method *m, const rl_param_fn *fn, rl_vec3 q, rl_vec3 V,
+                        double t0, double t1, const rl_param_opts *opts, rl_param_sol *sols,
+                        int max, rl_param_stats *stats)
+{
+    rl_param_stats local = {0};
+    rl_param_stats *st = stats ? stats : &local;
+    rl_param_opts o = rl_param_opts_resolve(opts, 0);
+    if (!(o.eps > 0) || !(t0 <= t1) || isnan(t0) || isnan(t1))
+        return -RL_EINVAL;
+    int nu, nv, n = 0;
+    rl_param_grid(fn, &o, &nu, &nv);
+    double vscale = fmax(rl_v3_len(V), 1e-300);
+    for (int k = 0; k < nu * nv; k++) {
+        double x[3] = {o.t_start, 0, 0}, J;
+        int iters = 0;
+        rl_param_grid_point(fn, nu, nv, k, &x[1], &x[2]);
+        st->starts++;
+        int out = m->run(fn, q, V, &o, x, &J, &iters, st);
+        if (out == RL_PRUN_LOCAL_MIN) {
+            st->rejected_local_min++;
+            continue;
+        }
+        if (out == RL_PRUN_DIVERGED) {
+            st->diverged++;
+            continue;
+        }
+        st->converged++;
+        if (x[0] < t0 || x[0] > t1)
+            continue;
+        rl_param_sol s = {
+            .t = x[0], .u = x[1], .v = x[2], .J = J,
+            /* at convergence |q + V t - p| = sqrt(J) bounds the distance to the
+             * surface; along the ray that is sqrt(J)/|V| unless the ray grazes */
+            .err = sqrt(J) / vscale + DBL_EPSILON * fabs(x[0]),
+            .flags = rl_param_inside(fn, x[1], x[2], o.eps) ? 0 : RL_PSOL_OUTSIDE,
+            .start = k,
+        };
+        n = rl_param_insert(sols, n, max, &s, o.merge_tol, st);
+    }
+    return n;
+}
