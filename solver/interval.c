@@ -36,6 +36,10 @@ rl_interval rl_iv_add(rl_interval a, rl_interval b)
 {
     if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
         return rl_iv_empty();
+    if (b.lo == 0 && b.hi == 0)  /* exact: keeps forward-mode zero partials tight */
+        return a;
+    if (a.lo == 0 && a.hi == 0)
+        return b;
     double lo = a.lo + b.lo, hi = a.hi + b.hi;
     return rl_iv(isnan(lo) ? -INFINITY : dn(lo), isnan(hi) ? INFINITY : up(hi));
 }
@@ -59,6 +63,8 @@ rl_interval rl_iv_mul(rl_interval a, rl_interval b)
 {
     if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
         return rl_iv_empty();
+    if ((a.lo == 0 && a.hi == 0) || (b.lo == 0 && b.hi == 0))
+        return rl_iv_point(0);  /* exact, even times an unbounded interval */
     double p[4] = {mul0(a.lo, b.lo), mul0(a.lo, b.hi), mul0(a.hi, b.lo), mul0(a.hi, b.hi)};
     double lo = p[0], hi = p[0];
     for (int i = 1; i < 4; i++) {

@@ -12,11 +12,14 @@
  * + - * / ^ (right-assoc, binds tighter than unary minus: -x^2 = -(x^2)),
  * unary minus and plus, parentheses, and the functions
  * sqrt exp log sin cos tan asin acos atan atan2(y,x) abs min(a,b) max(a,b)
- * pow(a,b).  `^` with a constant integer exponent is an integer power
- * (defined for negative bases); otherwise a real power.
+ * pow(a,b).  `^` (or pow) with a constant integer exponent is an integer
+ * power (defined for negative bases); otherwise a real power (a >= 0).
+ * A constant subexpression that is not finite (1/0, sqrt(-1)) is an error.
+ * Limits (expr_impl.h): nesting depth 64, 4096 nodes.
  *
- *   rl_expr_parse(text, env, &e, diag)   parse; on error diag->col is the
- *                                        1-based column in text, exit RL_ESYNTAX
+ *   rl_expr_parse(text, env, &e, diag)   parse; on error diag->line/col is the
+ *                                        1-based position in text, exit
+ *                                        RL_ESYNTAX (RL_ELIMIT past a limit)
  *   rl_expr_free(e)                      NULL is fine
  *   rl_expr_nvars(e)
  *   rl_expr_is_const(e, &value)          true when no variable occurs

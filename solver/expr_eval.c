@@ -1,0 +1,149 @@
+/* expr_eval.c: point value, and value with exact gradient.
+ *
+ * The gradient is forward-mode automatic differentiation: each stack slot
+ * carries the value and its partials with respect to the (at most four)
+ * variables, and each operator applies its chain rule.  Derivatives are
+ * therefore exact up to rounding, with no step size to choose.  Where the
+ * function is not differentiable (abs at 0, min/max at a tie) the partials
+ * of one branch are returned.
+ */
+#include "expr_impl.h"
+
+#include <math.h>
+
+static double powi_d(double a, int n)
+{
+    switch (n) {
+    case 0: return 1;
+    case 1: return a;
+    case 2: return a * a;
+    case 3: return a * a * a;
+    case -1: return 1 / a;
+    case -2: return 1 / (a * a);
+    default: return pow(a, n);
+    }
+}
+
+double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
+{
+    switch (op) {
+    case RL_OP_NUM: case RL_OP_VAR: return a;
+    case RL_OP_NEG: return -a;
+    case RL_OP_ADD: return a + b;
+    case RL_OP_SUB: return a - b;
+    case RL_OP_MUL: return a * b;
+    case RL_OP_DIV: return a / b;
+    case RL_OP_POWI: return powi_d(a, arg);
+    case RL_OP_POW: return pow(a, b);
+    case RL_OP_SQRT: return sqrt(a);
+    case RL_OP_EXP: return exp(a);
+    case RL_OP_LOG: return log(a);
+    case RL_OP_SIN: return sin(a);
+    case RL_OP_COS: return cos(a);
+    case RL_OP_TAN: return tan(a);
+    case RL_OP_ASIN: return asin(a);
+    case RL_OP_ACOS: return acos(a);
+    case RL_OP_ATAN: return atan(a);
+    case RL_OP_ABS: return fabs(a);
+    case RL_OP_ATAN2: return atan2(a, b);
+    case RL_OP_MIN: return fmin(a, b);
+    case RL_OP_MAX: return fmax(a, b);
+    }
+    return NAN;
+}
+
+double rl_expr_eval(const rl_expr *e, const double *vars)
+{
+    double st[RL_EXPR_STACK];
+    int sp = 0;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        switch (rl_expr_op_arity(in->op)) {
+        case 0:
+            st[sp++] = in->op == RL_OP_NUM ? in->num : vars[in->arg];
+            break;
+        case 1:
+            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], 0);
+            break;
+        default:
+            sp--;
+            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], st[sp]);
+            break;
+        }
+    }
+    return st[0];
+}
+
+typedef struct dual { double v, d[RL_EXPR_MAXVARS]; } dual;
+
+/* r.d = ca a.d + cb b.d, skipping zero partials so that an infinite
+ * coefficient (pow at 0, log at 0) does not turn a zero partial into NaN. */
+static void chain(dual *r, int nv, double ca, const dual *a, double cb, const dual *b)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b && b->d[k] != 0)
+            d += cb * b->d[k];
+        r->d[k] = d;
+    }
+}
+
+static void apply_dual(rl_expr_op op, int arg, dual *a, const dual *b, int nv)
+{
+    double x = a->v, y = b ? b->v : 0, v = rl_expr_apply(op, arg, x, y);
+    dual r = {v, {0}};
+    switch (op) {
+    case RL_OP_NUM: case RL_OP_VAR: return;
+    case RL_OP_NEG: chain(&r, nv, -1, a, 0, NULL); break;
+    case RL_OP_ADD: chain(&r, nv, 1, a, 1, b); break;
+    case RL_OP_SUB: chain(&r, nv, 1, a, -1, b); break;
+    case RL_OP_MUL: chain(&r, nv, y, a, x, b); break;
+    case RL_OP_DIV: chain(&r, nv, 1 / y, a, -v / y, b); break;
+    case RL_OP_POWI: chain(&r, nv, arg == 0 ? 0 : arg * powi_d(x, arg - 1), a, 0, NULL); break;
+    case RL_OP_POW: chain(&r, nv, y * pow(x, y - 1), a, v * log(x), b); break;
+    case RL_OP_SQRT: chain(&r, nv, 0.5 / v, a, 0, NULL); break;
+    case RL_OP_EXP: chain(&r, nv, v, a, 0, NULL); break;
+    case RL_OP_LOG: chain(&r, nv, 1 / x, a, 0, NULL); break;
+    case RL_OP_SIN: chain(&r, nv, cos(x), a, 0, NULL); break;
+    case RL_OP_COS: chain(&r, nv, -sin(x), a, 0, NULL); break;
+    case RL_OP_TAN: chain(&r, nv, 1 + v * v, a, 0, NULL); break;
+    case RL_OP_ASIN: chain(&r, nv, 1 / sqrt(1 - x * x), a, 0, NULL); break;
+    case RL_OP_ACOS: chain(&r, nv, -1 / sqrt(1 - x * x), a, 0, NULL); break;
+    case RL_OP_ATAN: chain(&r, nv, 1 / (1 + x * x), a, 0, NULL); break;
+    case RL_OP_ABS: chain(&r, nv, x < 0 ? -1 : 1, a, 0, NULL); break;
+    case RL_OP_ATAN2: {
+        double q = x * x + y * y;   /* atan2(y = x here, x = y here) */
+        chain(&r, nv, y / q, a, -x / q, b);
+        break;
+    }
+    case RL_OP_MIN: chain(&r, nv, x <= y ? 1 : 0, a, x <= y ? 0 : 1, b); break;
+    case RL_OP_MAX: chain(&r, nv, x >= y ? 1 : 0, a, x >= y ? 0 : 1, b); break;
+    }
+    *a = r;
+}
+
+double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
+{
+    dual st[RL_EXPR_STACK];
+    int sp = 0, nv = e->nvars;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        switch (rl_expr_op_arity(in->op)) {
+        case 0: {
+            dual d = {in->op == RL_OP_NUM ? in->num : vars[in->arg], {0}};
+            if (in->op == RL_OP_VAR)
+                d.d[in->arg] = 1;
+            st[sp++] = d;
+            break;
+        }
+        case 1:
+            apply_dual(in->op, in->arg, &st[sp - 1], NULL, nv);
+            break;
+        default:
+            sp--;
+            apply_dual(in->op, in->arg, &st[sp - 1], &st[sp], nv);
+            break;
+        }
+    }
+    for (int k = 0; k < nv; k++)
+        grad[k] = st[0].d[k];
+    return st[0].v;
+}

@@ -1,0 +1,72 @@
+/* expr_impl.h: private to the expression engine (expr_*.c).
+ *
+ * The parser builds a tree of nodes in one array (children by index, so the
+ * tree is freed with one call); constant subtrees are folded as they are
+ * built, each folded constant keeping an interval enclosure of its exact
+ * value beside the double.  The compiler flattens the tree to postfix code
+ * for a small value stack; every evaluator runs the same code with its own
+ * number type (double, dual, interval, interval dual).
+ */
+#ifndef RL_EXPR_IMPL_H
+#define RL_EXPR_IMPL_H
+
+#include "rl_expr.h"
+
+#define RL_EXPR_MAXDEPTH 64    /* nesting of parentheses, calls, signs, ^ */
+#define RL_EXPR_MAXNODES 4096  /* bounds every recursion over the tree */
+#define RL_EXPR_STACK 256      /* evaluation stack; depth <= 3 per nesting level */
+
+typedef enum rl_expr_op {
+    RL_OP_NUM, RL_OP_VAR,
+    RL_OP_NEG,
+    RL_OP_ADD, RL_OP_SUB, RL_OP_MUL, RL_OP_DIV,
+    RL_OP_POWI,   /* a ^ n, n a constant integer (arg) */
+    RL_OP_POW,    /* a ^ b, real power */
+    RL_OP_SQRT, RL_OP_EXP, RL_OP_LOG, RL_OP_SIN, RL_OP_COS, RL_OP_TAN,
+    RL_OP_ASIN, RL_OP_ACOS, RL_OP_ATAN, RL_OP_ABS,
+    RL_OP_ATAN2, RL_OP_MIN, RL_OP_MAX
+} rl_expr_op;
+
+typedef struct rl_expr_node {
+    rl_expr_op op;
+    int arg;            /* variable index, or the integer exponent of POWI */
+    int a, b;           /* children, -1 when absent */
+    double num;         /* NUM: value */
+    rl_interval num_iv; /* NUM: enclosure of the exact value */
+} rl_expr_node;
+
+typedef struct rl_expr_ins {
+    rl_expr_op op;
+    int arg;
+    double num;
+    rl_interval num_iv;
+} rl_expr_ins;
+
+struct rl_expr {
+    int nvars;
+    rl_expr_node *nodes;
+    int nnodes, root;
+    rl_expr_ins *code;
+    int ncode, stack;  /* instructions; stack slots the code needs */
+};
+
+/* One function of the grammar: name in our text, name in POV-Ray SDL. */
+typedef struct rl_expr_func {
+    const char *name;
+    rl_expr_op op;
+    int nargs;
+    const char *pov;
+} rl_expr_func;
+
+extern const rl_expr_func rl_expr_funcs[]; /* terminated by name == NULL */
+
+int rl_expr_op_arity(rl_expr_op op);
+
+/* Apply one operator to numbers (folding) and to intervals. */
+double rl_expr_apply(rl_expr_op op, int arg, double a, double b);
+rl_interval rl_expr_apply_iv(rl_expr_op op, int arg, rl_interval a, rl_interval b);
+
+/* Tree -> code; RL_ELIMIT when the stack would exceed RL_EXPR_STACK. */
+rl_status rl_expr_compile(rl_expr *e);
+
+#endif
