@@ -15,7 +15,10 @@
  *             in order; with opts->first_only the first one only.  Stops a
  *             refinement when |tau_{k+1} - tau_k| <= eps or |h| <= eps
  *             (opts->stop selects either or both).  stats: steps, divisions.
- *   bisect:   the same brackets, refined by halving to width <= eps.
+ *             Counting conventions (the book's) are in root.c/root_march.c.
+ *   bisect:   the same brackets, refined by halving until the bracket is no
+ *             wider than eps (RL_STOP_DELTA) or |h(mid)| <= eps
+ *             (RL_STOP_RESIDUAL).  stats: steps, divisions = halvings.
  *   interval: subdivision of [t0,t1] with interval Newton where the
  *             derivative enclosure excludes 0; isolates every root to width
  *             <= eps, flags each certified simple root RL_ROOT_CERTIFIED, and
