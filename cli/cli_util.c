@@ -1,0 +1,103 @@
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "rl_root.h"
+
+bool cli_is_help(const char *a)
+{
+    return !strcmp(a, "--help") || !strcmp(a, "-h");
+}
+
+bool cli_load_scene(const char *path, rl_scene **out)
+{
+    rl_diag d = {0};
+    rl_status st = rl_scene_load(path, out, &d);
+    if (st == RL_OK)
+        return true;
+    if (d.line > 0)
+        fprintf(stderr, "%s:%d:%d: %s\n", path, d.line, d.col, d.set ? d.msg : rl_status_str(st));
+    else
+        fprintf(stderr, "%s: %s\n", path, d.set ? d.msg : rl_status_str(st));
+    return false;
+}
+
+bool cli_parse_double(const char *s, double *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtod(s, &end);
+    return end != s && *end == 0 && errno != ERANGE;
+}
+
+static const char *const methods[] = {"march", "bisect", "interval", "newton", "gradient", NULL};
+
+bool cli_solve_option(int argc, char **argv, int *i, rl_solve_opts *o, bool *ok)
+{
+    const char *a = argv[*i];
+    bool has_arg = *i + 1 < argc;
+    *ok = true;
+    if (!strcmp(a, "--method")) {
+        if (!has_arg)
+            goto missing;
+        const char *m = argv[++*i];
+        o->method = NULL;
+        for (int k = 0; methods[k]; k++)
+            if (!strcmp(methods[k], m))
+                o->method = methods[k];
+        if (!o->method) {
+            fprintf(stderr, "raylab: unknown method '%s' (march, bisect, interval, newton, gradient)\n", m);
+            *ok = false;
+        }
+        return true;
+    }
+    if (!strcmp(a, "--dt") || !strcmp(a, "--eps")) {
+        if (!has_arg)
+            goto missing;
+        double v;
+        if (!cli_parse_double(argv[++*i], &v) || !(v > 0)) {
+            fprintf(stderr, "raylab: %s needs a positive number\n", a);
+            *ok = false;
+        } else if (a[2] == 'd')
+            o->dt = v;
+        else
+            o->eps = v;
+        return true;
+    }
+    if (!strcmp(a, "--starts")) {
+        if (!has_arg)
+            goto missing;
+        int nu = 0, nv = 0;
+        char extra;
+        const char *s = argv[++*i];
+        int n = sscanf(s, "%dx%d%c", &nu, &nv, &extra);
+        if (n == 1)
+            nv = nu;
+        if ((n != 1 && n != 2) || nu < 1 || nv < 1 || nu > 10000 || nv > 10000) {
+            fprintf(stderr, "raylab: --starts takes N or NUxNV\n");
+            *ok = false;
+        }
+        o->nu = nu, o->nv = nv;
+        return true;
+    }
+    return false;
+missing:
+    fprintf(stderr, "raylab: %s needs a value\n", a);
+    *ok = false;
+    return true;
+}
+
+void cli_print_hit(FILE *out, const rl_scene *s, const rl_hit *h)
+{
+    fprintf(out, "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g", s->objects[h->obj].name, h->t, h->p.x, h->p.y,
+            h->p.z, h->n.x, h->n.y, h->n.z);
+}
+
+void cli_print_stats(FILE *out, const rl_trace_stats *st, long rays)
+{
+    fprintf(out, "stats: rays %ld evals %ld iv_evals %ld iters %ld steps %ld divisions %ld starts %ld rejected %ld "
+            "unresolved %ld\n",
+            rays, st->evals, st->iv_evals, st->iters, st->steps, st->divisions, st->starts, st->rejected,
+            st->unresolved);
+}

@@ -1,0 +1,237 @@
+/* raylab rays / raylab intersect: the line contract other tools read.
+ *   miss
+ *   hit OBJECT t x y z nx ny nz
+ *   hits K OBJECT t x y z nx ny nz ...      (--all: every hit t >= 0, sorted)
+ * Numbers %.17g, unit normal in the surface's own orientation (grad f or
+ * p_u x p_v, as POV-Ray's trace() reports it: not flipped to face the ray). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "rl_optics.h"
+
+static void print_result(FILE *out, const rl_scene *s, rl_ray r, const rl_trace_opts *o, bool all,
+                         rl_trace_stats *st)
+{
+    if (all) {
+        rl_hit hits[RL_MAX_HITS];
+        int n = rl_scene_all_hits(s, r, o, hits, RL_MAX_HITS, st);
+        fprintf(out, "hits %d", n);
+        for (int i = 0; i < n; i++) {
+            fputc(' ', out);
+            cli_print_hit(out, s, &hits[i]);
+        }
+        fputc('\n', out);
+        return;
+    }
+    rl_hit h;
+    if (!rl_scene_first_hit(s, r, o, &h, st)) {
+        fputs("miss\n", out);
+        return;
+    }
+    fputs("hit ", out);
+    cli_print_hit(out, s, &h);
+    fputc('\n', out);
+}
+
+/* Parse `qx qy qz vx vy vz`; on error set *col (1-based) and return false. */
+static bool parse_ray_line(const char *line, rl_ray *r, int *col, const char **why)
+{
+    double v[6];
+    const char *p = line;
+    for (int k = 0; k < 6; k++) {
+        while (*p == ' ' || *p == '\t' || *p == ',')
+            p++;
+        char *end;
+        v[k] = strtod(p, &end);
+        if (end == p || !(v[k] - v[k] == 0)) {
+            *col = (int)(p - line) + 1;
+            *why = end == p ? "expected 6 numbers: qx qy qz vx vy vz" : "not a finite number";
+            return false;
+        }
+        p = end;
+    }
+    while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n' || *p == ',')
+        p++;
+    if (*p && *p != '#') {
+        *col = (int)(p - line) + 1;
+        *why = "unexpected text after 6 numbers";
+        return false;
+    }
+    r->q = rl_v3(v[0], v[1], v[2]);
+    r->v = rl_v3(v[3], v[4], v[5]);
+    if (rl_v3_len2(r->v) == 0) {
+        *col = 1;
+        *why = "the direction is zero";
+        return false;
+    }
+    return true;
+}
+
+static const char rays_help[] =
+    "usage: raylab rays SCENE [--all] [--method M] [--dt X] [--eps X] [--starts NUxNV] [--stats]\n"
+    "Reads rays from standard input, one per line: qx qy qz vx vy vz (blank lines and\n"
+    "# comments skipped), and writes exactly one line per ray:\n"
+    "  miss | hit OBJECT t x y z nx ny nz\n"
+    "  with --all: hits K followed by K groups OBJECT t x y z nx ny nz (t >= 0, sorted)\n"
+    "Streams in constant memory.  --stats prints solver counts to standard error.\n"
+    "Methods: march, bisect, interval (default for implicit surfaces), newton\n"
+    "(default for parametric), gradient.  Exit 2 on a bad scene or input line.\n";
+
+static const char intersect_help[] =
+    "usage: raylab intersect SCENE --ray qx,qy,qz,vx,vy,vz [--all] [--verbose]\n"
+    "                        [--method M] [--dt X] [--eps X] [--starts NUxNV] [--stats]\n"
+    "Prints the same line as `raylab rays` for one ray.  --verbose adds the\n"
+    "unit normal's angle data and the reflected and refracted directions\n"
+    "(refraction from the object's material ior; TIR reported as such).\n";
+
+typedef struct common_args {
+    const char *scene;
+    bool all, stats, verbose;
+    const char *ray;
+    rl_solve_opts solve;
+} common_args;
+
+static int parse_args(int argc, char **argv, common_args *a, bool intersect)
+{
+    memset(a, 0, sizeof *a);
+    for (int i = 1; i < argc; i++) {
+        bool ok;
+        if (cli_is_help(argv[i])) {
+            fputs(intersect ? intersect_help : rays_help, stdout);
+            return -1;
+        }
+        if (cli_solve_option(argc, argv, &i, &a->solve, &ok)) {
+            if (!ok)
+                return CLI_EXIT_USAGE;
+        } else if (!strcmp(argv[i], "--all")) {
+            a->all = true;
+        } else if (!strcmp(argv[i], "--stats")) {
+            a->stats = true;
+        } else if (intersect && !strcmp(argv[i], "--verbose")) {
+            a->verbose = true;
+        } else if (intersect && !strcmp(argv[i], "--ray") && i + 1 < argc) {
+            a->ray = argv[++i];
+        } else if (argv[i][0] == '-' && argv[i][1]) {
+            fprintf(stderr, "raylab: unknown option '%s'\n%s", argv[i], intersect ? intersect_help : rays_help);
+            return CLI_EXIT_USAGE;
+        } else if (!a->scene) {
+            a->scene = argv[i];
+        } else {
+            fprintf(stderr, "raylab: one scene only ('%s')\n", argv[i]);
+            return CLI_EXIT_USAGE;
+        }
+    }
+    if (!a->scene || (intersect && !a->ray)) {
+        fputs(intersect ? intersect_help : rays_help, stderr);
+        return CLI_EXIT_USAGE;
+    }
+    return 0;
+}
+
+int rl_cmd_rays(int argc, char **argv)
+{
+    common_args a;
+    int rc = parse_args(argc, argv, &a, false);
+    if (rc)
+        return rc < 0 ? 0 : rc;
+    rl_scene *s;
+    if (!cli_load_scene(a.scene, &s))
+        return CLI_EXIT_USAGE;
+    static char obuf[1 << 16];
+    setvbuf(stdout, obuf, _IOFBF, sizeof obuf);
+    rl_trace_opts o = {a.solve, 0, !a.all};
+    rl_trace_stats st = {0};
+    char *line = NULL;
+    size_t cap = 0;
+    long lineno = 0, rays = 0;
+    rc = CLI_EXIT_OK;
+    while (getline(&line, &cap, stdin) > 0) {
+        lineno++;
+        const char *p = line;
+        while (*p == ' ' || *p == '\t' || *p == '\r')
+            p++;
+        if (*p == '\n' || *p == 0 || *p == '#')
+            continue;
+        rl_ray r;
+        int col;
+        const char *why;
+        if (!parse_ray_line(line, &r, &col, &why)) {
+            fflush(stdout);
+            fprintf(stderr, "<stdin>:%ld:%d: %s\n", lineno, col, why);
+            rc = CLI_EXIT_USAGE;
+            break;
+        }
+        print_result(stdout, s, r, &o, a.all, &st);
+        rays++;
+    }
+    free(line);
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        fprintf(stderr, "raylab rays: write error\n");
+        rc = CLI_EXIT_USAGE;
+    }
+    if (a.stats)
+        cli_print_stats(stderr, &st, rays);
+    rl_scene_free(s);
+    return rc;
+}
+
+static void verbose_optics(const rl_scene *s, rl_ray r, const rl_trace_opts *o)
+{
+    rl_hit h;
+    if (!rl_scene_first_hit(s, r, o, &h, NULL))
+        return;
+    const rl_object *ob = &s->objects[h.obj];
+    double ior = ob->material >= 0 ? s->materials[ob->material].ior : 0;
+    rl_vec3 M = rl_reflect(r.v, h.N);
+    printf("normal %.17g %.17g %.17g  |N| %.17g  err %.3g\n", h.N.x, h.N.y, h.N.z, rl_v3_len(h.N), h.err);
+    printf("reflected %.17g %.17g %.17g\n", M.x, M.y, M.z);
+    /* Entering when V o N < 0 (N points out of the body, as grad f does). */
+    double n1 = o->solve.n1, n2 = o->solve.n2;
+    if (!(n1 > 0 && n2 > 0)) {
+        if (ior <= 0) {
+            printf("refracted none (opaque: no ior)\n");
+            return;
+        }
+        bool entering = rl_v3_dot(r.v, h.N) < 0;
+        n1 = entering ? 1 : ior;
+        n2 = entering ? ior : 1;
+    }
+    rl_vec3 R;
+    if (rl_refract(r.v, h.N, n1 / n2, &R))
+        printf("refracted %.17g %.17g %.17g  (n = %.17g / %.17g)\n", R.x, R.y, R.z, n1, n2);
+    else
+        printf("refracted none (total internal reflection, n = %.17g / %.17g)\n", n1, n2);
+}
+
+int rl_cmd_intersect(int argc, char **argv)
+{
+    common_args a;
+    int rc = parse_args(argc, argv, &a, true);
+    if (rc)
+        return rc < 0 ? 0 : rc;
+    double v[6];
+    char *copy = strdup(a.ray), *save = NULL, *tok = strtok_r(copy, ",", &save);
+    int n = 0;
+    while (tok && n < 6 && cli_parse_double(tok, &v[n]))
+        n++, tok = strtok_r(NULL, ",", &save);
+    bool bad = n != 6 || tok != NULL;
+    free(copy);
+    if (bad || (v[3] == 0 && v[4] == 0 && v[5] == 0)) {
+        fprintf(stderr, "raylab intersect: --ray takes qx,qy,qz,vx,vy,vz (a nonzero direction)\n");
+        return CLI_EXIT_USAGE;
+    }
+    rl_scene *s;
+    if (!cli_load_scene(a.scene, &s))
+        return CLI_EXIT_USAGE;
+    rl_ray r = {rl_v3(v[0], v[1], v[2]), rl_v3(v[3], v[4], v[5])};
+    rl_trace_opts o = {a.solve, 0, !a.all};
+    rl_trace_stats st = {0};
+    print_result(stdout, s, r, &o, a.all, &st);
+    if (a.verbose)
+        verbose_optics(s, r, &o);
+    if (a.stats)
+        cli_print_stats(stdout, &st, 1);
+    rl_scene_free(s);
+    return CLI_EXIT_OK;
+}

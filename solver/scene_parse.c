@@ -1,0 +1,450 @@
+/* Top-level scene statements (docs/scene-format.md): const, solver,
+ * material, light, camera, object, ray, probes, expect, effect.  Every error
+ * stops the parse with file:line:col; the half-built scene is freed, so the
+ * caller gets either a whole scene or nothing. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scene_impl.h"
+
+#define GROW(p, arr, n) ((arr) = xrealloc((p), (arr), (size_t)(n) + 1, sizeof *(arr)), memset(&(arr)[n], 0, sizeof *(arr)), &(arr)[(n)++])
+
+static void dup_check(parser *p, token t, const char *name, int found, const char *what)
+{
+    if (found >= 0)
+        parse_fail(p, t.line, t.col, "%s '%s' is defined twice", what, name);
+}
+
+static const char *method_word(parser *p, token t)
+{
+    static const char *const methods[] = {"march", "bisect", "interval", "newton", "gradient", NULL};
+    for (int i = 0; methods[i]; i++)
+        if (tok_is(t, methods[i]))
+            return methods[i];
+    parse_fail(p, t.line, t.col, "unknown method (march, bisect, interval, newton, gradient)");
+}
+
+/* One option of a solver block or an expect's `with` list; false if `t` is
+ * not an option word. */
+static bool solve_option(parser *p, token t, rl_solve_opts *o)
+{
+    if (tok_is(t, "method")) {
+        o->method = method_word(p, expect_word(p, "a method name"));
+    } else if (tok_is(t, "dt") || tok_is(t, "eps") || tok_is(t, "n1") || tok_is(t, "n2")) {
+        token at = lex_peek(p);
+        double v = parse_number(p);
+        if (!(v > 0))
+            parse_fail_status(p, RL_EINVAL, at.line, at.col, "must be positive");
+        if (t.s[0] == 'd')
+            o->dt = v;
+        else if (t.s[0] == 'e')
+            o->eps = v;
+        else if (t.s[1] == '1')
+            o->n1 = v;
+        else
+            o->n2 = v;
+    } else if (tok_is(t, "starts")) {
+        o->nu = parse_int(p);
+        o->nv = parse_int(p);
+        if (o->nu < 1 || o->nv < 1)
+            parse_fail_status(p, RL_EINVAL, t.line, t.col, "starts must be positive");
+    } else {
+        return false;
+    }
+    return true;
+}
+
+static void parse_const(parser *p)
+{
+    token t = lex_next(p);
+    char name[RL_NAME_MAX];
+    tok_name(p, t, name);
+    if (!strcmp(name, "pi") || !strcmp(name, "x") || !strcmp(name, "y") || !strcmp(name, "z") ||
+        !strcmp(name, "u") || !strcmp(name, "v"))
+        parse_fail(p, t.line, t.col, "'%s' is reserved", name);
+    for (int i = 0; i < p->scene->nconsts; i++)
+        if (!strcmp(p->scene->consts[i].name, name))
+            parse_fail(p, t.line, t.col, "constant '%s' is defined twice", name);
+    expect_kind(p, TK_EQUALS, "'='");
+    rl_expr *e = parse_expr_rest(p, NULL, 0, NULL);
+    double v;
+    bool ok = rl_expr_is_const(e, &v);
+    rl_expr_free(e);
+    if (!ok)
+        parse_fail(p, t.line, t.col, "constant '%s' is not constant", name);
+    rl_scene *s = p->scene;
+    s->consts = xrealloc(p, s->consts, (size_t)s->nconsts + 1, sizeof *s->consts);
+    memcpy(s->consts[s->nconsts].name, name, sizeof name);
+    s->consts[s->nconsts++].value = v;
+}
+
+static void parse_solver(parser *p)
+{
+    expect_kind(p, TK_LBRACE, "'{'");
+    for (;;) {
+        token t = lex_next(p);
+        if (t.kind == TK_RBRACE)
+            return;
+        if (!solve_option(p, t, &p->scene->defaults))
+            parse_fail(p, t.line, t.col, "unknown solver key (method, dt, eps, starts, n1, n2)");
+    }
+}
+
+static double unit_number(parser *p, const char *what)
+{
+    token at = lex_peek(p);
+    double v = parse_number(p);
+    if (!(v >= 0 && v <= 1))
+        parse_fail_status(p, RL_EINVAL, at.line, at.col, "%s", what);
+    return v;
+}
+
+static void parse_material(parser *p)
+{
+    token nt = lex_next(p);
+    char name[RL_NAME_MAX];
+    tok_name(p, nt, name);
+    dup_check(p, nt, name, rl_scene_find_material(p->scene, name), "material");
+    rl_material *m = GROW(p, p->scene->materials, p->scene->nmaterials);
+    memcpy(m->name, name, sizeof name);
+    m->color = rl_v3(0.8, 0.8, 0.8);
+    m->diffuse = 0.8;
+    expect_kind(p, TK_LBRACE, "'{'");
+    for (;;) {
+        token t = lex_next(p);
+        if (t.kind == TK_RBRACE)
+            return;
+        if (tok_is(t, "color"))
+            m->color = parse_vec(p);
+        else if (tok_is(t, "diffuse"))
+            m->diffuse = unit_number(p, "diffuse is between 0 and 1");
+        else if (tok_is(t, "reflect"))
+            m->reflect = unit_number(p, "reflect is between 0 and 1");
+        else if (tok_is(t, "mirror"))
+            m->reflect = 1, m->diffuse = 0;
+        else if (tok_is(t, "transmit"))
+            m->transmit = unit_number(p, "transmit is between 0 and 1");
+        else if (tok_is(t, "emission"))
+            m->emission = parse_vec(p);
+        else if (tok_is(t, "ior")) {
+            token at = lex_peek(p);
+            m->ior = parse_number(p);
+            if (!(m->ior >= 1e-3 && m->ior <= 1e3))
+                parse_fail_status(p, RL_EINVAL, at.line, at.col, "ior must be positive (and sane)");
+            if (m->transmit == 0)
+                m->transmit = 1;
+        } else
+            parse_fail(p, t.line, t.col, "unknown material key '%.*s'", (int)t.len, t.s);
+    }
+}
+
+static void parse_light(parser *p)
+{
+    token nt = lex_next(p);
+    char name[RL_NAME_MAX];
+    tok_name(p, nt, name);
+    dup_check(p, nt, name, rl_scene_find_light(p->scene, name), "light");
+    rl_light *l = GROW(p, p->scene->lights, p->scene->nlights);
+    memcpy(l->name, name, sizeof name);
+    l->color = rl_v3(1, 1, 1);
+    bool placed = false;
+    expect_kind(p, TK_LBRACE, "'{'");
+    for (;;) {
+        token t = lex_next(p);
+        if (t.kind == TK_RBRACE)
+            break;
+        if (tok_is(t, "point")) {
+            l->pos = parse_vec(p), l->far = false, placed = true;
+        } else if (tok_is(t, "far")) {
+            /* The book's far light L: rays travel along -L. */
+            rl_vec3 L = parse_vec(p);
+            if (rl_v3_len2(L) == 0)
+                parse_fail_status(p, RL_EINVAL, t.line, t.col, "a far light needs a nonzero direction");
+            l->pos = rl_v3_scale(L, -1), l->far = true, placed = true;
+        } else if (tok_is(t, "color")) {
+            l->color = parse_vec(p);
+        } else {
+            parse_fail(p, t.line, t.col, "unknown light key '%.*s' (point, far, color)", (int)t.len, t.s);
+        }
+    }
+    if (!placed)
+        parse_fail(p, nt.line, nt.col, "light '%s' needs 'point X Y Z' or 'far X Y Z'", name);
+}
+
+static void parse_camera(parser *p, token at)
+{
+    rl_camera *c = &p->scene->camera;
+    if (c->present)
+        parse_fail(p, at.line, at.col, "a scene has one camera");
+    if (lex_peek(p).kind == TK_WORD)
+        lex_next(p); /* an optional name, for readability */
+    c->present = true;
+    c->up = rl_v3(0, 1, 0);
+    c->fov_deg = 60;
+    c->image_w = 320;
+    c->image_h = 240;
+    bool placed = false, far = false;
+    rl_vec3 S = {0, 0, 0};
+    expect_kind(p, TK_LBRACE, "'{'");
+    for (;;) {
+        token t = lex_next(p);
+        if (t.kind == TK_RBRACE)
+            break;
+        if (tok_is(t, "position")) {
+            c->pos = parse_vec(p), placed = true, far = false;
+        } else if (tok_is(t, "far")) {
+            /* The book's far observer S: the direction towards the observer. */
+            S = parse_vec(p), placed = true, far = true;
+            if (rl_v3_len2(S) == 0)
+                parse_fail_status(p, RL_EINVAL, t.line, t.col, "a far observer needs a nonzero direction");
+        } else if (tok_is(t, "look_at")) {
+            c->look_at = parse_vec(p);
+        } else if (tok_is(t, "up")) {
+            c->up = parse_vec(p);
+        } else if (tok_is(t, "fov")) {
+            token a = lex_peek(p);
+            c->fov_deg = parse_number(p);
+            if (!(c->fov_deg > 0 && c->fov_deg < 180))
+                parse_fail_status(p, RL_EINVAL, a.line, a.col, "fov is between 0 and 180 degrees");
+        } else if (tok_is(t, "width")) {
+            token a = lex_peek(p);
+            c->width = parse_number(p);
+            if (!(c->width > 0))
+                parse_fail_status(p, RL_EINVAL, a.line, a.col, "width must be positive");
+        } else if (tok_is(t, "size")) {
+            token a = lex_peek(p);
+            c->image_w = parse_int(p);
+            c->image_h = parse_int(p);
+            if (c->image_w < 1 || c->image_h < 1 || c->image_w > 16384 || c->image_h > 16384)
+                parse_fail_status(p, RL_EINVAL, a.line, a.col, "image size is 1 to 16384 pixels");
+        } else {
+            parse_fail(p, t.line, t.col, "unknown camera key '%.*s'", (int)t.len, t.s);
+        }
+    }
+    if (!placed)
+        parse_fail(p, at.line, at.col, "the camera needs 'position X Y Z' or 'far X Y Z'");
+    c->far = far;
+    if (far) {
+        c->pos = rl_v3_add(c->look_at, S);
+        if (c->width == 0)
+            c->width = 10;
+    }
+}
+
+static void add_ray(parser *p, const char *name, int line)
+{
+    rl_ray_def *r = GROW(p, p->scene->rays, p->scene->nrays);
+    if (name)
+        snprintf(r->name, sizeof r->name, "%s", name);
+    r->line = line;
+    r->q = parse_vec(p);
+    token at = lex_peek(p);
+    r->v = parse_vec(p);
+    if (rl_v3_len2(r->v) == 0)
+        parse_fail_status(p, RL_EINVAL, at.line, at.col, "a ray's direction must not be zero");
+}
+
+static void parse_ray(parser *p)
+{
+    token nt = lex_next(p);
+    char name[RL_NAME_MAX];
+    tok_name(p, nt, name);
+    dup_check(p, nt, name, rl_scene_find_ray(p->scene, name), "ray");
+    add_ray(p, name, nt.line);
+}
+
+static void parse_probes(parser *p)
+{
+    expect_kind(p, TK_LBRACE, "'{'");
+    for (;;) {
+        token t = lex_peek(p);
+        if (t.kind == TK_RBRACE) {
+            lex_next(p);
+            return;
+        }
+        if (t.kind == TK_EOF)
+            parse_fail(p, t.line, t.col, "probes: block not closed");
+        add_ray(p, NULL, t.line);
+    }
+}
+
+static void parse_expect(parser *p, token at)
+{
+    rl_expect *e = GROW(p, p->scene->expects, p->scene->nexpects);
+    e->line = at.line;
+    e->col = at.col;
+    token w = expect_word(p, "RAY.QUANTITY");
+    const char *dot = memchr(w.s, '.', w.len);
+    if (!dot)
+        parse_fail(p, w.line, w.col, "expected RAY.QUANTITY, e.g. book.t1");
+    token rt = w;
+    rt.len = (size_t)(dot - w.s);
+    tok_name(p, rt, e->ray);
+    if (rl_scene_find_ray(p->scene, e->ray) < 0)
+        parse_fail(p, w.line, w.col, "no ray named '%s' (define it before use)", e->ray);
+    const char *qs = dot + 1, *end = w.s + w.len, *br = memchr(qs, '[', (size_t)(end - qs));
+    size_t qlen = (size_t)((br ? br : end) - qs);
+    if (qlen == 0 || qlen >= sizeof e->quantity)
+        parse_fail(p, w.line, w.col + (int)(qs - w.s), "expected a quantity name");
+    memcpy(e->quantity, qs, qlen);
+    if (br) {
+        char *stop;
+        long k = strtol(br + 1, &stop, 10);
+        if (stop == br + 1 || *stop != ']' || stop + 1 != end || k < 1 || k > 1000)
+            parse_fail(p, w.line, w.col + (int)(br - w.s), "an index is [1..1000]");
+        e->index = (int)k;
+    }
+    for (;;) {
+        token t = lex_next(p);
+        if (t.kind == TK_EQUALS)
+            break;
+        if (tok_is(t, "on")) {
+            token ot = lex_next(p);
+            tok_name(p, ot, e->object);
+            if (rl_scene_find_object(p->scene, e->object) < 0)
+                parse_fail(p, ot.line, ot.col, "no object named '%s'", e->object);
+        } else if (!solve_option(p, t, &e->opts)) {
+            parse_fail(p, t.line, t.col, "expected '=' or an option (on, method, dt, eps, starts, n1, n2)");
+        }
+    }
+    while (e->nvalues < 3 && !tok_is(lex_peek(p), "tol"))
+        e->values[e->nvalues++] = parse_number(p);
+    if (e->nvalues == 0)
+        parse_fail(p, at.line, at.col, "expect needs a value after '='");
+    token tt = lex_next(p);
+    if (!tok_is(tt, "tol"))
+        parse_fail(p, tt.line, tt.col, "expected 'tol' (at most 3 values)");
+    token vt = lex_peek(p);
+    e->tol = parse_number(p);
+    if (!(e->tol >= 0))
+        parse_fail_status(p, RL_EINVAL, vt.line, vt.col, "a tolerance is not negative");
+    if (tok_is(lex_peek(p), "rel"))
+        lex_next(p), e->rel = true;
+    if (tok_is(lex_peek(p), "xfail")) {
+        lex_next(p);
+        token r = lex_next(p);
+        if (r.kind != TK_STRING || r.len == 0)
+            parse_fail(p, r.line, r.col, "xfail needs a reason in quotes");
+        e->xfail = xrealloc(p, NULL, r.len + 1, 1);
+        memcpy(e->xfail, r.s, r.len);
+        e->xfail[r.len] = 0;
+    }
+}
+
+static int ref(parser *p, int (*find)(const rl_scene *, const char *), const char *what)
+{
+    token t = lex_next(p);
+    char name[RL_NAME_MAX];
+    tok_name(p, t, name);
+    int k = find(p->scene, name);
+    if (k < 0)
+        parse_fail(p, t.line, t.col, "no %s named '%s'", what, name);
+    return k;
+}
+
+static void parse_effect(parser *p)
+{
+    token nt = lex_next(p);
+    rl_effect *e = GROW(p, p->scene->effects, p->scene->neffects);
+    tok_name(p, nt, e->name);
+    e->line = nt.line, e->col = nt.col;
+    e->object = e->surface = e->light = -1;
+    expect_kind(p, TK_LBRACE, "'{'");
+    for (;;) {
+        token t = lex_next(p);
+        if (t.kind == TK_RBRACE)
+            break;
+        if (tok_is(t, "kind")) {
+            token k = expect_word(p, "shadow, mirror or refraction");
+            if (!tok_is(k, "shadow") && !tok_is(k, "mirror") && !tok_is(k, "refraction"))
+                parse_fail(p, k.line, k.col, "an effect is shadow, mirror or refraction");
+            memcpy(e->kind, k.s, k.len);
+        } else if (tok_is(t, "object")) {
+            e->object = ref(p, rl_scene_find_object, "object");
+        } else if (tok_is(t, "on")) {
+            e->surface = ref(p, rl_scene_find_object, "object");
+        } else if (tok_is(t, "light")) {
+            e->light = ref(p, rl_scene_find_light, "light");
+        } else {
+            parse_fail(p, t.line, t.col, "unknown effect key (kind, object, on, light)");
+        }
+    }
+    if (!e->kind[0] || e->object < 0 || e->surface < 0)
+        parse_fail(p, nt.line, nt.col, "effect '%s' needs kind, object and on", e->name);
+    if (!strcmp(e->kind, "shadow") && e->light < 0)
+        parse_fail(p, nt.line, nt.col, "shadow effect '%s' needs a light", e->name);
+}
+
+static void parse_statement(parser *p, token t)
+{
+    if (tok_is(t, "const"))
+        parse_const(p);
+    else if (tok_is(t, "solver"))
+        parse_solver(p);
+    else if (tok_is(t, "material"))
+        parse_material(p);
+    else if (tok_is(t, "light"))
+        parse_light(p);
+    else if (tok_is(t, "camera"))
+        parse_camera(p, t);
+    else if (tok_is(t, "object")) {
+        token nt = lex_next(p);
+        char name[RL_NAME_MAX];
+        tok_name(p, nt, name);
+        dup_check(p, nt, name, rl_scene_find_object(p->scene, name), "object");
+        rl_object *o = GROW(p, p->scene->objects, p->scene->nobjects);
+        memcpy(o->name, name, sizeof name);
+        o->line = nt.line, o->col = nt.col;
+        parse_object(p, o);
+    } else if (tok_is(t, "ray"))
+        parse_ray(p);
+    else if (tok_is(t, "probes"))
+        parse_probes(p);
+    else if (tok_is(t, "expect"))
+        parse_expect(p, t);
+    else if (tok_is(t, "effect"))
+        parse_effect(p);
+    else
+        parse_fail(p, t.line, t.col, "unknown statement '%.*s' (const, solver, material, light, camera, object, "
+                   "ray, probes, expect, effect)", (int)(t.len > 40 ? 40 : t.len), t.s);
+}
+
+rl_status rl_scene_parse(const char *text, const char *name, rl_scene **out, rl_diag *diag)
+{
+    *out = NULL;
+    rl_scene *s = calloc(1, sizeof *s);
+    if (!s)
+        return RL_ENOMEM;
+    parser p = {0};
+    p.text = p.pos = p.line_start = text;
+    p.line = 1;
+    p.scene = s;
+    p.diag = diag;
+    s->file = strdup(name ? name : "<string>");
+    if (diag && !diag->file)
+        diag->file = s->file;
+    if (!s->file) {
+        free(s);
+        return RL_ENOMEM;
+    }
+    if (setjmp(p.fail)) {
+        free(p.pending);
+        if (diag)
+            diag->file = name;
+        rl_scene_free(s);
+        return p.status ? p.status : RL_ESYNTAX;
+    }
+    for (;;) {
+        token t = lex_next(&p);
+        if (t.kind == TK_EOF)
+            break;
+        if (t.kind != TK_WORD)
+            parse_fail(&p, t.line, t.col, "expected a statement");
+        parse_statement(&p, t);
+    }
+    if (diag && diag->file == s->file)
+        diag->file = name;
+    *out = s;
+    return RL_OK;
+}
