@@ -12,12 +12,13 @@
 #include <math.h>
 #include <string.h>
 
+#include "rl_linalg.h"
 #include "rl_status.h"
 
 const rl_param_method *const rl_param_methods[] = {
     &rl_param_newton,
     &rl_param_gradient,
-
+    &rl_param_interval,
     NULL,
 };
 
@@ -36,8 +37,6 @@ rl_param_opts rl_param_opts_resolve(const rl_param_opts *o, int default_iter)
         r = *o;
     if (r.max_iter <= 0)
         r.max_iter = default_iter;
-    if (!(r.merge_tol > 0))
-        r.merge_tol = 1e3 * r.eps;
     return r;
 }
 
@@ -140,11 +139,21 @@ static bool better(const rl_param_sol *a, const rl_param_sol *b)
     return a->J < b->J;
 }
 
+/* Same point on the line: within the given tolerance, else within the
+ * error bounds of both (so two real crossings 1e-4 apart, as a ray near
+ * tangency makes, stay two, while two runs to one root become one). */
+static bool same_t(const rl_param_sol *a, const rl_param_sol *b, double tol)
+{
+    if (!(tol > 0))
+        tol = 4 * (a->err + b->err) + 64 * DBL_EPSILON * (1 + fabs(a->t));
+    return fabs(a->t - b->t) <= tol;
+}
+
 int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, double tol,
                     rl_param_stats *st)
 {
     for (int i = 0; i < n; i++) {
-        if (fabs(sols[i].t - s->t) <= tol) {
+        if (same_t(&sols[i], s, tol)) {
             if (st)
                 st->merged++;
             if (better(s, &sols[i])) {
@@ -172,6 +181,22 @@ int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, d
     return n + 1;
 }
 
+/* First-order error in t at a converged x: the t-part of one more Newton
+ * step.  sqrt(J)/|V| alone understates it when the ray meets the surface
+ * at a slant; where the system is singular (tangency) that is all there is. */
+double rl_param_t_error(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, const double x[3],
+                        rl_param_stats *st)
+{
+    double F[3], d[3];
+    rl_vec3 pu, pv;
+    double J = rl_param_residual(fn, q, V, x, F, &pu, &pv, st);
+    double A[9] = {V.x, -pu.x, -pv.x, V.y, -pu.y, -pv.y, V.z, -pu.z, -pv.z};
+    double e = sqrt(J) / fmax(rl_v3_len(V), 1e-300);
+    if (rl_solve3(A, F, d, NULL) == RL_OK)
+        e = fabs(d[0]);
+    return e + DBL_EPSILON * fabs(x[0]);
+}
+
 int rl_param_multistart(const rl_param_method *m, const rl_param_fn *fn, rl_vec3 q, rl_vec3 V,
                         double t0, double t1, const rl_param_opts *opts, rl_param_sol *sols,
                         int max, rl_param_stats *stats)
@@ -183,7 +208,6 @@ int rl_param_multistart(const rl_param_method *m, const rl_param_fn *fn, rl_vec3
         return -RL_EINVAL;
     int nu, nv, n = 0;
     rl_param_grid(fn, &o, &nu, &nv);
-    double vscale = fmax(rl_v3_len(V), 1e-300);
     for (int k = 0; k < nu * nv; k++) {
         double x[3] = {o.t_start, 0, 0}, J;
         int iters = 0;
@@ -203,9 +227,7 @@ int rl_param_multistart(const rl_param_method *m, const rl_param_fn *fn, rl_vec3
             continue;
         rl_param_sol s = {
             .t = x[0], .u = x[1], .v = x[2], .J = J,
-            /* at convergence |q + V t - p| = sqrt(J) bounds the distance to the
-             * surface; along the ray that is sqrt(J)/|V| unless the ray grazes */
-            .err = sqrt(J) / vscale + DBL_EPSILON * fabs(x[0]),
+            .err = rl_param_t_error(fn, q, V, x, st),
             .flags = rl_param_inside(fn, x[1], x[2], o.eps) ? 0 : RL_PSOL_OUTSIDE,
             .start = k,
         };

@@ -13,8 +13,10 @@
  *   rl_param_grid_point(fn, nu, nv, k, &u, &v)   k-th start, u-major
  *   rl_param_residual(fn, q, V, x, r, pu, pv, st)  r = p(u,v) - q - V t
  *                                    (the right side of 1.138b); returns J
- *   rl_param_insert(sols, n, max, s, tol, st)   merge-or-insert, sorted by t;
- *                                    returns the new count
+ *   rl_param_t_error(fn, q, V, x, st)  error estimate of t at a converged x
+ *   rl_param_insert(sols, n, max, s, tol, st)   merge-or-insert, sorted by t
+ *                                    (tol 0: by the err of both); returns
+ *                                    the new count
  *   rl_param_multistart(...)         the driver of newton and gradient
  */
 #ifndef RL_PARAM_IMPL_H
@@ -29,6 +31,8 @@ void rl_param_grid(const rl_param_fn *fn, const rl_param_opts *o, int *nu, int *
 void rl_param_grid_point(const rl_param_fn *fn, int nu, int nv, int k, double *u, double *v);
 double rl_param_residual(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, const double x[3],
                          double r[3], rl_vec3 *pu, rl_vec3 *pv, rl_param_stats *st);
+double rl_param_t_error(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, const double x[3],
+                        rl_param_stats *st);
 int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, double tol,
                     rl_param_stats *st);
 int rl_param_multistart(const rl_param_method *m, const rl_param_fn *fn, rl_vec3 q, rl_vec3 V,

@@ -13,7 +13,8 @@
  * Contract of solve(): solutions with t in [t0, t1] (t1 may be +INFINITY),
  * J <= eps at convergence (local minima with J > eps rejected and counted),
  * periodic parameters wrapped (1.139) into [min, min + period), duplicates
- * along the ray merged (|t_i - t_j| <= merge_tol; an in-domain
+ * along the ray merged (|t_i - t_j| <= merge_tol, by default within both
+ * error bounds; an in-domain
  * representative is kept over an outside one), sorted by t; at most `max`
  * written (the smallest t kept, stats->truncated set), count returned.  A
  * negative return is -RL_EINVAL: eps not positive, t0 > t1 or NaN, or (for
@@ -61,7 +62,8 @@ typedef struct rl_param_opts {
                           interval: box budget in thousands, 0: 200 */
     int nu, nv;        /* start grid; 0: sampling rule */
     double t_start;    /* t0 of every start (book: 0) */
-    double merge_tol;  /* 0: 1e3 * eps */
+    double merge_tol;  /* |t_i - t_j| that counts as one point; 0: within the
+                          error bounds, 4 (err_i + err_j) + rounding */
     bool damped;       /* newton: Levenberg-Marquardt step where a Newton step would
                           raise J; false: the book's undamped iteration */
 } rl_param_opts;
@@ -71,7 +73,8 @@ enum { RL_PSOL_OUTSIDE = 1, RL_PSOL_CERTIFIED = 2, RL_PSOL_UNRESOLVED = 4 };
 typedef struct rl_param_sol {
     double t, u, v;
     double J;          /* residual at convergence */
-    double err;        /* bound on |t - t_true| where known, else estimate */
+    double err;        /* |t - t_true|: a bound for CERTIFIED (half the box), else an
+                          estimate (the t-part of one more Newton step) */
     int flags;
     int start;         /* index of the first start that reached it (-1: interval method) */
 } rl_param_sol;
