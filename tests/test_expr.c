@@ -1,0 +1,402 @@
+/* test_expr.c: the expression engine (rl_expr.h) against hand-written C.
+ *
+ * Named tables: parse errors with their columns; values and hand-derived
+ * gradients of the book's Example 1.7 surface and a few more; folding; the
+ * POV-Ray printer.  Seeded properties: interval value and gradient enclose
+ * sampled point values, and the POV-Ray text evaluates back to the same
+ * function.  The seed comes from RAYLAB_SEED when set and is printed.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rl_expr.h"
+
+static uint64_t seed, rng;
+
+static double uniform(void)
+{
+    uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return (double)((z ^ (z >> 31)) >> 11) / 9007199254740992.0;
+}
+
+/* The book's constants, through the lookup callback. */
+static bool book_lookup(void *ctx, const char *name, size_t len, double *v)
+{
+    (void)ctx;
+    static const struct { const char *n; double v; } k[] = {{"a", 0.02}, {"wx", 1}, {"wz", 0.5}};
+    for (size_t i = 0; i < sizeof k / sizeof *k; i++)
+        if (strlen(k[i].n) == len && memcmp(k[i].n, name, len) == 0) {
+            *v = k[i].v;
+            return true;
+        }
+    return false;
+}
+
+static const char *const XZ[] = {"x", "z"};
+static const char *const XYZ[] = {"x", "y", "z"};
+static const rl_expr_env ENV_XZ = {XZ, 2, book_lookup, NULL};
+static const rl_expr_env ENV_XYZ = {XYZ, 3, book_lookup, NULL};
+
+static rl_expr *parse_ok(const char *text, const rl_expr_env *env)
+{
+    rl_expr *e = NULL;
+    rl_diag d = {0};
+    rl_status s = rl_expr_parse(text, env, &e, &d);
+    if (s != RL_OK)
+        fprintf(stderr, "parse of '%s' failed at %d: %s\n", text, d.col, d.msg);
+    assert_int_equal(s, RL_OK);
+    return e;
+}
+
+/* ---- parse errors ---- */
+typedef struct bad_case { const char *text; rl_status status; int col; } bad_case;
+
+static void test_parse_errors(void **st)
+{
+    (void)st;
+    static const bad_case cases[] = {
+        {"", RL_ESYNTAX, 1},              {"x +", RL_ESYNTAX, 4},
+        {"x + * z", RL_ESYNTAX, 5},       {"foo(x)", RL_ESYNTAX, 1},
+        {"x + bar", RL_ESYNTAX, 5},       {"sin x", RL_ESYNTAX, 1},
+        {"2x", RL_ESYNTAX, 2},            {"(x + z", RL_ESYNTAX, 7},
+        {"x + z)", RL_ESYNTAX, 6},        {"atan2(x)", RL_ESYNTAX, 1},
+        {"sin(x, z)", RL_ESYNTAX, 1},     {"1e", RL_ESYNTAX, 2},
+        {"0x1F", RL_ESYNTAX, 2},          {"x } #declare", RL_ESYNTAX, 3},
+        {"x; z", RL_ESYNTAX, 2},          {"1/0", RL_ESYNTAX, 2},
+        {"sqrt(-1) + x", RL_ESYNTAX, 1},  {"x + \"s\"", RL_ESYNTAX, 5},
+        {"x $ z", RL_ESYNTAX, 3},         {"inf + x", RL_ESYNTAX, 1},
+        {"x +\n  y", RL_ESYNTAX, 3},      /* line 2, column 3 */
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        rl_expr *e = (rl_expr *)1;
+        rl_diag d = {0};
+        rl_status s = rl_expr_parse(cases[i].text, &ENV_XZ, &e, &d);
+        if (s != cases[i].status || d.col != cases[i].col)
+            fprintf(stderr, "case '%s': status %d col %d (%s)\n", cases[i].text, s, d.col, d.msg);
+        assert_int_equal(s, cases[i].status);
+        assert_int_equal(d.col, cases[i].col);
+        assert_true(d.set && d.msg[0]);
+        assert_null(e);
+    }
+}
+
+static void test_limits(void **st)
+{
+    (void)st;
+    static char text[20002];
+    rl_expr *e;
+    rl_diag d = {0};
+    /* Deep nesting of each recursive rule: an error, never a crash. */
+    const char *openers[] = {"(", "-", "sin(", "x^"};
+    for (size_t k = 0; k < sizeof openers / sizeof *openers; k++) {
+        size_t n = 0, len = strlen(openers[k]);
+        while (n + len + 2 < sizeof text) {
+            memcpy(text + n, openers[k], len);
+            n += len;
+        }
+        text[n++] = 'x';
+        text[n] = 0;
+        memset(&d, 0, sizeof d);
+        assert_int_equal(rl_expr_parse(text, &ENV_XZ, &e, &d), RL_ELIMIT);
+        assert_true(d.col > 1);
+    }
+    /* 64 levels are fine. */
+    size_t n = 0;
+    for (int i = 0; i < 60; i++)
+        text[n++] = '(';
+    text[n++] = 'x';
+    for (int i = 0; i < 60; i++)
+        text[n++] = ')';
+    text[n] = 0;
+    e = parse_ok(text, &ENV_XZ);
+    double v[2] = {3, 4};
+    assert_true(rl_expr_eval(e, v) == 3);
+    rl_expr_free(e);
+    /* A long flat sum is bounded by the node limit, not the stack. */
+    n = 0;
+    while (n + 4 < sizeof text) {
+        memcpy(text + n, "x + ", 4);
+        n += 4;
+    }
+    text[n++] = 'x';
+    text[n] = 0;
+    assert_int_equal(rl_expr_parse(text, &ENV_XZ, &e, &d), RL_ELIMIT);
+    const char *four[] = {"a", "b", "c", "d", "e"};
+    rl_expr_env five = {four, 5, NULL, NULL};
+    assert_int_equal(rl_expr_parse("a", &five, &e, &d), RL_EINVAL);
+    rl_expr_free(NULL);
+}
+
+/* ---- values and gradients against hand-written C ---- */
+typedef struct val_case {
+    const char *text;
+    double (*f)(const double *p);
+    void (*grad)(const double *p, double *g);  /* hand-derived */
+} val_case;
+
+static double book_f(const double *p)
+{
+    return exp(-0.02 * (p[0] * p[0] + p[1] * p[1])) * cos(p[0]) * cos(0.5 * p[1]);
+}
+static void book_g(const double *p, double *g)
+{
+    double x = p[0], z = p[1], e = exp(-0.02 * (x * x + z * z));
+    g[0] = e * cos(0.5 * z) * (-0.04 * x * cos(x) - sin(x));
+    g[1] = e * cos(x) * (-0.04 * z * cos(0.5 * z) - 0.5 * sin(0.5 * z));
+}
+static double f2(const double *p) { return p[0] * p[0] * p[0] - 2 * p[0] * p[1] / (1 + p[1] * p[1]); }
+static void g2(const double *p, double *g)
+{
+    double x = p[0], z = p[1], q = 1 + z * z;
+    g[0] = 3 * x * x - 2 * z / q;
+    g[1] = -2 * x * (q - 2 * z * z) / (q * q);
+}
+static double f3(const double *p) { return sqrt(p[0] * p[0] + p[1] * p[1] + 1) + atan2(p[1], p[0]) - log(2 + sin(p[0])); }
+static void g3(const double *p, double *g)
+{
+    double x = p[0], z = p[1], r = sqrt(x * x + z * z + 1), q = x * x + z * z;
+    g[0] = x / r - z / q - cos(x) / (2 + sin(x));
+    g[1] = z / r + x / q;
+}
+static double f4(const double *p) { return pow(2 + p[0] * p[0], 0.5 * p[1]) - fmin(p[0], p[1]) * fabs(p[1]) + tan(0.3 * p[0]); }
+static void g4(const double *p, double *g)
+{
+    double x = p[0], z = p[1], b = 2 + x * x, v = pow(b, 0.5 * z), t = tan(0.3 * x);
+    g[0] = 0.5 * z * pow(b, 0.5 * z - 1) * 2 * x - (x < z ? fabs(z) : 0) + 0.3 * (1 + t * t);
+    g[1] = v * log(b) * 0.5 - (x < z ? x * (z < 0 ? -1 : 1) : fabs(z) + z * (z < 0 ? -1 : 1));
+}
+static double f5(const double *p) { return -p[0] * p[0] + asin(p[1] / 20) * acos(p[0] / 20) + exp(-p[1]) / p[0]; }
+static void g5(const double *p, double *g)
+{
+    double x = p[0], z = p[1];
+    double as = asin(z / 20), ac = acos(x / 20);
+    g[0] = -2 * x - as / sqrt(1 - x * x / 400) / 20 - exp(-z) / (x * x);
+    g[1] = ac / sqrt(1 - z * z / 400) / 20 - exp(-z) / x;
+}
+
+static const val_case VALS[] = {
+    {"exp(-a*(x^2+z^2))*cos(wx*x)*cos(wz*z)", book_f, book_g},
+    {"x^3 - 2*x*z/(1+z^2)", f2, g2},
+    {"sqrt(x^2 + z^2 + 1) + atan2(z, x) - log(2 + sin(x))", f3, g3},
+    {"pow(2 + x*x, 0.5*z) - min(x, z)*abs(z) + tan(0.3*x)", f4, g4},
+    {"-x^2 + asin(z/20)*acos(x/20) + exp(-z)/x", f5, g5},
+};
+
+static double rel_err(double a, double b) { return fabs(a - b) / fmax(1, fabs(b)); }
+
+static void random_point(double *p)
+{
+    p[0] = -12 + 24 * uniform();
+    p[1] = -12 + 24 * uniform();
+    if (fabs(p[0]) < 1e-3)
+        p[0] = 0.5;  /* keep f5 away from its pole */
+}
+
+static void test_values_and_gradients(void **st)
+{
+    (void)st;
+    for (size_t i = 0; i < sizeof VALS / sizeof *VALS; i++) {
+        rl_expr *e = parse_ok(VALS[i].text, &ENV_XZ);
+        assert_int_equal(rl_expr_nvars(e), 2);
+        for (int k = 0; k < 2000; k++) {
+            double p[2], g[2], h[2];
+            random_point(p);
+            double want = VALS[i].f(p), v = rl_expr_eval(e, p), vg = rl_expr_eval_grad(e, p, g);
+            VALS[i].grad(p, h);
+            if (rel_err(v, want) > 1e-13 || vg != v || rel_err(g[0], h[0]) > 1e-11 ||
+                rel_err(g[1], h[1]) > 1e-11)
+                fprintf(stderr, "'%s' seed=%llu at (%.17g, %.17g): %.17g vs %.17g, grad (%g %g) vs (%g %g)\n",
+                        VALS[i].text, (unsigned long long)seed, p[0], p[1], v, want, g[0], g[1], h[0], h[1]);
+            assert_true(rel_err(v, want) <= 1e-13);
+            assert_true(vg == v);
+            assert_true(rel_err(g[0], h[0]) <= 1e-11 && rel_err(g[1], h[1]) <= 1e-11);
+        }
+        rl_expr_free(e);
+    }
+}
+
+static void test_precedence(void **st)
+{
+    (void)st;
+    static const struct { const char *text; double x, z, want; } cases[] = {
+        {"-x^2", 3, 0, -9},        {"2^3^2", 0, 0, 512},      {"x - z - 1", 5, 2, 2},
+        {"x / z / 2", 8, 2, 2},    {"-x*-z", 2, 3, 6},        {"2^-1", 0, 0, 0.5},
+        {"+x - -z", 1, 2, 3},      {"(-x)^3", 2, 0, -8},      {"x^-2", 2, 0, 0.25},
+        {"pi", 0, 0, 3.141592653589793}, {"1.5e1 + .5 + 2.", 0, 0, 17.5},
+        {"pow(-2, 3)", 0, 0, -8},  {"x^z", 2, 0.5, 1.4142135623730951},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+        rl_expr *e = parse_ok(cases[i].text, &ENV_XZ);
+        double p[2] = {cases[i].x, cases[i].z};
+        double v = rl_expr_eval(e, p);
+        if (v != cases[i].want)
+            fprintf(stderr, "'%s' = %.17g, want %.17g\n", cases[i].text, v, cases[i].want);
+        assert_true(v == cases[i].want);
+        rl_expr_free(e);
+    }
+}
+
+static void test_folding(void **st)
+{
+    (void)st;
+    double v;
+    rl_expr *e = parse_ok("2*pi/4 + a*0", &ENV_XZ);
+    assert_true(rl_expr_is_const(e, &v));
+    assert_true(v == 2 * 3.141592653589793 / 4);
+    rl_expr_free(e);
+    e = parse_ok("(1 + 2) * x + cos(0) * wz^2", &ENV_XZ);
+    assert_false(rl_expr_is_const(e, NULL));
+    char buf[256];
+    rl_expr_print_pov(e, XZ, buf, sizeof buf);
+    assert_string_equal(buf, "((3 * x) + 0.25)");
+    rl_expr_free(e);
+    /* A folded constant keeps an enclosure of its exact value. */
+    e = parse_ok("pi + 0*x", &ENV_XZ);
+    rl_interval box[2] = {rl_iv(1, 2), rl_iv(1, 2)};
+    rl_interval r = rl_expr_eval_iv(e, box, NULL);
+    assert_true(r.lo <= 3.141592653589793 && r.hi > 3.141592653589793);
+    rl_expr_free(e);
+}
+
+/* ---- interval value and gradient enclose sampled point values ---- */
+static void test_interval_encloses(void **st)
+{
+    (void)st;
+    int fails = 0;
+    for (size_t i = 0; i < sizeof VALS / sizeof *VALS; i++) {
+        rl_expr *e = parse_ok(VALS[i].text, &ENV_XZ);
+        for (int k = 0; k < 2000; k++) {
+            double c[2];
+            random_point(c);
+            double w = pow(10, -6 + 6.5 * uniform());
+            rl_interval box[2] = {rl_iv(c[0], c[0] + w), rl_iv(c[1], c[1] + w * uniform())}, ig[2];
+            rl_interval r = rl_expr_eval_iv(e, box, ig), r2 = rl_expr_eval_iv(e, box, NULL);
+            assert_true(r.lo == r2.lo && r.hi == r2.hi);
+            for (int s = 0; s < 10; s++) {
+                double p[2] = {box[0].lo + (box[0].hi - box[0].lo) * uniform(),
+                               box[1].lo + (box[1].hi - box[1].lo) * uniform()}, g[2];
+                if (s == 0) {
+                    p[0] = box[0].lo;
+                    p[1] = box[1].hi;
+                }
+                double v = rl_expr_eval_grad(e, p, g);
+                bool ok = isnan(v) || (rl_iv_contains(r, v) && (isnan(g[0]) || rl_iv_contains(ig[0], g[0])) &&
+                                       (isnan(g[1]) || rl_iv_contains(ig[1], g[1])));
+                if (!ok && fails++ < 5)
+                    fprintf(stderr, "'%s' seed=%llu at (%.17g, %.17g): %.17g in [%.17g, %.17g]?\n",
+                            VALS[i].text, (unsigned long long)seed, p[0], p[1], v, r.lo, r.hi);
+            }
+        }
+        rl_expr_free(e);
+    }
+    assert_int_equal(fails, 0);
+}
+
+/* ---- POV-Ray printing ---- */
+static const char *const POV_FUNCS[] = {"pow", "sqrt", "exp", "ln", "sin", "cos", "tan", "asin",
+                                        "acos", "atan", "atan2", "abs", "min", "max", NULL};
+
+/* Balanced parentheses, and every name is a POV-Ray function or a variable. */
+static bool well_formed(const char *s, const char *const *names, int nnames)
+{
+    int depth = 0;
+    for (const char *c = s; *c; c++) {
+        if (*c == '(') {
+            depth++;
+        } else if (*c == ')') {
+            if (--depth < 0)
+                return false;
+        } else if (isalpha((unsigned char)*c)) {
+            const char *w = c;
+            while (isalnum((unsigned char)*c) || *c == '_')
+                c++;
+            size_t len = (size_t)(c - w);
+            bool known = false;
+            for (int i = 0; POV_FUNCS[i]; i++)
+                known |= strlen(POV_FUNCS[i]) == len && memcmp(POV_FUNCS[i], w, len) == 0;
+            for (int i = 0; i < nnames; i++)
+                known |= strlen(names[i]) == len && memcmp(names[i], w, len) == 0;
+            bool exponent = len == 1 && (*w == 'e') && w > s && isdigit((unsigned char)w[-1]);
+            if (!known && !exponent)
+                return false;
+            c--;
+        } else if (!strchr("0123456789.+-*/, ", *c)) {
+            return false;
+        }
+    }
+    return depth == 0;
+}
+
+/* The printed text, read back by our parser (ln -> log), is the same function. */
+static void test_print_pov(void **st)
+{
+    (void)st;
+    static const char *const UV[] = {"u", "v"};
+    for (size_t i = 0; i < sizeof VALS / sizeof *VALS; i++) {
+        rl_expr *e = parse_ok(VALS[i].text, &ENV_XZ);
+        char buf[1024], small[8];
+        size_t need = rl_expr_print_pov(e, UV, buf, sizeof buf);
+        assert_true(need == strlen(buf) && need < sizeof buf);
+        assert_true(rl_expr_print_pov(e, UV, small, sizeof small) == need);
+        assert_true(strlen(small) == sizeof small - 1 && memcmp(small, buf, sizeof small - 1) == 0);
+        if (!well_formed(buf, UV, 2))
+            fprintf(stderr, "not well formed: %s\n", buf);
+        assert_true(well_formed(buf, UV, 2));
+        assert_null(strchr(buf, '^'));
+        char back[1024];
+        size_t n = 0;
+        for (const char *c = buf; *c; c++) {
+            if (c[0] == 'l' && c[1] == 'n' && c[2] == '(' && (c == buf || !isalpha((unsigned char)c[-1]))) {
+                memcpy(back + n, "log", 3);
+                n += 3;
+                c++;
+            } else {
+                back[n++] = *c;
+            }
+        }
+        back[n] = 0;
+        rl_expr_env env_uv = {UV, 2, NULL, NULL};
+        rl_expr *e2 = parse_ok(back, &env_uv);
+        for (int k = 0; k < 200; k++) {
+            double p[2];
+            random_point(p);
+            assert_true(rl_expr_eval(e2, p) == rl_expr_eval(e, p));
+        }
+        rl_expr_free(e2);
+        rl_expr_free(e);
+    }
+    rl_expr *e = parse_ok("log(x) + exp(-3*y) - z", &ENV_XYZ);
+    char buf[256];
+    rl_expr_print_pov(e, XYZ, buf, sizeof buf);
+    assert_string_equal(buf, "((ln(x) + exp(((-3) * y))) - z)");
+    rl_expr_free(e);
+}
+
+int main(void)
+{
+    const char *env = getenv("RAYLAB_SEED");
+    seed = env ? strtoull(env, NULL, 10) : 20240611ull;
+    rng = seed;
+    printf("test_expr: seed %llu (set RAYLAB_SEED to replay)\n", (unsigned long long)seed);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_parse_errors),
+        cmocka_unit_test(test_limits),
+        cmocka_unit_test(test_values_and_gradients),
+        cmocka_unit_test(test_precedence),
+        cmocka_unit_test(test_folding),
+        cmocka_unit_test(test_interval_encloses),
+        cmocka_unit_test(test_print_pov),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
