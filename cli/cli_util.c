@@ -65,6 +65,17 @@ bool cli_solve_option(int argc, char **argv, int *i, rl_solve_opts *o, bool *ok)
             o->eps = v;
         return true;
     }
+    if (!strcmp(a, "--stop")) {
+        if (!has_arg)
+            goto missing;
+        const char *w = argv[++*i];
+        o->stop = !strcmp(w, "delta") ? 1 : !strcmp(w, "residual") ? 2 : !strcmp(w, "both") ? 3 : 0;
+        if (!o->stop) {
+            fprintf(stderr, "raylab: --stop is delta, residual or both\n");
+            *ok = false;
+        }
+        return true;
+    }
     if (!strcmp(a, "--starts")) {
         if (!has_arg)
             goto missing;

@@ -75,8 +75,8 @@ static const char rays_help[] =
     "  miss | hit OBJECT t x y z nx ny nz\n"
     "  with --all: hits K followed by K groups OBJECT t x y z nx ny nz (t >= 0, sorted)\n"
     "Streams in constant memory.  --stats prints solver counts to standard error.\n"
-    "Methods: march, bisect, interval (default for implicit surfaces), newton\n"
-    "(default for parametric), gradient.  Exit 2 on a bad scene or input line.\n";
+    "Methods: march, bisect, interval (the default: guaranteed), newton, gradient\n"
+    "(the book's multi-start for parametric surfaces).  --stop delta|residual|both.\nExit 2 on a bad scene or input line.\n";
 
 static const char intersect_help[] =
     "usage: raylab intersect SCENE --ray qx,qy,qz,vx,vy,vz [--all] [--verbose]\n"

@@ -133,6 +133,7 @@ typedef struct rl_solve_opts {
     const char *method;
     double dt, eps;
     int nu, nv;
+    int stop;                   /* march/bisect stopping tests, RL_STOP_* of rl_root.h; 0: both */
     double n1, n2;              /* media for refraction; 0: from materials */
 } rl_solve_opts;
 

@@ -66,6 +66,7 @@ typedef struct rl_solve_cfg {
     const char *method;
     double dt, eps;
     int nu, nv;
+    int stop;           /* RL_STOP_* bits of rl_root.h; 0: both */
 } rl_solve_cfg;
 
 /* One entry per surface kind, one file per kind (surf_*.c). */

@@ -44,6 +44,11 @@ static bool solve_option(parser *p, token t, rl_solve_opts *o)
             o->n1 = v;
         else
             o->n2 = v;
+    } else if (tok_is(t, "stop")) {
+        token w = expect_word(p, "delta, residual or both");
+        o->stop = tok_is(w, "delta") ? 1 : tok_is(w, "residual") ? 2 : tok_is(w, "both") ? 3 : 0;
+        if (!o->stop)
+            parse_fail(p, w.line, w.col, "stop is delta, residual or both");
     } else if (tok_is(t, "starts")) {
         o->nu = parse_int(p);
         o->nv = parse_int(p);
@@ -305,7 +310,7 @@ static void parse_expect(parser *p, token at)
             if (rl_scene_find_object(p->scene, e->object) < 0)
                 parse_fail(p, ot.line, ot.col, "no object named '%s'", e->object);
         } else if (!solve_option(p, t, &e->opts)) {
-            parse_fail(p, t.line, t.col, "expected '=' or an option (on, method, dt, eps, starts, n1, n2)");
+            parse_fail(p, t.line, t.col, "expected '=' or an option (on, method, dt, eps, stop, starts, n1, n2)");
         }
     }
     while (e->nvalues < 3 && !tok_is(lex_peek(p), "tol"))

@@ -44,6 +44,7 @@ void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace
     c->eps = u && u->eps > 0 ? u->eps : o->eps > 0 ? o->eps : d && d->eps > 0 ? d->eps : 0;
     c->nu = u && u->nu > 0 ? u->nu : o->nu > 0 ? o->nu : d && d->nu > 0 ? d->nu : 0;
     c->nv = u && u->nv > 0 ? u->nv : o->nv > 0 ? o->nv : d && d->nv > 0 ? d->nv : 0;
+    c->stop = u && u->stop ? u->stop : d && d->stop ? d->stop : 0;
 }
 
 int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts *opts, rl_hit *hits,
