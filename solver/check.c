@@ -192,6 +192,10 @@ static bool eval(ctx *c)
         set1(c, st.evals);
     else if (!strcmp(q, "iters"))
         set1(c, st.iters);
+    else if (!strcmp(q, "starts"))
+        set1(c, st.starts);
+    else if (!strcmp(q, "rejected"))
+        set1(c, st.rejected);
     else
         return fail(c, "unknown quantity");
     return true;

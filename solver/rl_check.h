@@ -15,6 +15,7 @@
  *   reflect refract tir       M (1.140), R (1.142), 1 on total internal reflection
  *   u v residual              parametric coordinates, |f| or J at the hit
  *   steps divisions evals iters   solver counts of the first-hit query
+ *   starts rejected   multi-start runs, and those rejected as local minima
  * `on OBJECT` restricts roots and hits to one object.
  *
  *   rl_check_eval(s, e, &r)   fills r; r.status is PASS, FAIL, XFAIL (an
