@@ -33,7 +33,7 @@ static int emit(rl_expr *e, int i)
         int db = emit(e, n->b) + 1;
         depth = db > depth ? db : depth;
     }
-    rl_expr_ins ins = {n->op, n->arg, n->num, n->num_iv};
+    rl_expr_ins ins = {n->op, arity, n->arg, n->num, n->num_iv};
     e->code[e->ncode++] = ins;
     return depth;
 }

@@ -52,21 +52,33 @@ double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
     return NAN;
 }
 
+/* The hot loop: the common operators are spelled out so the compiler keeps
+ * them in registers; the rest go through rl_expr_apply. */
 double rl_expr_eval(const rl_expr *e, const double *vars)
 {
     double st[RL_EXPR_STACK];
-    int sp = 0;
+    double *sp = st;  /* next free slot */
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-        switch (rl_expr_op_arity(in->op)) {
-        case 0:
-            st[sp++] = in->op == RL_OP_NUM ? in->num : vars[in->arg];
-            break;
-        case 1:
-            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], 0);
-            break;
+        switch (in->op) {
+        case RL_OP_NUM: *sp++ = in->num; break;
+        case RL_OP_VAR: *sp++ = vars[in->arg]; break;
+        case RL_OP_ADD: sp--; sp[-1] += sp[0]; break;
+        case RL_OP_SUB: sp--; sp[-1] -= sp[0]; break;
+        case RL_OP_MUL: sp--; sp[-1] *= sp[0]; break;
+        case RL_OP_DIV: sp--; sp[-1] /= sp[0]; break;
+        case RL_OP_NEG: sp[-1] = -sp[-1]; break;
+        case RL_OP_POWI: sp[-1] = powi_d(sp[-1], in->arg); break;
+        case RL_OP_EXP: sp[-1] = exp(sp[-1]); break;
+        case RL_OP_COS: sp[-1] = cos(sp[-1]); break;
+        case RL_OP_SIN: sp[-1] = sin(sp[-1]); break;
+        case RL_OP_SQRT: sp[-1] = sqrt(sp[-1]); break;
         default:
-            sp--;
-            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], st[sp]);
+            if (in->arity == 1) {
+                sp[-1] = rl_expr_apply(in->op, in->arg, sp[-1], 0);
+            } else {
+                sp--;
+                sp[-1] = rl_expr_apply(in->op, in->arg, sp[-1], sp[0]);
+            }
             break;
         }
     }
@@ -126,7 +138,7 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
     dual st[RL_EXPR_STACK];
     int sp = 0, nv = e->nvars;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-        switch (rl_expr_op_arity(in->op)) {
+        switch (in->arity) {
         case 0: {
             dual d = {in->op == RL_OP_NUM ? in->num : vars[in->arg], {0}};
             if (in->op == RL_OP_VAR)

@@ -37,6 +37,7 @@ typedef struct rl_expr_node {
 
 typedef struct rl_expr_ins {
     rl_expr_op op;
+    int arity;  /* copied from rl_expr_op_arity so the loops need no call */
     int arg;
     double num;
     rl_interval num_iv;

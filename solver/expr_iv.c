@@ -114,7 +114,7 @@ rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interv
         rl_interval st[RL_EXPR_STACK];
         int sp = 0;
         for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-            switch (rl_expr_op_arity(in->op)) {
+            switch (in->arity) {
             case 0:
                 st[sp++] = in->op == RL_OP_NUM ? in->num_iv : vars[in->arg];
                 break;
@@ -132,7 +132,7 @@ rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interv
     ivdual st[RL_EXPR_STACK];
     int sp = 0, nv = e->nvars;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-        switch (rl_expr_op_arity(in->op)) {
+        switch (in->arity) {
         case 0: {
             ivdual d;
             d.v = in->op == RL_OP_NUM ? in->num_iv : vars[in->arg];
