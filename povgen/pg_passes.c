@@ -1,0 +1,372 @@
+/* pg_passes.c: one .pov per pass from the same scene (docs/povgen.md).
+ * Every pass declares the objects once (pg_declare_objects) and then
+ * instantiates the ones it needs with the pass's textures and flags. */
+#include "pg_impl.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "rl_trace.h"
+
+static const char *const pass_names[RL_PASS_COUNT] = {
+    [RL_PASS_BEAUTY] = "beauty",   [RL_PASS_POSITION] = "position",     [RL_PASS_OBJECT] = "object",
+    [RL_PASS_SHADOW] = "shadow",   [RL_PASS_MIRROR] = "mirror",         [RL_PASS_REFRACTION] = "refraction",
+    [RL_PASS_PROBE] = "probe",
+};
+
+const char *rl_povgen_pass_name(rl_pov_pass p)
+{
+    return p >= 0 && p < RL_PASS_COUNT ? pass_names[p] : "?";
+}
+
+int rl_povgen_pass_parse(const char *name)
+{
+    for (int p = 0; p < RL_PASS_COUNT; p++)
+        if (name && !strcmp(name, pass_names[p]))
+            return p;
+    return -1;
+}
+
+static const char *const flat_finish = "finish { ambient 0 diffuse 0 emission 1 }";
+
+static void settings(pg_out *o, bool data, int trace_level)
+{
+    pg_printf(o, "global_settings { assumed_gamma 1.0 max_trace_level %d%s }\n", trace_level,
+              data ? " ambient_light 0" : "");
+    if (data)
+        pg_printf(o, "// data pass: render with -A +FN16 File_Gamma=1.0 (linear, no anti-aliasing)\n"
+                     "background { rgb 0 }\n");
+    else /* a checkered sky, so that glass shows what it bends */
+        pg_printf(o, "sky_sphere { pigment { checker color rgb <0.72, 0.77, 0.86> color rgb <0.95, 0.96, 0.98>"
+                     " scale 0.125 } }\n");
+}
+
+static void instance(pg_out *o, int k, const char *texture, const char *flags)
+{
+    pg_printf(o, "object { RL_obj_%d%s%s %s }\n", k, flags ? " " : "", flags ? flags : "", texture);
+}
+
+/* ---- beauty ---- */
+
+static void pass_beauty(pg_out *o, const rl_view *v)
+{
+    const rl_scene *s = o->s;
+    settings(o, false, 10);
+    pg_camera(o, v);
+    for (int i = 0; i < s->nlights; i++)
+        pg_light(o, &s->lights[i], true);
+    if (s->nlights == 0) {
+        rl_light l = {.far = false, .color = rl_v3(1, 1, 1)};
+        l.pos = rl_v3_add(v->location, rl_v3_scale(rl_v3_add(v->up, v->right), 2 * o->radius));
+        pg_comment(o, "no light in the scene: one beside the camera");
+        pg_light(o, &l, true);
+    }
+    pg_declare_objects(o);
+    for (int k = 0; k < s->nobjects && o->st == RL_OK; k++) {
+        const rl_object *obj = &s->objects[k];
+        pg_printf(o, "object { RL_obj_%d\n", k);
+        if (!pg_is_surface(obj) && (obj->material < 0 || obj->material >= s->nmaterials))
+            pg_printf(o, "  texture { pigment { rgb <0.75, 0.12, 0.08> } finish { ambient 0.2 diffuse 0.8 } }\n");
+        else
+            pg_texture(o, obj->material);
+        pg_printf(o, "}\n");
+    }
+    /* the scene's rays, from their start to their first hit (or on for the
+     * scene's size when they miss), thin and yellow */
+    rl_trace_opts topts = {0};
+    for (int i = 0; i < s->nrays && o->st == RL_OK; i++) {
+        rl_ray r = {s->rays[i].q, s->rays[i].v};
+        rl_hit hit;
+        rl_vec3 end = rl_scene_first_hit(s, r, &topts, &hit, NULL)
+                          ? hit.p
+                          : rl_v3_madd(r.q, rl_v3_norm(r.v), 2 * o->radius + rl_v3_len(rl_v3_sub(r.q, o->lo)));
+        if (!(rl_v3_len(rl_v3_sub(end, r.q)) > 1e-9 * o->radius))
+            continue;
+        pg_printf(o, "cylinder { ");
+        pg_vec(o, r.q);
+        pg_printf(o, ", ");
+        pg_vec(o, end);
+        pg_printf(o, ", ");
+        pg_num(o, 0.004 * o->radius);
+        pg_printf(o, " no_shadow texture { pigment { rgb <1, 0.8, 0.1> } finish { ambient 0.3 emission 0.4 } } }\n");
+    }
+}
+
+/* ---- position ---- */
+
+static void channel(pg_out *o, char axis, double lo, double hi, const char *col)
+{
+    pg_printf(o, "  [1 function { max(0, min(1, (%c - (", axis);
+    pg_num(o, lo);
+    pg_printf(o, ")) * ");
+    pg_num(o, 1 / (hi - lo));
+    pg_printf(o, ")) } color_map { [0 rgb 0] [1 rgb %s] }]\n", col);
+}
+
+static void pass_position(pg_out *o, const rl_view *v)
+{
+    const rl_scene *s = o->s;
+    rl_vec3 lo, hi;
+    rl_povgen_position_box(s, &lo, &hi);
+    settings(o, true, 1);
+    pg_printf(o, "// channel c = (p_c - lo_c) / (hi_c - lo_c), clamped: rl_povgen_position_decode\n");
+    pg_printf(o, "// lo ");
+    pg_vec(o, lo);
+    pg_printf(o, "  hi ");
+    pg_vec(o, hi);
+    pg_printf(o, "\n");
+    pg_camera(o, v);
+    /* average weighs its three entries 1/3 each: the maps go to 3 */
+    pg_printf(o, "#declare RL_position = texture {\n pigment { average pigment_map {\n");
+    channel(o, 'x', lo.x, hi.x, "<3, 0, 0>");
+    channel(o, 'y', lo.y, hi.y, "<0, 3, 0>");
+    channel(o, 'z', lo.z, hi.z, "<0, 0, 3>");
+    pg_printf(o, " } }\n %s\n}\n", flat_finish);
+    pg_declare_objects(o);
+    for (int k = 0; k < s->nobjects; k++)
+        if (pg_is_surface(&s->objects[k]))
+            instance(o, k, "texture { RL_position }", NULL);
+}
+
+/* ---- object ---- */
+
+static void pass_object(pg_out *o, const rl_view *v)
+{
+    const rl_scene *s = o->s;
+    settings(o, true, 1);
+    pg_printf(o, "// object K has colour rl_povgen_object_color(K)\n");
+    pg_camera(o, v);
+    pg_declare_objects(o);
+    if (s->nobjects > RL_POVGEN_MAX_IDS) {
+        pg_fail(o, RL_ELIMIT, NULL, "more than %d objects for the object pass", RL_POVGEN_MAX_IDS);
+        return;
+    }
+    for (int k = 0; k < s->nobjects; k++) {
+        if (!pg_is_surface(&s->objects[k]))
+            continue;
+        double c[3];
+        rl_povgen_object_color(k, c);
+        pg_printf(o, "object { RL_obj_%d texture { pigment { rgb ", k);
+        pg_vec(o, rl_v3(c[0], c[1], c[2]));
+        pg_printf(o, " } %s } }\n", flat_finish);
+    }
+}
+
+/* ---- effects: shadow, mirror, refraction ---- */
+
+/* The effect the pass shows: by name, else the first of `kind`; NULL and
+ * no error when the scene has none (the pass falls back to materials). */
+static const rl_effect *pick_effect(pg_out *o, const rl_povgen_opts *opts, const char *kind)
+{
+    const rl_scene *s = o->s;
+    for (int i = 0; i < s->neffects; i++) {
+        const rl_effect *e = &s->effects[i];
+        if (opts->effect ? !strcmp(e->name, opts->effect) : !strcmp(e->kind, kind)) {
+            if (strcmp(e->kind, kind)) {
+                pg_fail(o, RL_EINVAL, NULL, "effect %s is a %s, not a %s", e->name, e->kind, kind);
+                return NULL;
+            }
+            if (e->object < 0 || e->object >= s->nobjects || e->surface < 0 || e->surface >= s->nobjects) {
+                pg_fail(o, RL_EINVAL, NULL, "effect %s refers to no object", e->name);
+                return NULL;
+            }
+            return e;
+        }
+    }
+    if (opts->effect)
+        pg_fail(o, RL_EINVAL, NULL, "no effect named %s", opts->effect);
+    return NULL;
+}
+
+static const char *const white_flat = "texture { pigment { rgb 1 } finish { ambient 0 diffuse 0 emission 1 } }";
+
+static void pass_shadow(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
+{
+    const rl_scene *s = o->s;
+    const rl_effect *e = pick_effect(o, opts, "shadow");
+    if (o->st != RL_OK)
+        return;
+    int li = e && e->light >= 0 ? e->light : 0;
+    settings(o, true, 2);
+    pg_printf(o, "// receivers white (diffuse 1, no ambient), one light; casters no_image\n");
+    pg_camera(o, v);
+    if (li < s->nlights) {
+        rl_light l = s->lights[li];
+        l.color = rl_v3(1, 1, 1);
+        pg_light(o, &l, true);
+    } else {
+        pg_printf(o, "// the scene has no light: this pass is black\n");
+    }
+    pg_declare_objects(o);
+    const char *recv = "texture { pigment { rgb 1 } finish { ambient 0 diffuse 1 } }";
+    if (e) {
+        instance(o, e->surface, recv, NULL);
+        instance(o, e->object, recv, "no_image");
+        return;
+    }
+    for (int k = 0; k < s->nobjects; k++)
+        instance(o, k, recv, pg_is_surface(&s->objects[k]) ? NULL : "no_image");
+}
+
+static bool is_mirror(const rl_scene *s, int k)
+{
+    int m = s->objects[k].material;
+    return m >= 0 && m < s->nmaterials && s->materials[m].reflect > 0;
+}
+
+static bool is_glass(const rl_scene *s, int k)
+{
+    int m = s->objects[k].material;
+    return m >= 0 && m < s->nmaterials && s->materials[m].ior > 0 && s->materials[m].transmit > 0;
+}
+
+static void pass_mirror(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
+{
+    const rl_scene *s = o->s;
+    const rl_effect *e = pick_effect(o, opts, "mirror");
+    if (o->st != RL_OK)
+        return;
+    settings(o, true, 2);
+    pg_printf(o, "// the mirror reflects only; the object is no_image, its image white\n");
+    pg_camera(o, v);
+    pg_declare_objects(o);
+    const char *mirror = "texture { pigment { rgb 0 } finish { ambient 0 diffuse 0 reflection 1 } }";
+    if (e) {
+        instance(o, e->surface, mirror, NULL);
+        instance(o, e->object, white_flat, "no_image");
+        return;
+    }
+    int nm = 0;
+    for (int k = 0; k < s->nobjects; k++) {
+        if (is_mirror(s, k)) {
+            instance(o, k, mirror, NULL);
+            nm++;
+        } else if (!pg_is_surface(&s->objects[k]) || s->objects[k].kind == RL_SURF_POLYHEDRON) {
+            instance(o, k, white_flat, "no_image");
+        }
+    }
+    if (nm == 0)
+        pg_printf(o, "// the scene has no mirror effect and no reflecting material: this pass is black\n");
+}
+
+static void pass_refraction(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
+{
+    const rl_scene *s = o->s;
+    const rl_effect *e = pick_effect(o, opts, "refraction");
+    if (o->st != RL_OK)
+        return;
+    settings(o, true, 10);
+    /* no_image would hide the object from refracted camera rays too (POV-Ray
+     * 3.7, checked by rendering): the object stays visible, so a part of
+     * it outside the body's silhouette shows directly (docs/povgen.md) */
+    pg_printf(o, "// what is seen through the body: the body clear, neither diffuse nor\n"
+                 "// reflecting; the object white, no_reflection (not no_image: POV-Ray hides\n"
+                 "// no_image objects from refracted rays as well)\n");
+    pg_camera(o, v);
+    pg_declare_objects(o);
+    int nb = 0;
+    for (int k = 0; k < s->nobjects && o->st == RL_OK; k++) {
+        bool body = e ? k == e->surface : is_glass(s, k);
+        bool caster = e ? k == e->object : (!pg_is_surface(&s->objects[k]) || s->objects[k].kind == RL_SURF_POLYHEDRON);
+        if (body) {
+            int m = s->objects[k].material;
+            double ior = m >= 0 && m < s->nmaterials ? s->materials[m].ior : 0;
+            if (!(ior > 0)) {
+                pg_fail(o, RL_EINVAL, &s->objects[k], "refracting body without an index of refraction");
+                return;
+            }
+            pg_printf(o, "object { RL_obj_%d texture { pigment { rgbf 1 } finish { ambient 0 diffuse 0 } }\n"
+                         "  interior { ior ", k);
+            pg_num(o, ior);
+            pg_printf(o, " } }\n");
+            nb++;
+        } else if (caster) {
+            instance(o, k, white_flat, "no_reflection");
+        }
+    }
+    if (nb == 0)
+        pg_printf(o, "// the scene has no refraction effect and no glass material: this pass is black\n");
+}
+
+/* ---- probe ---- */
+
+static void pass_probe(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
+{
+    const rl_scene *s = o->s;
+    const char *rays = opts->rays_name ? opts->rays_name : "probe.rays";
+    const char *hits = opts->hits_name ? opts->hits_name : "probe.hits";
+    if (!rl_povgen_safe_filename(rays) || !rl_povgen_safe_filename(hits)) {
+        pg_fail(o, RL_EINVAL, NULL, "probe file names must match [A-Za-z0-9._/+-]+ without ..");
+        return;
+    }
+    settings(o, true, 1);
+    pg_printf(o, "// probe: reads rays (count, then qx,qy,qz,vx,vy,vz per line), traces each\n"
+                 "// against every surface, writes `x y z nx ny nz` (%%.15f) or `miss` per ray.\n"
+                 "// Render at +W1 +H1: the work is done while parsing.\n");
+    pg_camera(o, v);
+    pg_declare_objects(o);
+    int ns = 0;
+    for (int k = 0; k < s->nobjects; k++)
+        ns += pg_is_surface(&s->objects[k]);
+    if (ns == 0) {
+        pg_fail(o, RL_EINVAL, NULL, "the probe pass needs a surface");
+        return;
+    }
+    pg_printf(o, "#declare RL_all = %s\n", ns > 1 ? "union {" : "object {");
+    for (int k = 0; k < s->nobjects; k++)
+        if (pg_is_surface(&s->objects[k]))
+            pg_printf(o, "  object { RL_obj_%d }\n", k);
+    pg_printf(o, "}\n");
+    pg_printf(o,
+              "#ifndef (RL_rays) #declare RL_rays = \"%s\"; #end\n"
+              "#ifndef (RL_hits) #declare RL_hits = \"%s\"; #end\n"
+              "#fopen RL_in RL_rays read\n"
+              "#fopen RL_out RL_hits write\n"
+              "#read (RL_in, RL_n)\n"
+              "#for (RL_i, 1, RL_n)\n"
+              "  #read (RL_in, RL_qx, RL_qy, RL_qz, RL_vx, RL_vy, RL_vz)\n"
+              "  #declare RL_N = <0, 0, 0>;\n"
+              "  #declare RL_P = trace(RL_all, <RL_qx, RL_qy, RL_qz>, <RL_vx, RL_vy, RL_vz>, RL_N);\n"
+              "  #if (vlength(RL_N) = 0)\n"
+              "    #write (RL_out, \"miss\\n\")\n"
+              "  #else\n"
+              "    #write (RL_out, vstr(3, RL_P, \" \", 0, 15), \" \", vstr(3, RL_N, \" \", 0, 15), \"\\n\")\n"
+              "  #end\n"
+              "#end\n"
+              "#fclose RL_in\n"
+              "#fclose RL_out\n",
+              rays, hits);
+}
+
+rl_status rl_povgen_write(FILE *f, const rl_scene *s, const rl_povgen_opts *opts, rl_diag *diag)
+{
+    if (!f || !s || !opts)
+        return RL_EINVAL;
+    pg_out o = {.f = f, .st = RL_OK, .diag = diag, .s = s};
+    rl_povgen_extent(s, &o.lo, &o.hi);
+    o.radius = 0.5 * rl_v3_len(rl_v3_sub(o.hi, o.lo));
+    if (!(o.radius > 0))
+        o.radius = 1;
+    int w, h;
+    rl_povgen_image_size(s, opts->w, opts->h, &w, &h);
+    rl_view v;
+    rl_status st = rl_povgen_view(s, w, h, &v);
+    if (st != RL_OK) {
+        rl_diag_set(diag, 0, 0, "the camera is degenerate (look_at, up, angle or width)");
+        return st;
+    }
+    pg_header(&o, rl_povgen_pass_name(opts->pass));
+    switch (opts->pass) {
+    case RL_PASS_BEAUTY: pass_beauty(&o, &v); break;
+    case RL_PASS_POSITION: pass_position(&o, &v); break;
+    case RL_PASS_OBJECT: pass_object(&o, &v); break;
+    case RL_PASS_SHADOW: pass_shadow(&o, &v, opts); break;
+    case RL_PASS_MIRROR: pass_mirror(&o, &v, opts); break;
+    case RL_PASS_REFRACTION: pass_refraction(&o, &v, opts); break;
+    case RL_PASS_PROBE: pass_probe(&o, &v, opts); break;
+    default: pg_fail(&o, RL_EINVAL, NULL, "unknown pass"); break;
+    }
+    if (o.st == RL_OK && fflush(f) != 0)
+        o.st = RL_EIO;
+    return o.st;
+}

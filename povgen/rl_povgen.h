@@ -1,0 +1,114 @@
+/* rl_povgen.h: POV-Ray 3.7 SDL equivalent to a parsed scene, in the same
+ * world coordinates, one .pov per pass (docs/povgen.md).
+ *
+ *   rl_povgen_write(out, scene, opts, diag)   write the SDL of opts->pass
+ *   rl_povgen_pass_name(pass) / rl_povgen_pass_parse(name)
+ *   rl_povgen_view(scene, w, h, &view)        the camera povgen writes (and
+ *                                             the solver must use): the
+ *                                             scene's observer or, without
+ *                                             one, a default from the extent
+ *   rl_povgen_extent(scene, &lo, &hi)         box of the scene's finite parts
+ *   rl_povgen_max_gradient(obj, lo, hi, &g)   the max_gradient written for an
+ *                                             implicit, explicit or parametric
+ *                                             object over its container
+ *   position pass:  rl_povgen_position_box, rl_povgen_position_decode
+ *   object pass:    rl_povgen_object_color, rl_povgen_object_decode
+ *   rl_povgen_read_png16(path, &w, &h, &rgb)  16-bit RGB pixels of a render
+ *   rl_povgen_read_rays(path, &rays, &n, diag)   `raylab rays` input format
+ *   rl_povgen_write_ray_list(out, rays, n)    the probe's POV-readable list
+ *
+ * Safety: every byte of SDL comes from the parsed model: numbers as %.17g
+ * (a non-finite number is an error, never written), names only in comments
+ * (objects are RL_obj_K), expressions through rl_expr_print_pov and then
+ * checked against the character set of a POV-Ray function, file names
+ * checked against [A-Za-z0-9._/+-].  Text that fails a check is rejected
+ * with RL_EINVAL and the object's file:line:col in diag.
+ */
+#ifndef RL_POVGEN_H
+#define RL_POVGEN_H
+
+#include <stdbool.h>
+#include <stdio.h>
+
+#include "rl_camera.h"
+#include "rl_scene.h"
+#include "rl_status.h"
+#include "rl_vec.h"
+
+typedef enum rl_pov_pass {
+    RL_PASS_BEAUTY,      /* documentation picture: lights, materials */
+    RL_PASS_POSITION,    /* world x,y,z of the first hit as linear colour */
+    RL_PASS_OBJECT,      /* flat colour per object: rl_povgen_object_color */
+    RL_PASS_SHADOW,      /* receivers white, one light, casters no_image */
+    RL_PASS_MIRROR,      /* mirror only; the object no_image, its image white */
+    RL_PASS_REFRACTION,  /* only what is seen through the refracting body */
+    RL_PASS_PROBE,       /* trace() every ray of a list, write the hits */
+    RL_PASS_COUNT
+} rl_pov_pass;
+
+typedef struct rl_povgen_opts {
+    rl_pov_pass pass;
+    int w, h;               /* image size the camera is set for; 0: the
+                               scene camera's, else 320 x 240 */
+    const char *effect;     /* shadow/mirror/refraction: effect name; NULL:
+                               the scene's first effect of that kind, else
+                               every object of the right material */
+    const char *rays_name;  /* probe: ray list as the SDL opens it */
+    const char *hits_name;  /* probe: output as the SDL writes it */
+} rl_povgen_opts;
+
+rl_status rl_povgen_write(FILE *out, const rl_scene *s, const rl_povgen_opts *opts, rl_diag *diag);
+
+const char *rl_povgen_pass_name(rl_pov_pass p);
+/* -1 when unknown */
+int rl_povgen_pass_parse(const char *name);
+
+/* Image size povgen uses for opts->w, h (see rl_povgen_opts). */
+void rl_povgen_image_size(const rl_scene *s, int w, int h, int *ow, int *oh);
+rl_status rl_povgen_view(const rl_scene *s, int w, int h, rl_view *v);
+
+/* Box of every finite part: bounds boxes, polygon/polyhedron/polyline/point
+ * vertices, ellipsoids, enclosures of parametric patches, probe ray origins.
+ * Returns false (lo, hi set to the unit cube) when nothing is finite. */
+bool rl_povgen_extent(const rl_scene *s, rl_vec3 *lo, rl_vec3 *hi);
+
+/* Rigorous upper bound (interval arithmetic over sub-boxes) of
+ *   implicit:   |grad f| over the box lo..hi
+ *   explicit:   |(-f_x, 1, -f_z)| over x, z of the box
+ *   parametric: max over components and parameters of |dp_i/du|, |dp_i/dv|
+ *               over the domain (lo, hi ignored): POV-Ray's parametric
+ *               bounds each component along each parameter by it.
+ * RL_EINVAL when the enclosure is not finite. */
+rl_status rl_povgen_max_gradient(const rl_object *o, rl_vec3 lo, rl_vec3 hi, double *g);
+
+/* Position pass: colour channel c = (p_c - lo_c)/(hi_c - lo_c), clamped to
+ * [0, 1], 16-bit linear.  The box is the extent widened by 5 % of its
+ * largest side on every side. */
+void rl_povgen_position_box(const rl_scene *s, rl_vec3 *lo, rl_vec3 *hi);
+/* Decode one 16-bit pixel; false for background or a clamped channel
+ * (the point lies outside the box). */
+bool rl_povgen_position_decode(rl_vec3 lo, rl_vec3 hi, const unsigned short rgb[3], rl_vec3 *p);
+
+/* Object pass: id k+1 in base 8, one digit per channel (level/7): objects
+ * 0..510; robust to 8-bit output and to rounding.  Background is black. */
+#define RL_POVGEN_MAX_IDS 511
+void rl_povgen_object_color(int k, double rgb[3]);
+/* Object index, -1 for background, -2 for a colour that is no id
+ * (a channel more than a quarter level off). */
+int rl_povgen_object_decode(const unsigned short rgb[3]);
+
+/* Read a PNG as 16-bit RGB (8-bit files scaled by 257; alpha dropped).
+ * *rgb is malloc'ed, w*h*3 values, row 0 at the top. */
+rl_status rl_povgen_read_png16(const char *path, int *w, int *h, unsigned short **rgb);
+
+/* `qx qy qz vx vy vz` per line; blank lines and `#` comments skipped.
+ * Errors: RL_EIO, or RL_ESYNTAX / RL_EINVAL (zero direction) with
+ * diag line:col.  *rays is malloc'ed. */
+rl_status rl_povgen_read_rays(const char *path, rl_ray **rays, int *n, rl_diag *diag);
+/* The probe's list: "N,\n" then "qx,qy,qz,vx,vy,vz,\n" per ray (%.17g). */
+rl_status rl_povgen_write_ray_list(FILE *out, const rl_ray *rays, int n);
+
+/* True when s is a file name the SDL may quote: [A-Za-z0-9._/+-]+, no "..". */
+bool rl_povgen_safe_filename(const char *s);
+
+#endif
