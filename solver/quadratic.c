@@ -28,6 +28,10 @@ int rl_quadratic_solve(double a, double b, double c, double ea, double eb, doubl
         *tangent = false;
     if (!isfinite(a) || !isfinite(b) || !isfinite(c))
         return 0;
+    /* The line lies in the surface (within rounding): every point solves,
+     * none is an isolated crossing.  Reported as no root. */
+    if (fabs(a) <= ea && fabs(b) <= eb && fabs(c) <= ec)
+        return 0;
     if (a == 0 || fabs(a) <= ea) {
         /* Linear: 2 b t + c = 0.  A tiny a with a huge root far away is
          * dropped with it: its far root is beyond any scene at these

@@ -53,7 +53,8 @@ int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], 
 
 /* a t^2 + 2 b t + c = 0 with coefficient error bounds ea, eb, ec (>= 0).
  * Cancellation-free; a == 0 (or negligible against its error) is the linear
- * case.  Returns the count of roots (0..2), sorted, with first-order error
+ * case; a line lying in the surface within error has no isolated root (0).
+ * Returns the count of roots (0..2), sorted, with first-order error
  * bounds in err[]; *tangent set when the two roots merged within error. */
 int rl_quadratic_solve(double a, double b, double c, double ea, double eb, double ec,
                        double t[2], double err[2], bool *tangent);

@@ -1,0 +1,21 @@
+/* util.h: helpers shared by test programs (tests/util_*.c are linked into
+ * every test).
+ *   test_seed(name)     the seed of a property test: RAYLAB_SEED if set, else
+ *                       a fixed default; printed, so a failure can be re-run
+ *   test_uniform(), test_range(lo, hi), test_log_range(lo, hi)  splitmix64
+ *   test_scene(text)    parse a scene from a string, or fail the test
+ */
+#ifndef RL_TEST_UTIL_H
+#define RL_TEST_UTIL_H
+
+#include <stdint.h>
+
+#include "rl_scene.h"
+
+uint64_t test_seed(const char *name);
+double test_uniform(void);
+double test_range(double lo, double hi);
+double test_log_range(double lo, double hi);
+rl_scene *test_scene(const char *text);
+
+#endif
