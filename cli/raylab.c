@@ -17,6 +17,7 @@ static const command commands[] = {
     {"rays", rl_cmd_rays, "trace rays from standard input against a scene"},
     {"intersect", rl_cmd_intersect, "trace one ray, optionally with its reflected and refracted rays"},
     {"check", rl_cmd_check, "evaluate the scenes' expect entries"},
+    {"povgen", rl_cmd_povgen, "write the scene as POV-Ray SDL, one pass at a time"},
 };
 
 static void usage(FILE *f)
