@@ -55,6 +55,7 @@ void expect_kind(parser *p, tk_kind k, const char *what);
 double parse_number(parser *p);                        /* one token, a constant expression */
 int parse_int(parser *p);
 rl_vec3 parse_vec(parser *p);
+const char *parse_method(parser *p);                   /* a method name, as a static string */
 rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars, char **text_out);
 void *xrealloc(parser *p, void *ptr, size_t n, size_t size);
 

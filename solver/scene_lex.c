@@ -280,3 +280,13 @@ rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars, char **t
         free(text);
     return e;
 }
+
+const char *parse_method(parser *p)
+{
+    static const char *const methods[] = {"march", "bisect", "interval", "newton", "gradient", NULL};
+    token t = expect_word(p, "a method name");
+    for (int i = 0; methods[i]; i++)
+        if (tok_is(t, methods[i]))
+            return methods[i];
+    parse_fail(p, t.line, t.col, "unknown method (march, bisect, interval, newton, gradient)");
+}

@@ -359,14 +359,7 @@ void parse_object(parser *p, rl_object *o)
             if (o->material < 0)
                 parse_fail(p, nt.line, nt.col, "no material named '%s' (define it before use)", name);
         } else if (tok_is(t, "method")) {
-            token mt = expect_word(p, "a method name");
-            static const char *const methods[] = {"march", "bisect", "interval", "newton", "gradient", NULL};
-            o->method = NULL;
-            for (int i = 0; methods[i]; i++)
-                if (tok_is(mt, methods[i]))
-                    o->method = methods[i];
-            if (!o->method)
-                parse_fail(p, mt.line, mt.col, "unknown method (march, bisect, interval, newton, gradient)");
+            o->method = parse_method(p);
         } else if (tok_is(t, "dt") || tok_is(t, "eps") || tok_is(t, "accuracy")) {
             token at = lex_peek(p);
             double v = parse_number(p);

@@ -16,21 +16,12 @@ static void dup_check(parser *p, token t, const char *name, int found, const cha
         parse_fail(p, t.line, t.col, "%s '%s' is defined twice", what, name);
 }
 
-static const char *method_word(parser *p, token t)
-{
-    static const char *const methods[] = {"march", "bisect", "interval", "newton", "gradient", NULL};
-    for (int i = 0; methods[i]; i++)
-        if (tok_is(t, methods[i]))
-            return methods[i];
-    parse_fail(p, t.line, t.col, "unknown method (march, bisect, interval, newton, gradient)");
-}
-
 /* One option of a solver block or an expect's `with` list; false if `t` is
  * not an option word. */
 static bool solve_option(parser *p, token t, rl_solve_opts *o)
 {
     if (tok_is(t, "method")) {
-        o->method = method_word(p, expect_word(p, "a method name"));
+        o->method = parse_method(p);
     } else if (tok_is(t, "dt") || tok_is(t, "eps") || tok_is(t, "n1") || tok_is(t, "n2")) {
         token at = lex_peek(p);
         double v = parse_number(p);
