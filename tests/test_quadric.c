@@ -163,47 +163,63 @@ static void test_transforms(void **state)
     }
 }
 
-/* Spheres: named, raw matrix, implicit expression: the same table. */
-static const char *const sphere_scenes[] = {
-    "object s { sphere center 1 2 3 radius 2 }",
-    "object s { quadric coeffs 1 1 1 0 0 0 -2 -4 -6 10 }",
-    "object s { implicit (x-1)^2 + (y-2)^2 + (z-3)^2 - 4\n box -2 -2 -2 5 5 5 }",
+/* One surface three ways (named constructor, raw coefficients, implicit
+ * expression through the interval root finder): the same ray table.  The
+ * sphere centre 1 2 3 radius 2, and the ellipsoid of Example 1.9. */
+typedef struct surface3 {
+    const char *scene[3];
+    rl_vec3 c, r;   /* centre and radii, for aiming and the exact reference */
+} surface3;
+
+static const surface3 surfaces3[] = {
+    {{"object s { sphere center 1 2 3 radius 2 }", "object s { quadric coeffs 1 1 1 0 0 0 -2 -4 -6 10 }",
+      "object s { implicit (x-1)^2 + (y-2)^2 + (z-3)^2 - 4\n box -2 -2 -2 5 5 5 }"},
+     {1, 2, 3}, {2, 2, 2}},
+    {{"object s { ellipsoid center 0 -1 -1 radii 1 2 3 }", "object s { quadric coeffs 36 9 4 0 0 0 0 18 8 -23 }",
+      "object s { implicit 36*x^2 + 9*y^2 + 4*z^2 + 18*y + 8*z - 23\n box -2 -4 -5 2 2 3 }"},
+     {0, -1, -1}, {1, 2, 3}},
 };
 
-static void test_same_table_three_spheres(void **state)
+static void test_same_table_three_ways(void **state)
 {
     (void)state;
-    rl_scene *sc[3];
-    for (int i = 0; i < 3; i++)
-        sc[i] = test_scene(sphere_scenes[i]);
-    test_seed("three spheres");
-    rl_trace_opts o = {{0}, 0, false};
-    int checked = 0;
-    for (int i = 0; i < 300; i++) {
-        rl_vec3 q = rl_v3(test_range(-6, 8), test_range(-6, 8), test_range(-6, 8));
-        rl_vec3 aim = rl_v3(1 + test_range(-2.5, 2.5), 2 + test_range(-2.5, 2.5), 3 + test_range(-2.5, 2.5));
-        rl_ray r = {q, rl_v3_sub(aim, q)};
-        rl_hit h[3];
-        bool hit[3];
-        for (int k = 0; k < 3; k++)
-            hit[k] = rl_scene_first_hit(sc[k], r, &o, &h[k], NULL);
-        /* Exact arithmetic reference: |q + V t - c|^2 = 4. */
-        rl_vec3 w = rl_v3_sub(q, rl_v3(1, 2, 3));
-        double a = rl_v3_dot(r.v, r.v), b = rl_v3_dot(w, r.v), c = rl_v3_dot(w, w) - 4, d = b * b - a * c;
-        if (fabs(d) < 1e-9 * b * b)
-            continue; /* too near tangency to demand agreement */
-        checked++;
-        for (int k = 0; k < 3; k++) {
-            assert_int_equal(hit[k], hit[0]);
-            if (hit[k]) {
-                CLOSE(h[k].t, h[0].t, 1e-9 * fmax(1, fabs(h[0].t)));
-                CLOSE(rl_v3_dot(h[k].n, h[0].n), 1, 1e-9);
+    test_seed("one surface three ways");
+    for (size_t s3 = 0; s3 < sizeof surfaces3 / sizeof surfaces3[0]; s3++) {
+        const surface3 *S = &surfaces3[s3];
+        rl_scene *sc[3];
+        for (int i = 0; i < 3; i++)
+            sc[i] = test_scene(S->scene[i]);
+        rl_trace_opts o = {{0}, 0, false};
+        int checked = 0;
+        for (int i = 0; i < 300; i++) {
+            rl_vec3 q = rl_v3_add(S->c, rl_v3(test_range(-8, 8), test_range(-8, 8), test_range(-8, 8)));
+            rl_vec3 aim = rl_v3_add(S->c, rl_v3(S->r.x * test_range(-1.2, 1.2), S->r.y * test_range(-1.2, 1.2),
+                                                S->r.z * test_range(-1.2, 1.2)));
+            rl_ray r = {q, rl_v3_sub(aim, q)};
+            rl_hit h[3];
+            bool hit[3];
+            for (int k = 0; k < 3; k++)
+                hit[k] = rl_scene_first_hit(sc[k], r, &o, &h[k], NULL);
+            /* The reference in scaled coordinates w = (p - c) / r: |w|^2 = 1. */
+            rl_vec3 w = rl_v3_sub(q, S->c), v = r.v;
+            w = rl_v3(w.x / S->r.x, w.y / S->r.y, w.z / S->r.z);
+            v = rl_v3(v.x / S->r.x, v.y / S->r.y, v.z / S->r.z);
+            double a = rl_v3_dot(v, v), b = rl_v3_dot(w, v), c = rl_v3_dot(w, w) - 1, d = b * b - a * c;
+            if (fabs(d) < 1e-9 * b * b)
+                continue; /* too near tangency to demand agreement */
+            checked++;
+            for (int k = 0; k < 3; k++) {
+                assert_int_equal(hit[k], hit[0]);
+                if (hit[k]) {
+                    assert_true(fabs(h[k].t - h[0].t) <= 1e-9 * fmax(1, fabs(h[0].t)));
+                    assert_true(fabs(rl_v3_dot(h[k].n, h[0].n) - 1) <= 1e-9);
+                }
             }
         }
+        assert_true(checked > 250);
+        for (int i = 0; i < 3; i++)
+            rl_scene_free(sc[i]);
     }
-    assert_true(checked > 250);
-    for (int i = 0; i < 3; i++)
-        rl_scene_free(sc[i]);
 }
 
 /* Random rays at scales 1e-6 .. 1e6: the hit lies on the surface within its
@@ -273,7 +289,7 @@ int main(void)
         cmocka_unit_test(test_total_internal_reflection),
         cmocka_unit_test(test_kind_table),
         cmocka_unit_test(test_transforms),
-        cmocka_unit_test(test_same_table_three_spheres),
+        cmocka_unit_test(test_same_table_three_ways),
         cmocka_unit_test(test_property_scales),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
