@@ -23,7 +23,7 @@ void pg_printf(pg_out *o, const char *fmt, ...);
 void pg_num(pg_out *o, double x);           /* %.17g; non-finite: error */
 void pg_vec(pg_out *o, rl_vec3 v);          /* <x, y, z> */
 void pg_fail(pg_out *o, rl_status st, const rl_object *obj, const char *fmt, ...);
-/* A comment line with every byte outside printable ASCII replaced by '?'. */
+/* A comment line; bytes outside printable ASCII, and '*', become '?'. */
 void pg_comment(pg_out *o, const char *text);
 
 /* pg_objects.c */

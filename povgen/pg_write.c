@@ -63,7 +63,7 @@ void pg_comment(pg_out *o, const char *text)
     char buf[256];
     size_t n = 0;
     for (const char *p = text; *p && n + 1 < sizeof buf; p++)
-        buf[n++] = (*p >= 32 && *p < 127) ? *p : '?';
+        buf[n++] = (*p >= 32 && *p < 127 && *p != '*') ? *p : '?'; /* no newline, no block comment */
     buf[n] = 0;
     pg_printf(o, "// %s\n", buf);
 }
