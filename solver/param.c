@@ -73,28 +73,84 @@ bool rl_param_inside(const rl_param_fn *fn, double u, double v, double tol)
            inside1(v, fn->vmin, fn->vmax, fn->vperiod, tol);
 }
 
-/* Sampling rule for nu = nv = 0.  A periodic parameter gets a start every
- * eighth of its period (8 over a full turn: enough for the surfaces of
- * revolution of the book, whose basins are about a quarter turn wide); a
- * non-periodic one gets 7 starts over its range, which is the same density
- * for the book's angle-like parameters (Example 1.8: 1.3 pi in 6 steps).
- * The bench measures what a coarser grid misses. */
-static int grid_rule(double lo, double hi, double m)
+/* Sampling rule for nu = nv = 0, from the domain and the derivative bounds.
+ *
+ * Newton from a start converges to the solutions of its cell when the
+ * surface is close to its tangent plane over the cell: there the
+ * linearization (1.138b) is nearly the surface itself.  The rule takes the
+ * fewest starts along a parameter such that, over every cell between
+ * neighbouring starts, the interval enclosures of both partials p_u and p_v
+ * vary by at most half of their largest magnitude on the surface (they turn
+ * by less than about 30 degrees).  The enclosures come from fn->eval_iv over
+ * the cell in that parameter, at a few sample values of the other, so the
+ * rule sees how fast the surface bends, not just how wide the domain is.
+ * Interval overestimation only adds starts.  At least 3 along each
+ * parameter (the book's nine), at most GRID_MAX; without eval_iv, 7 (the
+ * book's density for angle-like parameters: 1.3 pi in 6 steps). */
+#define GRID_MAX 33
+#define GRID_SAMPLES 9
+
+static double iv_len(const rl_interval c[3])
 {
-    double ext = hi - lo;
-    if (!(ext > 0))
+    double w = 0;
+    for (int i = 0; i < 3; i++)
+        w += rl_iv_width(c[i]) * rl_iv_width(c[i]);
+    return sqrt(w);
+}
+
+/* Enclosures over cell [a, b] of the parameter `along` (0: u, 1: v) at the
+ * other parameter's value `at`. */
+static void cell_partials(const rl_param_fn *fn, int along, double a, double b, double at, rl_interval pu[3],
+                          rl_interval pv[3])
+{
+    rl_interval cell = rl_iv(a, b), pt = rl_iv_point(at), p[3];
+    if (along == 0)
+        fn->eval_iv(fn->ctx, cell, pt, p, pu, pv);
+    else
+        fn->eval_iv(fn->ctx, pt, cell, p, pu, pv);
+}
+
+static int grid_rule(const rl_param_fn *fn, int along)
+{
+    double lo = along ? fn->vmin : fn->umin, hi = along ? fn->vmax : fn->umax;
+    double olo = along ? fn->umin : fn->vmin, ohi = along ? fn->umax : fn->vmax;
+    if (!(hi - lo > 0))
         return 1;
-    if (m > 0) {
-        int n = (int)ceil(8.0 * fmin(ext, m) / m - 1e-9) + 1;
-        return n < 3 ? 3 : n;
+    if (!fn->eval_iv)
+        return 7;
+    /* The scale: the largest |p_u|, |p_v| at sample points of the domain. */
+    double su = 0, sv = 0;
+    for (int i = 0; i < GRID_SAMPLES; i++)
+        for (int j = 0; j < GRID_SAMPLES; j++) {
+            rl_vec3 p, pu, pv;
+            double u = fn->umin + (fn->umax - fn->umin) * i / (GRID_SAMPLES - 1);
+            double v = fn->vmin + (fn->vmax - fn->vmin) * j / (GRID_SAMPLES - 1);
+            fn->eval(fn->ctx, u, v, &p, &pu, &pv);
+            su = fmax(su, rl_v3_len(pu));
+            sv = fmax(sv, rl_v3_len(pv));
+        }
+    if (!(su > 0) || !(sv > 0))
+        return 7;
+    for (int n = 3; n < GRID_MAX; n++) {
+        double h = (hi - lo) / (n - 1);
+        bool flat = true;
+        for (int c = 0; c < n - 1 && flat; c++)
+            for (int j = 0; j < GRID_SAMPLES && flat; j++) {
+                rl_interval pu[3], pv[3];
+                double at = olo + (ohi - olo) * j / (GRID_SAMPLES - 1);
+                cell_partials(fn, along, lo + c * h, lo + (c + 1) * h, at, pu, pv);
+                flat = iv_len(pu) <= 0.5 * su && iv_len(pv) <= 0.5 * sv;
+            }
+        if (flat)
+            return n;
     }
-    return 7;
+    return GRID_MAX;
 }
 
 void rl_param_grid(const rl_param_fn *fn, const rl_param_opts *o, int *nu, int *nv)
 {
-    *nu = o->nu > 0 ? o->nu : grid_rule(fn->umin, fn->umax, fn->uperiod);
-    *nv = o->nv > 0 ? o->nv : grid_rule(fn->vmin, fn->vmax, fn->vperiod);
+    *nu = o->nu > 0 ? o->nu : grid_rule(fn, 0);
+    *nv = o->nv > 0 ? o->nv : grid_rule(fn, 1);
 }
 
 /* i-th of n points over [lo, hi], both ends included (the book's starts);

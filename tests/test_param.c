@@ -395,6 +395,56 @@ static void test_grid_and_args(void **state)
     assert_null(rl_param_method_find("no such method"));
 }
 
+/* The default grid follows the derivative bounds: a nearly flat patch needs the
+ * minimum, a surface that bends k times faster along u needs about k times
+ * the starts along u, and none more along v. */
+static void bend_eval(void *c, double u, double v, rl_vec3 *p, rl_vec3 *pu, rl_vec3 *pv)
+{
+    double k = *(const double *)c;
+    *p = rl_v3(cos(k * u), sin(k * u), v);
+    if (pu)
+        *pu = rl_v3(-k * sin(k * u), k * cos(k * u), 0);
+    if (pv)
+        *pv = rl_v3(0, 0, 1);
+}
+
+static void bend_eval_iv(void *c, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3],
+                         rl_interval pv[3])
+{
+    double k = *(const double *)c;
+    rl_interval ku = rl_iv_mul(rl_iv_point(k), u);
+    p[0] = rl_iv_cos(ku), p[1] = rl_iv_sin(ku), p[2] = v;
+    if (pu) {
+        pu[0] = rl_iv_neg(rl_iv_mul(rl_iv_point(k), rl_iv_sin(ku)));
+        pu[1] = rl_iv_mul(rl_iv_point(k), rl_iv_cos(ku));
+        pu[2] = rl_iv_point(0);
+    }
+    if (pv)
+        pv[0] = rl_iv_point(0), pv[1] = rl_iv_point(0), pv[2] = rl_iv_point(1);
+}
+
+static void test_grid_rule_follows_bending(void **state)
+{
+    (void)state;
+    double k1 = 1, k4 = 4;
+    rl_param_opts o = {.eps = 1e-6};
+    int nu0, nv0, nu1, nv1, nu4, nv4;
+    rl_param_fn flat = {bend_eval, bend_eval_iv, &k1, 0, 0.01, 0, 1, 0, 0}; /* a sliver: nearly flat */
+    rl_param_fn f1 = {bend_eval, bend_eval_iv, &k1, 0, PI, 0, 1, 0, 0};
+    rl_param_fn f4 = {bend_eval, bend_eval_iv, &k4, 0, PI, 0, 1, 0, 0};
+    rl_param_grid(&flat, &o, &nu0, &nv0);
+    rl_param_grid(&f1, &o, &nu1, &nv1);
+    rl_param_grid(&f4, &o, &nu4, &nv4);
+    assert_int_equal(nu0, 3);
+    assert_int_equal(nv0, 3);
+    assert_int_equal(nv1, 3);
+    assert_int_equal(nv4, 3);
+    assert_true(nu1 > 3);
+    printf("grid rule: sliver %dx%d, one half turn %dx%d, two turns %dx%d\n", nu0, nv0, nu1, nv1, nu4, nv4);
+    /* four times the turning: about four times the cells */
+    assert_true(nu4 - 1 >= 3 * (nu1 - 1) && nu4 - 1 <= 5 * (nu1 - 1));
+}
+
 /* ---- seeded properties -------------------------------------------------- */
 
 /* Closed form on the sphere patch: |q + V t - c|^2 = R^2, then (u, v) from
@@ -556,6 +606,7 @@ int main(void)
         cmocka_unit_test(test_wrap),
         cmocka_unit_test(test_merge),
         cmocka_unit_test(test_grid_and_args),
+        cmocka_unit_test(test_grid_rule_follows_bending),
         cmocka_unit_test(test_sphere_interval_finds_all),
         cmocka_unit_test(test_ex18_newton_vs_interval),
     };
