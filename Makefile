@@ -30,6 +30,9 @@ endif
 PNG_CFLAGS := $(shell pkg-config --cflags libpng 2>/dev/null)
 PNG_LIBS   := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)
 CMOCKA_LIBS := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
+# Benchmarks compare against libmuparser (the library a user would pick) when present.
+BENCH_CFLAGS := $(shell pkg-config --exists muparser 2>/dev/null && echo -DHAVE_MUPARSER $$(pkg-config --cflags muparser))
+BENCH_LIBS   := $(shell pkg-config --libs muparser 2>/dev/null)
 
 CFLAGS  ?=
 CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -Wall -Wextra -Werror \
@@ -75,6 +78,10 @@ $(RAYLAB): $(CLI_OBJ) $(TLIB) $(LIB)
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_UTIL_OBJ) $(TLIB) $(LIB)
 	$(CC) $(LDSAN) -o $@ $< $(TEST_UTIL_OBJ) $(TLIB) $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
 
+$(BUILD)/bench/%.o: bench/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(BENCH_CFLAGS) -MMD -MP -c $< -o $@
+
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(TLIB) $(LIB)
 	$(CC) $(LDSAN) -o $@ $< $(TLIB) $(LIB) $(LDLIBS) $(BENCH_LIBS)
 
@@ -89,7 +96,9 @@ test: deps
 validate: deps $(RAYLAB)
 	@RAYLAB=$(RAYLAB) sh tests/validate.sh
 
-bench: $(RAYLAB) $(BENCH_BIN)
+bench:
+	@sh .ci/deps.sh bench
+	@$(MAKE) --no-print-directory $(RAYLAB) $(BENCH_BIN)
 	@RAYLAB=$(RAYLAB) BUILD=$(BUILD) sh bench/run.sh
 
 docs: deps $(RAYLAB)

@@ -1,5 +1,6 @@
 #!/bin/sh
-# Install what the build, the tests and validation need, from Debian only.
+# Install what the build, the tests and validation need, from Debian only
+# (with the argument `bench`: what the benchmarks need too).
 # As root: apt-get update once, then install what is missing.  Otherwise:
 # print the exact command and stop.
 set -e
@@ -8,6 +9,10 @@ command -v povray >/dev/null 2>&1 || need="$need povray"
 pkg-config --exists libpng 2>/dev/null || need="$need libpng-dev"
 pkg-config --exists cmocka 2>/dev/null || need="$need libcmocka-dev"
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
+# `deps.sh bench`: also libmuparser, the anchor of the expression benchmark.
+if [ "${1:-}" = bench ]; then
+  pkg-config --exists muparser 2>/dev/null || need="$need libmuparser-dev"
+fi
 [ -z "$need" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
   echo "deps: installing$need"
