@@ -1,0 +1,27 @@
+/* cmp_impl.h: helpers shared by compare's files (not a public API). */
+#ifndef RL_CMP_IMPL_H
+#define RL_CMP_IMPL_H
+
+#include <stdbool.h>
+
+#include "rl_compare.h"
+#include "rl_trace.h"
+
+bool rl_cmp_is_numeric(const rl_object *o);
+/* True when the line is tangent to quadric k within POV-Ray's rounding of
+ * the discriminant (disc and its error bound returned). */
+bool rl_cmp_quadric_tangent(const rl_scene *s, int k, rl_ray ray, double *disc, double *disc_err);
+/* f at p and the first-order distance |f| / |grad f|; false for kinds with
+ * no equation in p alone (parametric, meshes). */
+bool rl_cmp_residual(const rl_object *o, rl_vec3 p, double *f, double *dist);
+/* First hit with a forced method (NULL: each object's default). */
+bool rl_cmp_first_hit(const rl_scene *s, rl_ray ray, const char *method, rl_hit *h);
+/* Every root on the line over all objects, by the interval method, sorted,
+ * flagged BEHIND / OUTSIDE / CERTIFIED / UNRESOLVED. */
+int rl_cmp_line_roots(const rl_scene *s, rl_ray ray, rl_hit *hits, int max);
+/* The hit is proven: closed form, or certified and not unresolved. */
+bool rl_cmp_hit_certain(const rl_scene *s, const rl_hit *h);
+/* Angle between two directions as lines, radians. */
+double rl_cmp_angle(rl_vec3 a, rl_vec3 b);
+
+#endif

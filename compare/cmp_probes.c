@@ -1,0 +1,327 @@
+/* cmp_probes.c: POV-Ray's trace() results for the scene's rays against the
+ * solver's first hits (docs/validate.md, "probes").
+ *
+ * Per ray: hit/miss agreement; where both hit, the distance between the
+ * points against a tolerance that adds POV-Ray's error for that object
+ * (rl_cmp_pov_error) and the solver's own bound (rl_hit.err); the angle
+ * between the normals against twice the normal's turn over POV-Ray's error
+ * (the local curvature, measured with two neighbour rays).  A disagreement
+ * is settled with the surface's own equation and the interval method; see
+ * attribute(). */
+#include "cmp_impl.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+bool rl_cmp_parse_probe_line(const char *line, rl_pov_hit *ph)
+{
+    memset(ph, 0, sizeof *ph);
+    while (isspace((unsigned char)*line))
+        line++;
+    if (!strncmp(line, "miss", 4)) {
+        for (line += 4; isspace((unsigned char)*line); line++)
+            ;
+        return *line == 0;
+    }
+    double v[6];
+    for (int i = 0; i < 6; i++) {
+        char *end;
+        errno = 0;
+        v[i] = strtod(line, &end);
+        if (end == line || errno == ERANGE || !isfinite(v[i]))
+            return false;
+        line = end;
+    }
+    while (isspace((unsigned char)*line))
+        line++;
+    if (*line)
+        return false;
+    ph->hit = true;
+    ph->p = rl_v3(v[0], v[1], v[2]);
+    ph->n = rl_v3(v[3], v[4], v[5]);
+    return true;
+}
+
+rl_status rl_cmp_read_probes(const char *path, rl_pov_hit **out, int *nout, rl_diag *d)
+{
+    *out = NULL;
+    *nout = 0;
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        rl_diag_set(d, 0, 0, "%s: cannot open", path);
+        return RL_EIO;
+    }
+    rl_pov_hit *ph = NULL;
+    int n = 0, cap = 0, lineno = 0;
+    char *line = NULL;
+    size_t lcap = 0;
+    rl_status st = RL_OK;
+    while (getline(&line, &lcap, f) > 0) {
+        lineno++;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 64;
+            rl_pov_hit *q = realloc(ph, (size_t)cap * sizeof *q);
+            if (!q) {
+                st = RL_ENOMEM;
+                break;
+            }
+            ph = q;
+        }
+        if (!rl_cmp_parse_probe_line(line, &ph[n])) {
+            rl_diag_set(d, lineno, 1, "%s:%d: expected `x y z nx ny nz` or `miss`", path, lineno);
+            st = RL_ESYNTAX;
+            break;
+        }
+        n++;
+    }
+    free(line);
+    fclose(f);
+    if (st != RL_OK) {
+        free(ph);
+        return st;
+    }
+    *out = ph;
+    *nout = n;
+    return RL_OK;
+}
+
+static rl_ray scene_ray(const rl_scene *s, int i)
+{
+    rl_ray r = {s->rays[i].q, s->rays[i].v};
+    return r;
+}
+
+/* The ray's parameter of point p (closest point on the line) and p's
+ * distance from the line. */
+static double ray_param(rl_ray r, rl_vec3 p, double *off)
+{
+    double t = rl_v3_dot(rl_v3_sub(p, r.q), r.v) / rl_v3_len2(r.v);
+    *off = rl_v3_len(rl_v3_sub(p, rl_v3_at(r.q, r.v, t)));
+    return t;
+}
+
+/* Local curvature of the hit's surface: the turn of the normal between the
+ * hit and the hits of two neighbour rays, per unit of distance. */
+static double curvature(const rl_scene *s, rl_ray r, const rl_hit *h)
+{
+    rl_vec3 v = rl_v3_norm(r.v);
+    rl_vec3 a = fabs(v.x) < 0.9 ? rl_v3(1, 0, 0) : rl_v3(0, 1, 0);
+    rl_vec3 e1 = rl_v3_norm(rl_v3_cross(v, a)), e2 = rl_v3_cross(v, e1);
+    double delta = 1e-4 * (1 + rl_v3_len(h->p)), k = 0;
+    rl_vec3 es[2] = {e1, e2};
+    for (int i = 0; i < 2; i++) {
+        rl_ray rr = {rl_v3_madd(r.q, es[i], delta), r.v};
+        rl_hit h2;
+        if (!rl_cmp_first_hit(s, rr, NULL, &h2) || h2.obj != h->obj)
+            continue;
+        double dp = rl_v3_len(rl_v3_sub(h2.p, h->p));
+        if (dp > 0)
+            k = fmax(k, rl_cmp_angle(h->n, h2.n) / dp);
+    }
+    return k;
+}
+
+/* POV-Ray's normals of closed forms differ from the exact ones by up to
+ * 5e-11 rad in the bundled scenes (measured: more than double rounding
+ * explains, origin not traced); the floor is twenty times that. */
+#define RL_CMP_NORMAL_FLOOR 1e-9
+
+typedef struct ray_eval {
+    bool sol_hit;
+    rl_hit hs;
+    double tol;       /* hit-point tolerance */
+} ray_eval;
+
+/* Settle a disagreement on ray i (docs/validate.md, attribution rules).
+ * Returns the blame, and appends the finding with its evidence. */
+static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl_pov_hit *pov, rl_cmp_result *r)
+{
+    rl_ray ray = scene_ray(s, i);
+    rl_hit hc;
+    bool cert_hit = rl_cmp_first_hit(s, ray, "interval", &hc);
+    bool cert_sure = !cert_hit || rl_cmp_hit_certain(s, &hc);
+    char ev_sol[160], ev_cert[200], ev_pov[400];
+    const rl_hit *hs = &ev->hs;
+    if (ev->sol_hit)
+        snprintf(ev_sol, sizeof ev_sol, "solver: %s at t=%.9g [%.9g %.9g %.9g] (err %.2g)",
+                 s->objects[hs->obj].name, hs->t, hs->p.x, hs->p.y, hs->p.z, hs->err);
+    else
+        snprintf(ev_sol, sizeof ev_sol, "solver: miss");
+    if (cert_hit)
+        snprintf(ev_cert, sizeof ev_cert, "interval method: %s at t=%.9g (err %.2g, %s)", s->objects[hc.obj].name,
+                 hc.t, hc.err_t, rl_cmp_hit_certain(s, &hc) ? "certified" : "NOT certified");
+    else
+        snprintf(ev_cert, sizeof ev_cert, "interval method: no root in the bounds (certified miss)");
+
+    /* 1. Is the solver's answer the guaranteed one? */
+    bool solver_right = cert_sure && ev->sol_hit == cert_hit &&
+                        (!cert_hit || (hs->obj == hc.obj && fabs(hs->t - hc.t) * rl_v3_len(ray.v) <=
+                                                                 hs->err + hc.err + ev->tol));
+    if (!cert_sure) {
+        rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_UNKNOWN, "no certified answer",
+                           "%s; %s; POV-Ray: %s", ev_sol, ev_cert, pov->hit ? "hit" : "miss");
+        return RL_BLAME_UNKNOWN;
+    }
+    if (!solver_right) {
+        rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_SOLVER, "the solver's first hit is not the certified one",
+                           "%s; %s", ev_sol, ev_cert);
+        return RL_BLAME_SOLVER;
+    }
+
+    /* 2. The solver is right: what did POV-Ray return, by the equations? */
+    const char *what;
+    int kobj = cert_hit ? hc.obj : -1;
+    rl_hit roots[RL_MAX_HITS];
+    int nr = rl_cmp_line_roots(s, ray, roots, RL_MAX_HITS);
+    if (!pov->hit) {
+        what = "missed a certified hit";
+        snprintf(ev_pov, sizeof ev_pov, "POV-Ray: miss; %s", ev_cert);
+    } else {
+        double off, tp = ray_param(ray, pov->p, &off);
+        /* nearest root on the line, and which object POV-Ray's point lies on */
+        int best = -1;
+        double bd = INFINITY;
+        for (int k = 0; k < nr; k++) {
+            double dd = fabs(roots[k].t - tp) * rl_v3_len(ray.v);
+            if (dd < bd) {
+                bd = dd;
+                best = k;
+            }
+        }
+        char res[160] = "";
+        int rk = best >= 0 ? roots[best].obj : kobj;
+        double f, dist;
+        if (rk >= 0 && rl_cmp_residual(&s->objects[rk], pov->p, &f, &dist))
+            snprintf(res, sizeof res, "; f(POV point) on %s = %.3g, distance to the surface %.3g",
+                     s->objects[rk].name, f, dist);
+        double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, ray, &roots[best]) + roots[best].err : 0;
+        if (best < 0 || bd > tol_k + off) {
+            what = "returned a point on no solution";
+            snprintf(ev_pov, sizeof ev_pov,
+                     "POV-Ray: t=%.9g [%.9g %.9g %.9g], off the ray by %.2g%s; nearest root on the line "
+                     "t=%.9g is %.3g away (allowed %.2g); %s",
+                     tp, pov->p.x, pov->p.y, pov->p.z, off, res, best >= 0 ? roots[best].t : NAN, bd, tol_k, ev_cert);
+        } else if (roots[best].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND)) {
+            what = "returned a root outside the bounds";
+            snprintf(ev_pov, sizeof ev_pov, "POV-Ray: t=%.9g, the root t=%.9g of %s is %s%s; %s", tp,
+                     roots[best].t, s->objects[roots[best].obj].name,
+                     roots[best].flags & RL_HIT_BEHIND ? "behind the ray's start" : "outside its bounds", res,
+                     ev_cert);
+        } else {
+            what = cert_hit && tp > hc.t ? "skipped the first hit" : "returned another root";
+            int rank = 0;
+            for (int k = 0; k <= best; k++)
+                rank += !(roots[k].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND));
+            snprintf(ev_pov, sizeof ev_pov, "POV-Ray: t=%.9g = valid root #%d on %s%s; %s (the certified root POV-Ray skipped)",
+                     tp, rank, s->objects[roots[best].obj].name, res, ev_cert);
+        }
+        if (kobj < 0)
+            kobj = rk;
+    }
+
+    /* 3. Does a known POV-Ray failure explain it?  Numeric objects (its
+     * isosurface and parametric are not guaranteed), or a quadric tangent
+     * within the rounding of POV-Ray's discriminant.  Otherwise POV-Ray's
+     * closed forms cannot be this far off: the input is doctored or the
+     * scene was translated wrongly. */
+    rl_blame b = RL_BLAME_INPUT;
+    char mech[200] = "no POV-Ray failure mode explains it for this kind (closed form): altered input or a wrong translation";
+    if (kobj >= 0 && rl_cmp_is_numeric(&s->objects[kobj])) {
+        b = RL_BLAME_POVRAY;
+        snprintf(mech, sizeof mech, "POV-Ray %s (accuracy %g) is not guaranteed to find the first root",
+                 s->objects[kobj].kind == RL_SURF_PARAMETRIC ? "parametric" : "isosurface",
+                 rl_cmp_accuracy(s, kobj));
+    } else if (kobj >= 0 && s->objects[kobj].kind == RL_SURF_QUADRIC) {
+        double disc, de;
+        if (rl_cmp_quadric_tangent(s, kobj, ray, &disc, &de) && !pov->hit) {
+            b = RL_BLAME_POVRAY;
+            snprintf(mech, sizeof mech, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
+                     disc, de);
+        }
+    }
+    rl_cmp_add_finding(r, "probes", i, -1, -1, b, what, "%s; %s; %s", ev_pov, ev_sol, mech);
+    return b;
+}
+
+rl_status rl_cmp_probes(const rl_scene *s, const rl_pov_hit *ph, int n, rl_cmp_result *r)
+{
+    int nr = s->nrays;
+    if (n != nr)
+        rl_cmp_add_check(r, "probes", "ray count", fabs((double)(n - nr)), 0, 0, 0, 0,
+                         "%d lines for %d rays (must be equal)", n, nr);
+    int m = n < nr ? n : nr;
+    double *ratio = calloc((size_t)m + 1, sizeof *ratio), *dist = calloc((size_t)m + 1, sizeof *dist);
+    double *ang = calloc((size_t)m + 1, sizeof *ang), *aratio = calloc((size_t)m + 1, sizeof *aratio);
+    if (!ratio || !dist || !ang || !aratio) {
+        free(ratio), free(dist), free(ang), free(aratio);
+        return RL_ENOMEM;
+    }
+    int nboth = 0, nagree = 0, nblame[5] = {0};
+    double tol_min = INFINITY, tol_max = 0, atol_max = 0;
+    for (int i = 0; i < m; i++) {
+        rl_ray ray = scene_ray(s, i);
+        ray_eval ev;
+        memset(&ev, 0, sizeof ev);
+        ev.sol_hit = rl_cmp_first_hit(s, ray, NULL, &ev.hs);
+        const rl_pov_hit *pov = &ph[i];
+        if (!ev.sol_hit && !pov->hit) {
+            nagree++;
+            continue;
+        }
+        if (ev.sol_hit) {
+            ev.tol = rl_cmp_pov_error(s, ev.hs.obj, ray, &ev.hs) + ev.hs.err;
+        }
+        if (ev.sol_hit && pov->hit) {
+            double d = rl_v3_len(rl_v3_sub(pov->p, ev.hs.p));
+            if (d <= ev.tol) {
+                nagree++;
+                dist[nboth] = d;
+                ratio[nboth] = d / ev.tol;
+                double e_pov = ev.tol - ev.hs.err;
+                double atol = 2 * curvature(s, ray, &ev.hs) * e_pov + RL_CMP_NORMAL_FLOOR;
+                ang[nboth] = rl_cmp_angle(rl_v3_norm(pov->n), ev.hs.n);
+                aratio[nboth] = ang[nboth] / atol;
+                if (ang[nboth] > atol)
+                    rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_UNKNOWN, "normals differ",
+                                       "angle %.3g rad > %.3g; POV-Ray [%.9g %.9g %.9g], solver [%.9g %.9g %.9g]",
+                                       ang[nboth], atol, pov->n.x, pov->n.y, pov->n.z, ev.hs.n.x, ev.hs.n.y, ev.hs.n.z);
+                tol_min = fmin(tol_min, ev.tol);
+                tol_max = fmax(tol_max, ev.tol);
+                atol_max = fmax(atol_max, atol);
+                nboth++;
+                continue;
+            }
+        }
+        nblame[attribute(s, i, &ev, pov, r)]++;
+    }
+    int unexplained = nblame[RL_BLAME_SOLVER] + nblame[RL_BLAME_INPUT] + nblame[RL_BLAME_UNKNOWN];
+    rl_cmp_add_check(r, "probes", "disagreements", unexplained, 0, 0, 0, 0,
+                     "%d of %d rays agree (hit/miss and point); %d disagree: %d POV-Ray defects, %d solver, "
+                     "%d input, %d unproven (limit 0 not proven to be POV-Ray's)",
+                     nagree, m, m - nagree, nblame[RL_BLAME_POVRAY], nblame[RL_BLAME_SOLVER], nblame[RL_BLAME_INPUT],
+                     nblame[RL_BLAME_UNKNOWN]);
+    rl_cmp_add_check(r, "probes", "POV-Ray defects", nblame[RL_BLAME_POVRAY], 0, INFINITY, 0, 0,
+                     "%d rays where POV-Ray is proven wrong (WARN when any; listed below)", nblame[RL_BLAME_POVRAY]);
+    if (nboth > 0) {
+        rl_cmp_stats_t sd, sr, sa, sar;
+        rl_cmp_stats(dist, nboth, &sd);
+        rl_cmp_stats(ratio, nboth, &sr);
+        rl_cmp_stats(ang, nboth, &sa);
+        rl_cmp_stats(aratio, nboth, &sar);
+        rl_cmp_add_check(r, "probes", "hit distance / tolerance", sr.max, 1, 1, 0, 0.05,
+                         "max %.3g, p95 %.3g, RMS %.3g over %d hits; tolerance per ray = POV-Ray error "
+                         "(accuracy, or rounding of its closed form) + solver err = %.3g .. %.3g; worst ratio %.3g "
+                         "(limit 1)",
+                         sd.max, sd.p95, sd.rms, nboth, tol_min, tol_max, sr.max);
+        rl_cmp_add_check(r, "probes", "normal angle / tolerance", sar.max, 1, 1, 0, 0.05,
+                         "max %.3g rad, p95 %.3g, RMS %.3g; tolerance per ray = 2 x curvature x POV-Ray error "
+                         "+ %.0e (floor), up to %.3g rad; worst ratio %.3g (limit 1)",
+                         sa.max, sa.p95, sa.rms, RL_CMP_NORMAL_FLOOR, atol_max, sar.max);
+    }
+    free(ratio), free(dist), free(ang), free(aratio);
+    return RL_OK;
+}
