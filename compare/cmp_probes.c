@@ -199,7 +199,14 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
             snprintf(res, sizeof res, "; f(POV point) on %s = %.3g, distance to the surface %.3g",
                      s->objects[rk].name, f, dist);
         double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, ray, &roots[best]) + roots[best].err : 0;
-        if (best < 0 || bd > tol_k + off) {
+        bool first = best >= 0 && cert_hit && roots[best].obj == hc.obj && fabs(roots[best].t - hc.t) <= hc.err_t + roots[best].err_t;
+        if (first && bd > tol_k + off) {
+            what = "returned the first hit beyond its accuracy";
+            snprintf(ev_pov, sizeof ev_pov,
+                     "POV-Ray: t=%.9g [%.9g %.9g %.9g]%s; the certified first root t=%.9g is %.3g away "
+                     "(allowed %.2g by its accuracy)",
+                     tp, pov->p.x, pov->p.y, pov->p.z, res, hc.t, bd, tol_k);
+        } else if (best < 0 || bd > tol_k + off) {
             what = "returned a point on no solution";
             snprintf(ev_pov, sizeof ev_pov,
                      "POV-Ray: t=%.9g [%.9g %.9g %.9g], off the ray by %.2g%s; nearest root on the line "
