@@ -14,6 +14,7 @@ typedef struct pg_out {
     const rl_scene *s;
     double radius;         /* half-diagonal of the extent: sizes thin things */
     rl_vec3 lo, hi;        /* extent */
+    bool picture;          /* beauty pass: numeric accuracy for pictures */
 } pg_out;
 
 #if defined(__GNUC__)

@@ -301,11 +301,16 @@ static void pg_clip(pg_out *o, const rl_bounds *b, bool skip_box)
     pg_printf(o, "%s }\n", n > 1 ? " }" : "");
 }
 
-static double pg_tolerance(const rl_scene *s, const rl_object *obj, bool parametric)
+static double pg_tolerance(const pg_out *o, const rl_object *obj, bool parametric)
 {
+    const rl_scene *s = o->s;
     if (obj->accuracy > 0)
         return obj->accuracy;
     double eps = obj->eps > 0 ? obj->eps : s->defaults.eps > 0 ? s->defaults.eps : 1e-6;
+    /* a picture needs no more than POV-Ray's default (five times faster
+     * on a parametric than 1e-6); the data passes keep the scene's */
+    if (o->picture)
+        return fmax(eps, 1e-3);
     /* POV-Ray's parametric keeps its (u, v) patches on a 32-deep stack with
      * no depth check: below 1e-6 it overruns (docs/povgen.md) */
     if (parametric && eps < 1e-6)
@@ -335,7 +340,7 @@ static void decl_numeric(pg_out *o, int k, const rl_object *obj)
         }
     }
     bool param = obj->kind == RL_SURF_PARAMETRIC;
-    double acc = pg_tolerance(s, obj, param);
+    double acc = pg_tolerance(o, obj, param);
     if (param && !obj->bounds.has_box) {
         /* POV-Ray offsets its patch bounds by -accuracy: keep them inside */
         double pad = 2 * acc + 1e-9 * rl_v3_len(rl_v3_sub(hi, lo));

@@ -80,14 +80,16 @@ static void pass_beauty(pg_out *o, const rl_view *v)
         rl_vec3 end = rl_scene_first_hit(s, r, &topts, &hit, NULL)
                           ? hit.p
                           : rl_v3_madd(r.q, rl_v3_norm(r.v), 2 * o->radius + rl_v3_len(rl_v3_sub(r.q, o->lo)));
-        if (!(rl_v3_len(rl_v3_sub(end, r.q)) > 1e-9 * o->radius))
+        /* a ray from the eye is seen end on: it would only cover the view */
+        if (!(rl_v3_len(rl_v3_sub(end, r.q)) > 1e-9 * o->radius) ||
+            rl_v3_len(rl_v3_sub(r.q, v->location)) < 0.01 * o->radius)
             continue;
         pg_printf(o, "cylinder { ");
         pg_vec(o, r.q);
         pg_printf(o, ", ");
         pg_vec(o, end);
         pg_printf(o, ", ");
-        pg_num(o, 0.004 * o->radius);
+        pg_num(o, 0.0015 * o->radius);
         pg_printf(o, " no_shadow texture { pigment { rgb <1, 0.8, 0.1> } finish { ambient 0.3 emission 0.4 } } }\n");
     }
 }
@@ -342,7 +344,7 @@ rl_status rl_povgen_write(FILE *f, const rl_scene *s, const rl_povgen_opts *opts
 {
     if (!f || !s || !opts)
         return RL_EINVAL;
-    pg_out o = {.f = f, .st = RL_OK, .diag = diag, .s = s};
+    pg_out o = {.f = f, .st = RL_OK, .diag = diag, .s = s, .picture = opts->pass == RL_PASS_BEAUTY};
     rl_povgen_extent(s, &o.lo, &o.hi);
     o.radius = 0.5 * rl_v3_len(rl_v3_sub(o.hi, o.lo));
     if (!(o.radius > 0))

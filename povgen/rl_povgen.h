@@ -36,7 +36,9 @@
 #include "rl_vec.h"
 
 typedef enum rl_pov_pass {
-    RL_PASS_BEAUTY,      /* documentation picture: lights, materials */
+    RL_PASS_BEAUTY,      /* documentation picture: lights, materials, the
+                            scene's rays to their first hit; numeric
+                            surfaces at accuracy >= 1e-3 */
     RL_PASS_POSITION,    /* world x,y,z of the first hit as linear colour */
     RL_PASS_OBJECT,      /* flat colour per object: rl_povgen_object_color */
     RL_PASS_SHADOW,      /* receivers white, one light, casters no_image */
