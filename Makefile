@@ -96,6 +96,10 @@ test: deps
 validate: deps $(RAYLAB)
 	@RAYLAB=$(RAYLAB) sh tests/validate.sh
 
+# Keep the last validation's results as the baseline the report compares with.
+baseline:
+	@sh tests/validate.sh --baseline
+
 bench:
 	@sh .ci/deps.sh bench
 	@$(MAKE) --no-print-directory $(RAYLAB) $(BENCH_BIN)

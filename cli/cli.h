@@ -32,5 +32,7 @@ bool cli_is_help(const char *arg);
 int rl_cmd_rays(int argc, char **argv);
 int rl_cmd_intersect(int argc, char **argv);
 int rl_cmd_check(int argc, char **argv);
+int rl_cmd_povgen(int argc, char **argv);
+int rl_cmd_compare(int argc, char **argv);
 
 #endif

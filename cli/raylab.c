@@ -5,8 +5,6 @@
 
 #include "cli.h"
 
-int rl_cmd_povgen(int argc, char **argv);
-
 typedef struct command {
     const char *name;
     int (*run)(int argc, char **argv);
@@ -18,6 +16,7 @@ static const command commands[] = {
     {"intersect", rl_cmd_intersect, "trace one ray, optionally with its reflected and refracted rays"},
     {"check", rl_cmd_check, "evaluate the scenes' expect entries"},
     {"povgen", rl_cmd_povgen, "write the scene as POV-Ray SDL, one pass at a time"},
+    {"compare", rl_cmd_compare, "compare POV-Ray's outputs with the solver's predictions"},
 };
 
 static void usage(FILE *f)
