@@ -304,13 +304,16 @@ static void pg_clip(pg_out *o, const rl_bounds *b, bool skip_box)
 static double pg_tolerance(const pg_out *o, const rl_object *obj, bool parametric)
 {
     const rl_scene *s = o->s;
-    if (obj->accuracy > 0)
-        return obj->accuracy;
-    double eps = obj->eps > 0 ? obj->eps : s->defaults.eps > 0 ? s->defaults.eps : 1e-6;
+    double eps = obj->accuracy > 0 ? obj->accuracy
+                 : obj->eps > 0    ? obj->eps
+                 : s->defaults.eps > 0 ? s->defaults.eps
+                                       : 1e-6;
     /* a picture needs no more than POV-Ray's default (five times faster
      * on a parametric than 1e-6); the data passes keep the scene's */
     if (o->picture)
         return fmax(eps, 1e-3);
+    if (obj->accuracy > 0)
+        return obj->accuracy;
     /* POV-Ray's parametric keeps its (u, v) patches on a 32-deep stack with
      * no depth check: below 1e-6 it overruns (docs/povgen.md) */
     if (parametric && eps < 1e-6)
