@@ -805,7 +805,11 @@ static sc_ref ref18(const ray *r, bool printed)
             fill18(&s, t2, u, &so[ns++]);
             so[ns - 1].touch = so[ns - 2].touch = D <= 1e-15L * B * B;
         }
-        return first_of(so, ns, r);
+        sc_ref o = first_of(so, ns, r);
+        for (int i = 0; o.hit && i < ns; i++)
+            if (so[i].t == o.t)
+                normal18(printed, so[i].u, so[i].v, o.n);
+        return o;
     }
     ld y1 = l->q[1] + l->v[1] * ta, y2 = l->q[1] + l->v[1] * tb;
     if (tb == INFINITY)
