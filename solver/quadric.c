@@ -226,12 +226,151 @@ void rl_quadric_line(const rl_quadric *Q, rl_ray r, double *a, double *b, double
     line_coeffs(Q, r, a, b, c, &ma, &mb, &mc);
 }
 
+/* Double-double arithmetic (hi + lo, |lo| <= u |hi|): the line coefficients
+ * and the discriminant are computed to about 2^-104, from the ray's own q
+ * and V.
+ *
+ * Why: from an origin at distance R the coefficients carry rounding of
+ * order u R^2 that cancels in d = b^2 - a c, and near tangency
+ * (d = delta b^2) a root's relative error is u / sqrt(delta) even from a
+ * near origin.  In plain double both reach 1e-11; in double-double they are
+ * squared away, and only the final rounding of t to double remains.  The
+ * error-free products use fma, exact in IEEE arithmetic. */
+typedef struct dd { double hi, lo; } dd;
+
+static dd dd_two_sum(double a, double b)
+{
+    double s = a + b, bb = s - a;
+    dd r = {s, (a - (s - bb)) + (b - bb)};
+    return r;
+}
+
+static dd dd_norm(double hi, double lo)
+{
+    double s = hi + lo;
+    dd r = {s, lo - (s - hi)};
+    return r;
+}
+
+static dd dd_add(dd a, dd b)
+{
+    dd s = dd_two_sum(a.hi, b.hi);
+    return dd_norm(s.hi, s.lo + a.lo + b.lo);
+}
+
+static dd dd_prod(double a, double b)
+{
+    double p = a * b;
+    dd r = {p, fma(a, b, -p)};
+    return r;
+}
+
+static dd dd_mul_d(dd a, double b)
+{
+    dd p = dd_prod(a.hi, b);
+    return dd_norm(p.hi, p.lo + a.lo * b);
+}
+
+static dd dd_mul(dd a, dd b)
+{
+    dd p = dd_prod(a.hi, b.hi);
+    return dd_norm(p.hi, p.lo + a.hi * b.lo + a.lo * b.hi);
+}
+
+static dd dd_neg(dd a)
+{
+    dd r = {-a.hi, -a.lo};
+    return r;
+}
+
+static dd dd_div(dd a, dd b)
+{
+    double q1 = a.hi / b.hi;
+    dd r = dd_add(a, dd_neg(dd_mul_d(b, q1)));
+    double q2 = r.hi / b.hi;
+    return dd_norm(q1, q2);
+}
+
+static dd dd_sqrt(dd a)
+{
+    if (!(a.hi > 0)) {
+        dd z = {0, 0};
+        return z;
+    }
+    double s = sqrt(a.hi);
+    dd e = dd_add(a, dd_neg(dd_prod(s, s)));
+    return dd_norm(s, e.hi / (2 * s));
+}
+
+/* u F11 w in double-double. */
+static dd dd_form(const double A[3][3], rl_vec3 u, rl_vec3 w)
+{
+    double uu[3] = {u.x, u.y, u.z}, ww[3] = {w.x, w.y, w.z};
+    dd s = {0, 0};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (A[i][j] != 0)
+                s = dd_add(s, dd_mul_d(dd_prod(uu[i], A[i][j]), ww[j]));
+    return s;
+}
+
+static dd dd_dot(rl_vec3 a, rl_vec3 b)
+{
+    return dd_add(dd_add(dd_prod(a.x, b.x), dd_prod(a.y, b.y)), dd_prod(a.z, b.z));
+}
+
 int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
 {
-    double a, b, c, ma, mb, mc;
-    line_coeffs(Q, r, &a, &b, &c, &ma, &mb, &mc);
-    /* 9 products and 12 sums at most per coefficient: gamma_16 covers it,
-     * plus the error of the input numbers themselves (one ulp each). */
-    const double g = 20 * U;
-    return rl_quadratic_solve(a, b, c, g * ma, g * mb, g * mc, t, err, tangent);
+    if (tangent)
+        *tangent = false;
+    double a0, b0, c0, ma, mb, mc;
+    line_coeffs(Q, r, &a0, &b0, &c0, &ma, &mb, &mc);
+    if (!isfinite(a0) || !isfinite(b0) || !isfinite(c0))
+        return 0;
+    dd a = dd_form(Q->A, r.v, r.v);
+    dd b = dd_add(dd_form(Q->A, r.v, r.q), dd_dot(Q->b, r.v));
+    dd c = dd_add(dd_add(dd_form(Q->A, r.q, r.q), dd_mul_d(dd_dot(Q->b, r.q), 2)), dd_neg(dd_prod(Q->D, 1)));
+    /* Error of each coefficient: ~16 double-double operations on terms of
+     * the magnitudes m*; g2 covers them with a wide margin. */
+    const double g2 = 64 * U * U;
+    double ea = g2 * ma, eb = g2 * mb, ec = g2 * mc;
+    if (fabs(a.hi) <= ea && fabs(b.hi) <= eb && fabs(c.hi) <= ec)
+        return 0; /* the line lies in the surface: no isolated crossing */
+    if (fabs(a.hi) <= ea) {
+        /* Linear: 2 b t + c = 0 (a ray along a cylinder's axis, parallel to
+         * a cone's generator, along a paraboloid's axis). */
+        if (fabs(b.hi) <= eb)
+            return 0;
+        dd tt = dd_div(dd_neg(c), dd_mul_d(b, 2));
+        t[0] = tt.hi;
+        err[0] = (ec + 2 * eb * fabs(t[0])) / fabs(2 * b.hi) + U * fabs(t[0]);
+        return isfinite(t[0]) ? 1 : 0;
+    }
+    dd d = dd_add(dd_mul(b, b), dd_neg(dd_mul(a, c)));
+    double ed = 2 * fabs(b.hi) * eb + fabs(a.hi) * ec + fabs(c.hi) * ea + 8 * U * U * (b.hi * b.hi + fabs(a.hi * c.hi));
+    if (d.hi < 0 && -d.hi > ed)
+        return 0;
+    if (d.hi <= ed) {
+        /* Tangent within (double-double) rounding: one double root, a hit. */
+        dd tt = dd_div(dd_neg(b), a);
+        t[0] = tt.hi;
+        err[0] = sqrt((d.hi > 0 ? d.hi : 0) + ed) / fabs(a.hi) + U * fabs(t[0]);
+        if (tangent)
+            *tangent = true;
+        return 1;
+    }
+    dd sd = dd_sqrt(d);
+    dd q = dd_neg(b.hi >= 0 ? dd_add(b, sd) : dd_add(b, dd_neg(sd)));
+    double r1 = dd_div(q, a).hi, r2 = dd_div(c, q).hi;
+    if (r1 > r2) {
+        double tmp = r1;
+        r1 = r2;
+        r2 = tmp;
+    }
+    t[0] = r1;
+    t[1] = r2;
+    /* First order in the coefficient errors, plus the rounding to double. */
+    for (int i = 0; i < 2; i++)
+        err[i] = (ec + 2 * eb * fabs(t[i]) + ea * t[i] * t[i]) / (2 * sd.hi) + U * fabs(t[i]);
+    return 2;
 }

@@ -21,11 +21,14 @@
  *                                     sorted, each with an error bound in t;
  *                                     returns 0, 1 or 2
  *
- * Error model: every coefficient is computed with its magnitude (the same sum
- * of absolute values); the rounding error of a, b, c is bounded by
- * gamma_n times those magnitudes, and propagated to d and to each root to
- * first order.  A negative d within its error is the tangent case: one
- * double root, a hit (POV-Ray misses these), flagged tangent.
+ * Error model: rl_quadric_roots computes a, b, c and d in double-double
+ * (about 2^-104) from the ray's own q and V, so neither a far origin nor a
+ * near-tangent ray loses digits; each coefficient's error is bounded by a
+ * multiple of u^2 times its magnitude (the same sum over |terms|), propagated
+ * to d and to each root to first order, plus the final rounding of t to
+ * double.  A negative d within its error is the tangent case: one double
+ * root, a hit (POV-Ray misses these), flagged tangent.  rl_quadric_line and
+ * rl_quadratic_solve are the plain double versions (the book's numbers).
  */
 #ifndef RL_QUADRIC_H
 #define RL_QUADRIC_H

@@ -133,9 +133,14 @@ static void test_kind_table(void **state)
         {"cylinder along axis (a = 0)", cyl, {{0.5, 5, 0}, {0, -1, 0}}, 0, NAN, NAN, false},
         {"cylinder across", cyl, {{-3, 7, 0}, {1, 0, 0}}, 2, 2, 4, false},
         {"cylinder tangent", cyl, {{-3, 7, 1}, {1, 0, 0}}, 1, 3, NAN, true},
-        {"cone along its surface line", cone, {{-2, -2, 0}, {1, 1, 0}}, 0, NAN, NAN, false},
+        /* cos^2(45 deg) rounds up, so the cone as stored is a hair narrower
+         * than the generator: f = (2 cos^2 - 1)(t - 2)^2 along this line, a
+         * double root at the apex, which double-double arithmetic sees. */
+        {"cone along a generator through the apex", cone, {{-2, -2, 0}, {1, 1, 0}}, 1, 2, NAN, true},
         {"cone across both nappes", cone, {{-5, 1, 0}, {1, 0, 0}}, 2, 4, 6, false},
-        {"cone parallel to a generator (a = 0)", cone, {{-1, 0, 0}, {1, 1, 0}}, 1, 0.5, NAN, false},
+        /* a = 2 cos^2 - 1 = 2.2e-16 for the stored cone, not 0: the second
+         * root is real but near t = 1e16, beyond any scene. */
+        {"cone parallel to a generator (a ~ 0)", cone, {{-1, 0, 0}, {1, 1, 0}}, 2, 0.5, NAN, false},
         {"paraboloid along axis (a = 0, linear)", par, {{0, 5, 0}, {0, -1, 0}}, 1, 5, NAN, false},
         {"paraboloid across", par, {{-5, 4, 0}, {1, 0, 0}}, 2, 3, 7, false},
         {"hyperboloid waist", hyp, {{-5, 0, 0}, {1, 0, 0}}, 2, 4, 6, false},
