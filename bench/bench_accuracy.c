@@ -1013,7 +1013,12 @@ static int check_numeric(const char *dir, int which, int n)
                 }
                 dist = (double)sqrtl(d2);
                 dists[nd++] = dist;
-                double ang = (double)acosl(fminl(1, fabsl(dn)));
+                /* atan2 of |cross| and |dot|: acos near 1 would report the
+                 * rounding of unit vectors (1e-16) as an angle of 1e-8 */
+                ld cx = h[i].n[1] * e[i].n[2] - h[i].n[2] * e[i].n[1];
+                ld cy = h[i].n[2] * e[i].n[0] - h[i].n[0] * e[i].n[2];
+                ld cz = h[i].n[0] * e[i].n[1] - h[i].n[1] * e[i].n[0];
+                double ang = (double)atan2l(sqrtl(cx * cx + cy * cy + cz * cz), fabsl(dn));
                 if (ang > maxang)
                     maxang = ang;
                 if (dist > 1e-9)

@@ -43,7 +43,9 @@ static int hits_of(ctx *c, rl_hit *h, int max, rl_trace_stats *st)
     if (c->only < 0)
         return rl_scene_all_hits(c->s, c->ray, &c->opts, h, max, st);
     rl_hit buf[RL_MAX_HITS];
-    int n = rl_object_line_hits(c->s, c->only, c->ray, &c->opts, buf, RL_MAX_HITS, st), m = 0;
+    rl_trace_opts all = c->opts;
+    all.first_only = max > 1 ? false : all.first_only;
+    int n = rl_object_line_hits(c->s, c->only, c->ray, &all, buf, RL_MAX_HITS, st), m = 0;
     for (int i = 0; i < n && m < max; i++)
         if (!(buf[i].flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE)))
             h[m++] = buf[i];

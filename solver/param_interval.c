@@ -20,16 +20,32 @@
  *
  * The bisection cuts the side with the largest width times the largest
  * |column| of F'(X), i.e. the variable that moves F the most.
+ *
+ * Order and budget.  Boxes are taken best-first by their lowest t (a heap),
+ * so the earliest solutions are settled first; a first-hit query
+ * (opts->first_only) stops as soon as no box left can hold anything before
+ * the first solution found.  A box is given up as unresolved once it is
+ * smaller than the resolution floor max(eps, 1e-10 x the surface's size)
+ * in units of F: near a tangency the boxes along the touching curve would
+ * otherwise eat the whole budget (seen: 200000 boxes spent at a grazing
+ * point at t = 13 while a clean crossing at t = 0.08 waited).
+ *
+ * Narrowing.  A certified box is shrunk by Krawczyk steps while they gain,
+ * then the solution is polished by point Newton inside it and proven again
+ * on a tiny box around the polished point (epsilon-inflation), so the
+ * reported t is good to rounding and err is a proven bound, not the width
+ * at which Krawczyk's linear phase stalled.
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "param_impl.h"
 #include "rl_linalg.h"
 #include "rl_status.h"
 
 #define IV_DEFAULT_BUDGET 200   /* thousands of boxes */
-#define IV_STACK 2048
+#define IV_HEAP_MAX (1u << 20)   /* boxes waiting at once (48 MiB) */
 #define IV_INFLATE 0.02
 #define IV_NARROW_ITER 40
 
@@ -140,7 +156,7 @@ static box inflate(const box *X)
 
 static double max3(const double s[3]) { return fmax(s[0], fmax(s[1], s[2])); }
 
-/* Narrow a box proven to hold one solution until it is eps wide. */
+/* Narrow a box proven to hold exactly one solution. */
 static void narrow(const ctx *c, box *X, double eps)
 {
     for (int n = 0; n < IV_NARROW_ITER; n++) {
@@ -149,14 +165,57 @@ static void narrow(const ctx *c, box *X, double eps)
         enclose(c, X, F, M);
         scaled_widths(X, M, s);
         if (max3(s) <= eps && rl_iv_width(X->x[0]) <= eps)
-            return;
+            break;
         box K;
         if (krawczyk(c, X, M, &K) == K_FAIL)
-            return;
+            break;
         scaled_widths(&K, M, s2);
         *X = K;
         if (max3(s2) > 0.5 * max3(s))
-            return; /* rounding floor: no more digits to gain */
+            break; /* linear phase or rounding floor: polish instead */
+    }
+    /* Point Newton from the middle, kept inside X (the unique solution is
+     * there, and Newton converges to it from close enough). */
+    double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
+    for (int it = 0; it < 12; it++) {
+        rl_vec3 p, pu, pv;
+        c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
+        c->st->evals++;
+        double F[3] = {p.x - c->q.x - c->V.x * x[0], p.y - c->q.y - c->V.y * x[0], p.z - c->q.z - c->V.z * x[0]};
+        double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, rhs[3] = {-F[0], -F[1], -F[2]}, dx[3];
+        if (rl_solve3(J, rhs, dx, NULL) != RL_OK)
+            return;
+        double y[3] = {x[0] + dx[0], x[1] + dx[1], x[2] + dx[2]};
+        for (int k = 0; k < 3; k++)
+            if (!rl_iv_contains(X->x[k], y[k]))
+                return; /* left the proven box: keep the box as it is */
+        bool small = true;
+        for (int k = 0; k < 3; k++) {
+            small = small && fabs(dx[k]) <= 4 * 2.220446049250313e-16 * (fabs(y[k]) + 1e-300);
+            x[k] = y[k];
+        }
+        if (small)
+            break;
+    }
+    /* Prove a tiny box around x: K(B) inside B means a solution in B, the
+     * one solution of X.  Grow B until it works or reaches X. */
+    for (double r = 8 * 2.220446049250313e-16; r < 1; r *= 16) {
+        box B;
+        bool whole = true;
+        for (int k = 0; k < 3; k++) {
+            double d = r * (fabs(x[k]) + 1e-3 * (rl_iv_width(X->x[k]) + 1e-300));
+            B.x[k] = rl_iv_intersect(rl_iv(x[k] - d, x[k] + d), X->x[k]);
+            whole = whole && B.x[k].lo <= X->x[k].lo && B.x[k].hi >= X->x[k].hi;
+        }
+        if (whole)
+            return;
+        rl_interval F[3], M[9];
+        box K;
+        enclose(c, &B, F, M);
+        if (krawczyk(c, &B, M, &K) == K_UNIQUE) {
+            *X = K;
+            return;
+        }
     }
 }
 
@@ -175,6 +234,44 @@ static int emit(const ctx *c, const box *X, int flags, double t0, double t1, dou
         .start = -1,
     };
     return rl_param_insert(sols, n, max, &s, o->merge_tol, c->st);
+}
+
+/* An unresolved box joins an unresolved solution it touches in t (within
+ * gap): along a near-tangency the undecided boxes form one stretch of the
+ * ray, reported once as its hull (t its middle, err half its length), with
+ * the (u, v) of the box nearest to the surface. */
+static int emit_unresolved(const ctx *c, const box *X, double t0, double t1, double eps, double gap,
+                           const rl_param_opts *o, rl_param_sol *sols, int n, int max)
+{
+    double lo = X->x[0].lo, hi = X->x[0].hi;
+    for (int i = 0; i < n; i++) {
+        if (!(sols[i].flags & RL_PSOL_UNRESOLVED))
+            continue;
+        double a = sols[i].t - sols[i].err, b = sols[i].t + sols[i].err;
+        if (lo > b + gap || hi < a - gap)
+            continue;
+        double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])}, F[3];
+        double J = rl_param_residual(c->fn, c->q, c->V, x, F, NULL, NULL, c->st);
+        if (J < sols[i].J && rl_param_inside(c->fn, x[1], x[2], eps)) {
+            rl_param_wrap(c->fn, &x[1], &x[2]);
+            sols[i].u = x[1], sols[i].v = x[2], sols[i].J = J;
+        }
+        a = fmin(a, lo), b = fmax(b, hi);
+        sols[i].t = 0.5 * (a + b);
+        sols[i].err = 0.5 * (b - a);
+        if (c->st)
+            c->st->merged++;
+        for (int k = i; k + 1 < n && sols[k].t > sols[k + 1].t; k++) {
+            rl_param_sol tmp = sols[k];
+            sols[k] = sols[k + 1], sols[k + 1] = tmp;
+        }
+        for (int k = i; k > 0 && sols[k - 1].t > sols[k].t; k--) {
+            rl_param_sol tmp = sols[k];
+            sols[k] = sols[k - 1], sols[k - 1] = tmp;
+        }
+        return n;
+    }
+    return emit(c, X, RL_PSOL_UNRESOLVED, t0, t1, eps, o, sols, n, max);
 }
 
 /* [t0, t1] cut to where the ray is inside the enclosure of the surface. */
@@ -200,6 +297,65 @@ static bool clip_span(const ctx *c, double *t0, double *t1)
     return !rl_iv_is_empty(T);
 }
 
+/* A binary min-heap of boxes by their lowest t. */
+typedef struct heap {
+    box *b;
+    size_t n, cap;
+} heap;
+
+static bool heap_push(heap *h, box x)
+{
+    if (h->n == h->cap) {
+        size_t cap = h->cap ? 2 * h->cap : 256;
+        if (cap > IV_HEAP_MAX)
+            return false;
+        box *nb = realloc(h->b, cap * sizeof *nb);
+        if (!nb)
+            return false;
+        h->b = nb;
+        h->cap = cap;
+    }
+    size_t i = h->n++;
+    while (i > 0) {
+        size_t p = (i - 1) / 2;
+        if (h->b[p].x[0].lo <= x.x[0].lo)
+            break;
+        h->b[i] = h->b[p];
+        i = p;
+    }
+    h->b[i] = x;
+    return true;
+}
+
+static bool heap_pop(heap *h, box *out)
+{
+    if (h->n == 0)
+        return false;
+    *out = h->b[0];
+    box last = h->b[--h->n];
+    size_t i = 0;
+    for (;;) {
+        size_t l = 2 * i + 1, r = l + 1, m = i;
+        double key = last.x[0].lo;
+        if (l < h->n && h->b[l].x[0].lo < key)
+            m = l, key = h->b[l].x[0].lo;
+        if (r < h->n && h->b[r].x[0].lo < key)
+            m = r;
+        if (m == i)
+            break;
+        h->b[i] = h->b[m];
+        i = m;
+    }
+    if (h->n)
+        h->b[i] = last;
+    return true;
+}
+
+static void heap_free(heap *h)
+{
+    free(h->b);
+}
+
 static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0, double t1,
                           const rl_param_opts *opts, rl_param_sol *sols, int max,
                           rl_param_stats *stats)
@@ -215,15 +371,31 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     if (!isfinite(a) || !isfinite(b))
         return -RL_EINVAL;
     long budget = 1000L * o.max_iter;
-    static const int unres = RL_PSOL_UNRESOLVED;
-    box stack[IV_STACK];
-    int top = 0, n = 0;
-    stack[top++] = (box){{rl_iv(a, b), rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}};
-    while (top > 0) {
-        box X = stack[--top];
+    /* The resolution floor, in units of F (distances): below it a box is
+     * reported unresolved rather than cut again. */
+    double size = 0;
+    {
+        rl_interval P[3];
+        fn->eval_iv(fn->ctx, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax), P, NULL, NULL);
+        for (int i = 0; i < 3; i++)
+            size = fmax(size, rl_iv_width(P[i]));
+    }
+    double floor_ = fmax(o.eps, 1e-10 * (isfinite(size) && size > 0 ? size : 1));
+    double gap = 16 * floor_ / fmax(rl_v3_len(V), 1e-300);
+    heap h = {0};
+    int n = 0;
+    double stop_t = INFINITY;   /* first_only: nothing after this matters */
+    if (!heap_push(&h, (box){{rl_iv(a, b), rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}})) {
+        heap_free(&h);
+        return -RL_ENOMEM;
+    }
+    box X;
+    while (heap_pop(&h, &X)) {
+        if (X.x[0].lo > stop_t)
+            break; /* best-first: every box left starts later */
         if (c.st->iters >= budget) {
             c.st->truncated = true;
-            n = emit(&c, &X, unres, t0, t1, o.eps, &o, sols, n, max);
+            n = emit_unresolved(&c, &X, t0, t1, o.eps, gap, &o, sols, n, max);
             continue;
         }
         c.st->iters++;
@@ -236,7 +408,10 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
         int r = krawczyk(&c, &E, M, &K);
         if (r == K_UNIQUE) {
             narrow(&c, &K, o.eps);
+            int before = n;
             n = emit(&c, &K, RL_PSOL_CERTIFIED, t0, t1, o.eps, &o, sols, n, max);
+            if (o.first_only && n > before)
+                stop_t = fmin(stop_t, K.x[0].hi);
             continue;
         }
         if (r == K_NONE)
@@ -250,18 +425,26 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
         }
         double s[3];
         scaled_widths(&X, M, s);
-        if (max3(s) <= o.eps || top + 2 > IV_STACK) {
-            n = emit(&c, &X, unres, t0, t1, o.eps, &o, sols, n, max);
-            continue;
-        }
         int k = s[0] >= s[1] && s[0] >= s[2] ? 0 : s[1] >= s[2] ? 1 : 2;
         double m = rl_iv_mid(X.x[k]);
+        bool splittable = m > X.x[k].lo && m < X.x[k].hi;
+        if (max3(s) <= floor_ || !splittable) {
+            int before = n;
+            n = emit_unresolved(&c, &X, t0, t1, o.eps, gap, &o, sols, n, max);
+            if (o.first_only && n > before)
+                stop_t = fmin(stop_t, X.x[0].hi);
+            continue;
+        }
         box lo = X, hi = X;
         lo.x[k].hi = m;
         hi.x[k].lo = m;
-        stack[top++] = hi;
-        stack[top++] = lo;
+        if (!heap_push(&h, lo) || !heap_push(&h, hi)) {
+            /* out of memory: what cannot be searched is reported, not lost */
+            c.st->truncated = true;
+            n = emit_unresolved(&c, &X, t0, t1, o.eps, gap, &o, sols, n, max);
+        }
     }
+    heap_free(&h);
     return n;
 }
 

@@ -66,6 +66,8 @@ typedef struct rl_param_opts {
                           error bounds, 4 (err_i + err_j) + rounding */
     bool damped;       /* newton: Levenberg-Marquardt step where a Newton step would
                           raise J; false: the book's undamped iteration */
+    bool first_only;   /* interval: a first-hit query; stop once the earliest
+                          solution is certified (or found unresolved) */
 } rl_param_opts;
 
 enum { RL_PSOL_OUTSIDE = 1, RL_PSOL_CERTIFIED = 2, RL_PSOL_UNRESOLVED = 4 };

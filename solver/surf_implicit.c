@@ -109,7 +109,9 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, 
     rl_root_fn fn = {h_val, h_der, h_iv, &c};
     rl_root_opts ro = {0};
     ro.dt = cfg->dt;
-    ro.eps = cfg->eps > 0 ? cfg->eps : 1e-10;
+    /* Default: 1e-12 in distance along the ray (interval Newton converges
+     * quadratically, so the last digits are cheap). */
+    ro.eps = cfg->eps > 0 ? cfg->eps : 1e-12 / fmax(rl_v3_len(r.v), 1e-300);
     ro.stop = cfg->stop;
     ro.first_only = opts && opts->first_only;
     rl_root roots[RL_MAX_HITS];

@@ -82,6 +82,10 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg
     po.nu = cfg->nu;
     po.nv = cfg->nv;
     po.t_start = 0;
+    /* A first-hit query may stop at the first solution only when nothing
+     * but the domain bounds the surface: a box or half-space could reject
+     * it, and then the next one is needed. */
+    po.first_only = opts && opts->first_only && !o->bounds.has_box && o->bounds.nhalf == 0;
     rl_param_sol sols[RL_MAX_HITS];
     rl_param_stats ps = {0};
     int n = m->solve(&fn, r.q, r.v, t0, t1, &po, sols, max < RL_MAX_HITS ? max : RL_MAX_HITS, &ps);
@@ -98,8 +102,11 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg
             hits[i].flags |= RL_HIT_OUTSIDE;
         if (sols[i].flags & RL_PSOL_CERTIFIED)
             hits[i].flags |= RL_HIT_CERTIFIED;
-        if (sols[i].flags & RL_PSOL_UNRESOLVED)
+        if (sols[i].flags & RL_PSOL_UNRESOLVED) {
             hits[i].flags |= RL_HIT_UNRESOLVED;
+            if (st)
+                st->unresolved++;
+        }
     }
     if (st) {
         st->evals += ps.evals;
@@ -107,7 +114,6 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg
         st->iters += ps.iters;
         st->starts += ps.starts;
         st->rejected += ps.rejected_local_min;
-        st->unresolved += 0;
     }
     return n;
 }

@@ -100,8 +100,13 @@ int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl
 {
     rl_hit buf[RL_MAX_HITS];
     int m = 0;
+    /* Every hit: a first-hit shortcut would drop the later ones. */
+    rl_trace_opts all = {{0}, 0, false};
+    if (opts)
+        all = *opts;
+    all.first_only = false;
     for (int k = 0; k < s->nobjects; k++) {
-        int n = rl_object_line_hits(s, k, r, opts, buf, RL_MAX_HITS, st);
+        int n = rl_object_line_hits(s, k, r, &all, buf, RL_MAX_HITS, st);
         for (int i = 0; i < n && m < max; i++)
             if (valid(&buf[i]))
                 hits[m++] = buf[i];
