@@ -34,11 +34,11 @@ object ground {
 }
 object panel {
   polygon
-  vertex -2 0 -3
-  vertex 2 0 -3
-  vertex 2 2.5 -3
-  vertex 0 3.2 -3
-  vertex -2 2.5 -3
+  vertex -2 0 7
+  vertex 2 0 7
+  vertex 2 2.5 7
+  vertex 0 3.2 7
+  vertex -2 2.5 7
   material mirror
 }
 
@@ -66,9 +66,10 @@ expect cone.t = 6.42264973081037 tol 1e-12
 # Into the bowl's side: x^2 + (z-4)^2 = 2 y at y = 1: |x| = sqrt(2) at z = 4.
 ray bowl -5 1 4  1 0 0
 expect bowl.t = 3.5857864376269 tol 1e-12
-# The polygon, through its upper (non-rectangular) part.
+# The mirror polygon behind the scene, through its upper (non-rectangular)
+# part, passing over the ball and the bowl.
 ray panel 0.5 3 -8  0 0 1
-expect panel.t = 5 tol 1e-14
+expect panel.t = 15 tol 1e-14
 ray above 1.9 3.2 -8  0 0 1
 expect above.miss on panel = 1 tol 0
 
