@@ -174,6 +174,7 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
 
     /* 2. The solver is right: what did POV-Ray return, by the equations? */
     const char *what;
+    bool later_root = false;   /* POV-Ray's point is a later root of the line */
     int kobj = cert_hit ? hc.obj : -1;
     rl_hit roots[RL_MAX_HITS];
     int nr = rl_cmp_line_roots(s, ray, roots, RL_MAX_HITS);
@@ -219,7 +220,8 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
                      roots[best].flags & RL_HIT_BEHIND ? "behind the ray's start" : "outside its bounds", res,
                      ev_cert);
         } else {
-            what = cert_hit && tp > hc.t ? "skipped the first hit" : "returned another root";
+            later_root = cert_hit && tp > hc.t;
+            what = later_root ? "skipped the first hit" : "returned another root";
             int rank = 0;
             for (int k = 0; k <= best; k++)
                 rank += !(roots[k].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND));
@@ -244,7 +246,9 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
                  rl_cmp_accuracy(s, kobj));
     } else if (kobj >= 0 && s->objects[kobj].kind == RL_SURF_QUADRIC) {
         double disc, de;
-        if (rl_cmp_quadric_tangent(s, kobj, ray, &disc, &de) && !pov->hit) {
+        /* Tangent to the first object: POV-Ray's d <= 0 test drops that
+         * root, and the ray goes on to miss, or to the next surface. */
+        if (rl_cmp_quadric_tangent(s, kobj, ray, &disc, &de) && (!pov->hit || later_root)) {
             b = RL_BLAME_POVRAY;
             snprintf(mech, sizeof mech, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
                      disc, de);

@@ -171,6 +171,37 @@ static void test_probes_tangent_miss(void **state)
     rl_scene_free(s);
 }
 
+/* The same defect when something lies behind the tangent point: POV-Ray
+ * drops the tangent root and returns the next surface's hit.  WARN; but the
+ * same skip on a ray that is not tangent is a FAIL (no POV-Ray failure mode
+ * explains it). */
+static const char tangent_then_wall[] =
+    "object ball { sphere center 0 0 0 radius 1 }\n"
+    "object wall { plane point 0 0 5 normal 0 0 1 }\n"
+    "probes {\n"
+    "  1 0 -5  0 0 1\n"         /* tangent to the ball at [1 0 0], then the wall */
+    "  0.5 0 -5  0 0 1\n"       /* through the ball, then the wall */
+    "}\n";
+
+static void test_probes_tangent_skip(void **state)
+{
+    (void)state;
+    rl_scene *s = parse(tangent_then_wall);
+    rl_pov_hit ph[2] = {{true, {1, 0, 5}, {0, 0, 1}}, {true, {0.5, 0, 5}, {0, 0, 1}}};
+    rl_cmp_result r;
+    rl_cmp_result_init(&r, "t");
+    assert_int_equal(rl_cmp_probes(s, ph, 1, &r), RL_OK);   /* the tangent ray alone */
+    rl_cmp_finish(&r);
+    assert_int_equal(count_blame(&r, RL_BLAME_POVRAY), 1);
+    assert_int_equal(count_blame(&r, RL_BLAME_INPUT), 0);
+    assert_non_null(strstr(r.findings[0].evidence, "tangent"));
+    rl_cmp_result_free(&r);
+    assert_int_equal(run_probes(s, ph, &r), RL_FAIL);       /* both: the second skip is not POV-Ray's */
+    assert_int_equal(count_blame(&r, RL_BLAME_INPUT), 1);
+    rl_cmp_result_free(&r);
+    rl_scene_free(s);
+}
+
 /* Example 1.8 as printed (SPEC errata 1): POV-Ray's answers at accuracy
  * 1e-7 (the second hit) and 1e-8 (a point on no solution) on the book's
  * ray.  Both are POV-Ray's fault, proven by the certified first root. */
@@ -364,6 +395,7 @@ int main(void)
         cmocka_unit_test(test_probes_agree),
         cmocka_unit_test(test_probes_doctored),
         cmocka_unit_test(test_probes_tangent_miss),
+        cmocka_unit_test(test_probes_tangent_skip),
         cmocka_unit_test(test_probes_parametric_defects),
         cmocka_unit_test(test_shadow_mask),
         cmocka_unit_test(test_xfail),
