@@ -84,14 +84,26 @@ double rl_cmp_pov_error(const rl_scene *s, int k, rl_ray ray, const rl_hit *h)
          * accuracy: up to one accuracy along the ray */
         return acc + print;
     case RL_SURF_PARAMETRIC: {
-        /* a patch below accuracy in u and v, bounds widened by max_gradient g
-         * per component: the slab entry is within 2 g acc per component */
+        /* POV-Ray's parametric (parametric.cpp) accepts a patch once its
+         * (u, v) sides are below accuracy; each component's enclosure is
+         * then at most w = (2 G + 1) accuracy wide (G its max_gradient,
+         * the -accuracy offset included), and the reported point is the
+         * ray's entry into the slab of the last component the ray is not
+         * parallel to (z, else y, else x).  So the point is within
+         * w / |D_last| along the ray of the enclosing box, and a point of
+         * the box within sqrt(3) w of the surface, which along the ray is
+         * sqrt(3) w / |D o n^| from the hit: grazing rays and rays nearly
+         * parallel to a coordinate plane get the wide bounds they deserve
+         * (docs/povgen.md, "POV-Ray defects"). */
         rl_vec3 lo, hi;
         double g = 1;
         rl_povgen_extent(s, &lo, &hi);
         if (rl_povgen_max_gradient(o, lo, hi, &g) != RL_OK || !(g > 0))
             g = 1;
-        return acc + 2 * sqrt(3.0) * g * acc + print;
+        double last = fabs(v.z) > 1e-10 ? fabs(v.z) : fabs(v.y) > 1e-10 ? fabs(v.y) : fabs(v.x);
+        double c = fabs(rl_v3_dot(v, h->n));
+        double w = (2 * g + 1) * acc;
+        return w / last + sqrt(3.0) * w / fmax(c, 1e-300) + print;
     }
     case RL_SURF_QUADRIC:
         return quadric_t_error(&o->quad, ray.q, v, NULL, NULL) + 8 * u * scale + print;

@@ -22,9 +22,10 @@ camera { position 8 6 -12  look_at 0 1 0  fov 45  size 320 240 }
 ray book -8 0 8  4 0.5 -4
 
 # Random probe rays (seeded, from a sphere of radius 10 around [0 1 0]
-# towards points near the surface) for the POV-Ray comparison: POV-Ray's
-# parametric object is not guaranteed to return the first hit, and compare
-# says so, ray by ray, with the certified root it skipped.
+# towards points near the surface) for the POV-Ray comparison.  POV-Ray's
+# parametric answers are held to the error bound its algorithm gives
+# (docs/validate.md); a first hit it skipped would be reported with the
+# certified root (see example-1.8-pov-accuracy-7.rl for one).
 probes {
   -3.390542 8.668007 -5.450312  4.388774 -7.562077 4.083427
   -0.905755 2.139908 9.893443  -0.564712 -1.253339 -9.558172

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "rl_camera.h"
+#include "rl_compare.h"
 #include "rl_povgen.h"
 #include "rl_trace.h"
 #include "util.h"
@@ -562,28 +563,9 @@ static double pov_tolerance(const rl_scene *s, int k)
     }
 }
 
-/* POV-Ray's parametric (parametric.cpp) accepts a patch once its (u, v)
- * sides are below accuracy; each component's enclosure is then at most
- * w = (2 G + 1) accuracy wide, offset included, and the hit it reports is
- * the ray's entry into the slab of the last component the ray is not
- * parallel to (z, else y, else x), required only to overlap the other
- * slabs.  So the reported point is within w / |D_last| along the ray of the
- * enclosing box, and a point of the box is within sqrt(3) w of the
- * surface, which along the ray is sqrt(3) w / |D o n^| from the hit (n^ the
- * unit normal, the surface locally flat): grazing rays and rays nearly
- * parallel to a coordinate plane get the wide bounds they deserve. */
-static double parametric_tolerance(const rl_scene *s, int k, rl_ray r, rl_vec3 n)
-{
-    const rl_object *o = &s->objects[k];
-    double g;
-    assert_int_equal(rl_povgen_max_gradient(o, o->bounds.lo, o->bounds.hi, &g), RL_OK);
-    rl_vec3 dn = rl_v3_norm(r.v);
-    double last = fabs(dn.z) > 1e-10 ? fabs(dn.z) : fabs(dn.y) > 1e-10 ? fabs(dn.y) : fabs(dn.x);
-    double c = fabs(rl_v3_dot(dn, rl_v3_norm(n)));
-    double w = (2 * g + 1) * pov_tolerance(s, k);
-    return w / last + sqrt(3.0) * w / c;
-}
-
+/* POV-Ray's parametric is held to the bound derived from its algorithm
+ * (parametric.cpp: patch enclosures, slab entry), the one compare uses:
+ * rl_cmp_pov_error, documented in docs/povgen.md. */
 static void check_probe(const char *scene)
 {
     rl_scene *s = load(scene);
@@ -600,7 +582,7 @@ static void check_probe(const char *scene)
         double d = rl_v3_len(rl_v3_sub(sh.p, h[i].p));
         double tol = pov_tolerance(s, sh.obj) + sh.err;
         if (s->objects[sh.obj].kind == RL_SURF_PARAMETRIC)
-            tol = parametric_tolerance(s, sh.obj, r[i], sh.N) + sh.err;
+            tol = rl_cmp_pov_error(s, sh.obj, r[i], &sh) + sh.err;
         worst = fmax(worst, d / tol);
         if (!(d <= tol))
             fprintf(stderr, "  %s ray %d: |POV-Ray - solver| = %.3g > %.3g\n", scene, i, d, tol);
@@ -718,7 +700,7 @@ static void test_povray_parametric_skips_hit(void **state)
            h[0].p.x, h[0].p.y, h[0].p.z, all[0].t, res[0], all[1].t, res[1], d1, d0);
     assert_true(res[0] < 1e-9 && res[1] < 1e-9);
     assert_true(all[0].t < all[1].t - 0.1);
-    double tol = parametric_tolerance(s, k, r, all[1].N);
+    double tol = rl_cmp_pov_error(s, k, r, &all[1]);
     printf("  POV-Ray's own accuracy bound here: %.3g\n", tol);
     assert_true(d0 > 100 * tol);
     assert_true(d1 <= tol + all[1].err);
