@@ -233,18 +233,31 @@ int rl_cmd_compare(int argc, char **argv)
         snprintf(path, sizeof path, "%s/probe.hits", pov_dir);
         probe_file = path;
     }
+    rl_pov_hit *ph = NULL;
+    int nph = 0;
     if (probe_file) {
-        rl_pov_hit *ph;
-        int n;
         rl_diag d = {0};
-        if (rl_cmp_read_probes(probe_file, &ph, &n, &d) != RL_OK) {
+        if (rl_cmp_read_probes(probe_file, &ph, &nph, &d) != RL_OK) {
             rl_cmp_add_check(&r, "probes", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : probe_file);
-        } else {
-            if (rl_cmp_probes(s, ph, n, &r) != RL_OK)
-                rc = CLI_EXIT_USAGE;
-            free(ph);
+        } else if (rl_cmp_probes(s, ph, nph, &r) != RL_OK) {
+            rc = CLI_EXIT_USAGE;
         }
     }
+    /* the picture of the scene, with the probe hits drawn over it */
+    {
+        int idx = find_image("beauty", img_pass, nimg);
+        char file[4096] = "";
+        if (idx >= 0)
+            snprintf(file, sizeof file, "%s", img_file[idx]);
+        else if (pov_dir && !explicit_inputs && rl_cmp_pass_needed(s, RL_PASS_BEAUTY))
+            snprintf(file, sizeof file, "%s/beauty.png", pov_dir);
+        rl_diag d = {0};
+        if (file[0] && !file_exists(file))
+            rl_cmp_add_check(&r, "beauty", "input", 1, 0, 0, 0, 0, "%s: missing", file);
+        else if (file[0] && rl_cmp_beauty(s, file, ph, nph, out_dir, rel, &r, &d) != RL_OK)
+            rl_cmp_add_check(&r, "beauty", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
+    }
+    free(ph);
     /* image passes */
     const rl_pov_pass order[] = {RL_PASS_OBJECT, RL_PASS_POSITION, RL_PASS_SHADOW, RL_PASS_MIRROR, RL_PASS_REFRACTION};
     char obj_path[4096] = "";

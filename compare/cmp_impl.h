@@ -5,6 +5,7 @@
 #include <stdbool.h>
 
 #include "rl_compare.h"
+#include "rl_image.h"
 #include "rl_trace.h"
 
 bool rl_cmp_is_numeric(const rl_object *o);
@@ -23,5 +24,9 @@ int rl_cmp_line_roots(const rl_scene *s, rl_ray ray, rl_hit *hits, int max);
 bool rl_cmp_hit_certain(const rl_scene *s, const rl_hit *h);
 /* Angle between two directions as lines, radians. */
 double rl_cmp_angle(rl_vec3 a, rl_vec3 b);
+/* Write DIR/PASS-WHAT.png (8-bit) and list REL/PASS-WHAT.png among the
+ * result's images; nothing without a DIR. */
+rl_status rl_cmp_write_report_image(const char *dir, const char *rel, const char *pass, const char *what,
+                                    const rl_image *img, rl_cmp_result *r, rl_diag *d);
 
 #endif

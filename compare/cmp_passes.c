@@ -62,6 +62,10 @@ bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass)
     }
     if (pass == RL_PASS_PROBE)
         return s->nrays > 0 && nsurf > 0;
+    /* The report's picture of the scene (picture accuracy: quick even for
+     * parametric surfaces). */
+    if (pass == RL_PASS_BEAUTY)
+        return s->camera.present && nsurf > 0;
     /* Image passes need an observer to check, and are skipped for
      * parametric objects: POV-Ray's parametric renders take minutes, and the
      * probes check those surfaces ray by ray. */
@@ -342,8 +346,8 @@ static float display(double v)
     return (float)pow(v, 1 / 2.2);
 }
 
-static rl_status write_img(const char *dir, const char *pass, const char *what, const char *rel,
-                           const rl_image *img, rl_cmp_result *r, rl_diag *d)
+rl_status rl_cmp_write_report_image(const char *dir, const char *rel, const char *pass, const char *what,
+                                    const rl_image *img, rl_cmp_result *r, rl_diag *d)
 {
     if (!dir)
         return RL_OK;
@@ -380,9 +384,9 @@ static rl_status report_images(const char *dir, const char *rel, const char *pas
         }
     if ((st = rl_mask_diff_image(a, b, &diff, d)) != RL_OK)
         goto done;
-    if ((st = write_img(dir, pass, "pov", rel, pov, r, d)) == RL_OK &&
-        (st = write_img(dir, pass, "overlay", rel, over, r, d)) == RL_OK)
-        st = write_img(dir, pass, "diff", rel, diff, r, d);
+    if ((st = rl_cmp_write_report_image(dir, rel, pass, "pov", pov, r, d)) == RL_OK &&
+        (st = rl_cmp_write_report_image(dir, rel, pass, "overlay", over, r, d)) == RL_OK)
+        st = rl_cmp_write_report_image(dir, rel, pass, "diff", diff, r, d);
 done:
     rl_image_free(pov);
     rl_image_free(over);

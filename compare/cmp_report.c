@@ -132,15 +132,15 @@ static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bo
         html_esc(f, r->scene);
         fprintf(f, ": <span class=\"%s\">%s</span></h2>\n", label_class(v), v);
         if (r->nimages == 0)
-            fputs("<p class=\"text\">No rendered pictures: this scene is checked by probe rays only "
-                  "(no camera, or a parametric surface, whose POV-Ray renders take minutes).</p>\n",
-                  f);
+            fputs("<p class=\"text\">No rendered pictures: this scene has no camera.</p>\n", f);
         for (int k = 0; k < r->nimages; k++) {
             const char *cap = strrchr(r->images[k], '/');
             cap = cap ? cap + 1 : r->images[k];
             const char *what = strstr(cap, "-overlay") ? "the solver's prediction (red) over POV-Ray's picture"
                                : strstr(cap, "-diff") ? "difference: red solver only, green POV-Ray only, grey both"
-                                                      : "POV-Ray's render";
+                               : strstr(cap, "-probes") ? "first hits of the probe rays over POV-Ray's picture: "
+                                                          "the solver's red dots, POV-Ray's green rings"
+                                                        : "POV-Ray's render";
             fputs("<figure><img src=\"", f);
             html_esc(f, r->images[k]);
             fputs("\" alt=\"", f);

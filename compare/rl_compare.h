@@ -152,6 +152,12 @@ bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass);
 rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *png, const char *aux_png,
                             const char *outdir, const char *relprefix, rl_cmp_result *r, rl_diag *d);
 
+/* The report's pictures of a scene: POV-Ray's beauty pass (PNG), and the
+ * same with the probe rays' first hits drawn over it: the solver's as red
+ * dots, POV-Ray's (ph, the probe pass, may be NULL) as green rings. */
+rl_status rl_cmp_beauty(const rl_scene *s, const char *png, const rl_pov_hit *ph, int nph, const char *outdir,
+                        const char *rel, rl_cmp_result *r, rl_diag *d);
+
 rl_status rl_cmp_report_write(const char *dir, rl_cmp_result *rs, int n, const rl_cmp_result *base,
                               int nbase, rl_diag *d);
 
