@@ -12,6 +12,9 @@ bool rl_cmp_is_numeric(const rl_object *o);
 /* True when the line is tangent to quadric k within POV-Ray's rounding of
  * the discriminant (disc and its error bound returned). */
 bool rl_cmp_quadric_tangent(const rl_scene *s, int k, rl_ray ray, double *disc, double *disc_err);
+/* The point lies on an edge of a polygon or of a polyhedron's face (within
+ * tol): *dist gets its distance to the nearest edge.  False for other kinds. */
+bool rl_cmp_on_edge(const rl_object *o, rl_vec3 p, double tol, double *dist);
 /* f at p and the first-order distance |f| / |grad f|; false for kinds with
  * no equation in p alone (parametric, meshes). */
 bool rl_cmp_residual(const rl_object *o, rl_vec3 p, double *f, double *dist);

@@ -254,6 +254,17 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
                      disc, de);
         }
     }
+    /* The certified first hit lies on an edge of a polygon or mesh face:
+     * a ray through the boundary of two faces (or touching a solid at an
+     * edge) is a hit by the book's definition, and POV-Ray's triangle and
+     * polygon tests may drop such boundary points. */
+    double edge;
+    if (b == RL_BLAME_INPUT && cert_hit && (!pov->hit || later_root) &&
+        rl_cmp_on_edge(&s->objects[hc.obj], hc.p, 4 * hc.err + 1e-12 * (1 + rl_v3_len(hc.p)), &edge)) {
+        b = RL_BLAME_POVRAY;
+        snprintf(mech, sizeof mech, "the first hit lies on a face's edge (%.2g from it): a boundary point POV-Ray's "
+                 "triangle test can drop", edge);
+    }
     rl_cmp_add_finding(r, "probes", i, -1, -1, b, what, "%s; %s; %s", ev_pov, ev_sol, mech);
     return b;
 }

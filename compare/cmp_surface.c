@@ -167,12 +167,22 @@ bool rl_cmp_residual(const rl_object *o, rl_vec3 p, double *f, double *dist)
     return isfinite(*f);
 }
 
+/* trace() ignores intersections nearer than MIN_ISECT_DEPTH to the ray's
+ * start (POV-Ray 3.7 trace.cpp, FindIntersection): a probe that starts on a
+ * surface does not see that surface at its start.  The solver is asked the
+ * same question. */
+static double pov_tmin(rl_ray ray)
+{
+    return RL_POV_MIN_ISECT_DEPTH / rl_v3_len(ray.v);
+}
+
 bool rl_cmp_first_hit(const rl_scene *s, rl_ray ray, const char *method, rl_hit *h)
 {
     rl_trace_opts opts;
     memset(&opts, 0, sizeof opts);
     opts.solve.method = method;
     opts.first_only = true;
+    opts.tmin = pov_tmin(ray);
     return rl_scene_first_hit(s, ray, &opts, h, NULL);
 }
 
@@ -181,7 +191,7 @@ int rl_cmp_line_roots(const rl_scene *s, rl_ray ray, rl_hit *hits, int max)
     rl_trace_opts opts;
     memset(&opts, 0, sizeof opts);
     opts.solve.method = "interval";
-    opts.tmin = 0;
+    opts.tmin = pov_tmin(ray);
     int n = 0;
     for (int k = 0; k < s->nobjects && n < max; k++)
         n += rl_object_line_hits(s, k, ray, &opts, hits + n, max - n, NULL);
@@ -203,4 +213,33 @@ double rl_cmp_angle(rl_vec3 a, rl_vec3 b)
     /* between lines (POV-Ray's normal is not oriented towards the ray) */
     double c = fabs(rl_v3_dot(a, b)), x = rl_v3_len(rl_v3_cross(a, b));
     return atan2(x, c);
+}
+
+static double seg_dist(rl_vec3 p, rl_vec3 a, rl_vec3 b)
+{
+    rl_vec3 ab = rl_v3_sub(b, a), ap = rl_v3_sub(p, a);
+    double l2 = rl_v3_len2(ab), s = l2 > 0 ? rl_v3_dot(ap, ab) / l2 : 0;
+    s = s < 0 ? 0 : s > 1 ? 1 : s;
+    return rl_v3_len(rl_v3_sub(ap, rl_v3_scale(ab, s)));
+}
+
+bool rl_cmp_on_edge(const rl_object *o, rl_vec3 p, double tol, double *dist)
+{
+    double best = INFINITY;
+    if (o->kind == RL_SURF_POLYGON) {
+        for (int i = 0; i < o->nverts; i++)
+            best = fmin(best, seg_dist(p, o->verts[i], o->verts[(i + 1) % o->nverts]));
+    } else if (o->kind == RL_SURF_POLYHEDRON) {
+        for (int f = 0; f < o->nfaces; f++) {
+            const int *idx = o->face_idx + o->face_start[f];
+            int n = o->face_len[f];
+            for (int i = 0; i < n; i++)
+                best = fmin(best, seg_dist(p, o->verts[idx[i]], o->verts[idx[(i + 1) % n]]));
+        }
+    } else {
+        return false;
+    }
+    if (dist)
+        *dist = best;
+    return best <= tol;
 }

@@ -105,6 +105,11 @@ typedef struct rl_cmp_stats_t {
 } rl_cmp_stats_t;
 
 /* One line of POV-Ray's probe output. */
+/* POV-Ray ignores intersections nearer than this to a ray's start (scene
+ * units along the unit direction; MIN_ISECT_DEPTH in its sources).  The
+ * probe comparison asks the solver for the first hit beyond it too. */
+#define RL_POV_MIN_ISECT_DEPTH 1.0e-4
+
 typedef struct rl_pov_hit {
     bool hit;
     rl_vec3 p, n;

@@ -437,7 +437,7 @@ static void decl_mesh(pg_out *o, const rl_object *obj)
     }
     /* a direction no face of a bundled scene is parallel to: inside tests
      * for glass bodies */
-    pg_printf(o, " }\n  inside_vector <0.26726, 0.53452, 0.80178>\n");
+    pg_printf(o, " }\n  inside_vector <0.26726, 0.53452, 0.80178>\n}\n");
 }
 
 static void decl_thin(pg_out *o, const rl_object *obj)

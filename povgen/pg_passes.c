@@ -260,10 +260,15 @@ static void pass_refraction(pg_out *o, const rl_view *v, const rl_povgen_opts *o
     settings(o, true, 10);
     /* no_image would hide the object from refracted camera rays too (POV-Ray
      * 3.7, checked by rendering): the object stays visible, so a part of
-     * it outside the body's silhouette shows directly (docs/povgen.md) */
+     * it outside the body's silhouette shows directly (docs/povgen.md).
+     * Nor no_reflection: POV-Ray follows total internal reflection as a
+     * reflection ray (trace.cpp, TraceRefractionRay), and what is seen
+     * after it is seen through the body; the pass has no mirrors, and the
+     * body's finish reflects nothing, so no other reflection can show it. */
     pg_printf(o, "// what is seen through the body: the body clear, neither diffuse nor\n"
-                 "// reflecting; the object white, no_reflection (not no_image: POV-Ray hides\n"
-                 "// no_image objects from refracted rays as well)\n");
+                 "// reflecting; the object white (not no_image: POV-Ray hides no_image\n"
+                 "// objects from refracted rays as well; not no_reflection: total internal\n"
+                 "// reflection inside the body is traced as a reflection ray)\n");
     pg_camera(o, v);
     pg_declare_objects(o);
     int nb = 0;
@@ -283,7 +288,7 @@ static void pass_refraction(pg_out *o, const rl_view *v, const rl_povgen_opts *o
             pg_printf(o, " } }\n");
             nb++;
         } else if (caster) {
-            instance(o, k, white_flat, "no_reflection");
+            instance(o, k, white_flat, NULL);
         }
     }
     if (nb == 0)

@@ -85,7 +85,8 @@ static const char quad_scene[] =
     "  0 9 9  0 0 1\n"         /* a miss */
     "}\n";
 
-/* POV-Ray's answers as a perfect witness: the solver's own hits. */
+/* POV-Ray's answers as a perfect witness: the solver's own hits, beyond
+ * POV-Ray's minimum intersection depth (the book ray starts on the ball). */
 static rl_pov_hit *exact_hits(const rl_scene *s)
 {
     rl_pov_hit *ph = calloc((size_t)s->nrays, sizeof *ph);
@@ -93,6 +94,7 @@ static rl_pov_hit *exact_hits(const rl_scene *s)
     for (int i = 0; i < s->nrays; i++) {
         rl_ray r = {s->rays[i].q, s->rays[i].v};
         rl_trace_opts o = {0};
+        o.tmin = RL_POV_MIN_ISECT_DEPTH / rl_v3_len(r.v);
         rl_hit h;
         if (rl_scene_first_hit(s, r, &o, &h, NULL)) {
             ph[i].hit = true;
@@ -197,6 +199,44 @@ static void test_probes_tangent_skip(void **state)
     assert_non_null(strstr(r.findings[0].evidence, "tangent"));
     rl_cmp_result_free(&r);
     assert_int_equal(run_probes(s, ph, &r), RL_FAIL);       /* both: the second skip is not POV-Ray's */
+    assert_int_equal(count_blame(&r, RL_BLAME_INPUT), 1);
+    rl_cmp_result_free(&r);
+    rl_scene_free(s);
+}
+
+/* POV-Ray's trace() ignores intersections within MIN_ISECT_DEPTH of the
+ * start: a probe that starts on a face (the book's shadow rays start at the
+ * pyramid's vertices) is compared beyond it.  A miss of a hit on a face's
+ * edge is POV-Ray's boundary test, WARN; the same miss inside a face is a
+ * FAIL.  A tetrahedron O A B C (faces z = 0, y = 0, x = 0, x + y + z = 2)
+ * and a wall at z = -5. */
+static const char mesh_scene[] =
+    "object tet { polyhedron vertex 0 0 0 vertex 2 0 0 vertex 0 2 0 vertex 0 0 2\n"
+    "  face 1 2 3\n face 1 2 4\n face 1 3 4\n face 2 3 4 }\n"
+    "object wall { plane point 0 0 -5 normal 0 0 1 }\n"
+    "probes {\n"
+    "  0.6 0.6 0.8  0 0 -1\n"   /* starts on face ABC, leaves through z = 0 at t = 0.8 */
+    "  1 -1 1  0 1 -1\n"        /* touches the solid only at edge OA, [1 0 0] at t = 1 */
+    "  0.5 0.5 3  0 0 -1\n"     /* meets face ABC inside it, z = 1 at t = 2 */
+    "}\n";
+
+static void test_probes_start_and_edges(void **state)
+{
+    (void)state;
+    rl_scene *s = parse(mesh_scene);
+    /* POV-Ray's answers: the base beyond the start; the wall behind the
+     * touched edge; the wall behind the face (that one is not POV-Ray's) */
+    rl_pov_hit ph[3] = {{true, {0.6, 0.6, 0}, {0, 0, 1}}, {true, {1, 5, -5}, {0, 0, 1}}, {true, {0.5, 0.5, -5}, {0, 0, 1}}};
+    rl_cmp_result r;
+    rl_cmp_result_init(&r, "t");
+    assert_int_equal(rl_cmp_probes(s, ph, 2, &r), RL_OK); /* the first two alone */
+    rl_cmp_finish(&r);
+    assert_int_equal(count_blame(&r, RL_BLAME_INPUT), 0);
+    assert_int_equal(count_blame(&r, RL_BLAME_POVRAY), 1);
+    assert_int_equal(r.findings[0].ray, 1);
+    assert_non_null(strstr(r.findings[0].evidence, "edge"));
+    rl_cmp_result_free(&r);
+    assert_int_equal(run_probes(s, ph, &r), RL_FAIL);
     assert_int_equal(count_blame(&r, RL_BLAME_INPUT), 1);
     rl_cmp_result_free(&r);
     rl_scene_free(s);
@@ -396,6 +436,7 @@ int main(void)
         cmocka_unit_test(test_probes_doctored),
         cmocka_unit_test(test_probes_tangent_miss),
         cmocka_unit_test(test_probes_tangent_skip),
+        cmocka_unit_test(test_probes_start_and_edges),
         cmocka_unit_test(test_probes_parametric_defects),
         cmocka_unit_test(test_shadow_mask),
         cmocka_unit_test(test_xfail),
