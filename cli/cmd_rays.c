@@ -76,7 +76,11 @@ static const char rays_help[] =
     "  with --all: hits K followed by K groups OBJECT t x y z nx ny nz (t >= 0, sorted)\n"
     "Streams in constant memory.  --stats prints solver counts to standard error.\n"
     "Methods: march, bisect, interval (the default: guaranteed), newton, gradient\n"
-    "(the book's multi-start for parametric surfaces).  --stop delta|residual|both.\nExit 2 on a bad scene or input line.\n";
+    "(the book's multi-start for parametric surfaces).  A method applies to the\n"
+    "surfaces it solves (march, bisect: implicit and explicit; newton, gradient:\n"
+    "parametric; interval: both); the others keep their default.  Closed forms\n"
+    "(planes, quadrics) need no method.  --stop delta|residual|both (march, bisect).\n"
+    "Exit 2 on a bad scene or input line.\n";
 
 static const char intersect_help[] =
     "usage: raylab intersect SCENE --ray qx,qy,qz,vx,vy,vz [--all] [--verbose]\n"

@@ -231,6 +231,20 @@ static void finish(parser *p, rl_object *o, const char *kw, quad_spec *q, plane_
         break;
     default: break;
     }
+    if (o->method) {
+        bool implicit = o->kind == RL_SURF_IMPLICIT || o->kind == RL_SURF_EXPLICIT;
+        bool param = o->kind == RL_SURF_PARAMETRIC;
+        bool for_implicit = !strcmp(o->method, "march") || !strcmp(o->method, "bisect") ||
+                            !strcmp(o->method, "interval");
+        bool for_param = !strcmp(o->method, "newton") || !strcmp(o->method, "gradient") ||
+                         !strcmp(o->method, "interval");
+        if (!implicit && !param)
+            parse_fail(p, o->line, o->col, "object '%s': a %s is solved in closed form; 'method' is for implicit, "
+                       "explicit and parametric surfaces", o->name, kw);
+        if ((implicit && !for_implicit) || (param && !for_param))
+            parse_fail(p, o->line, o->col, "object '%s': method %s does not solve a %s surface (%s)", o->name,
+                       o->method, kw, implicit ? "march, bisect or interval" : "newton, gradient or interval");
+    }
     if (q->nx && o->kind != RL_SURF_QUADRIC)
         parse_fail(p, q->xline[0], q->xcol[0], "translate, scale and rotate apply to quadrics only");
     if (o->bounds.has_box && !(o->bounds.lo.x <= o->bounds.hi.x && o->bounds.lo.y <= o->bounds.hi.y &&

@@ -102,9 +102,13 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, 
         t0 = tmin;
     if (t1 < t0)
         return 0;
+    /* newton and gradient solve parametric surfaces; an implicit one keeps
+     * its default then (a mixed scene takes --method for the kinds it fits). */
     const rl_root_method *m = rl_root_method_find(cfg->method ? cfg->method : "interval");
     if (!m)
-        return 0; /* newton/gradient are parametric methods: nothing to run here */
+        m = rl_root_method_find("interval");
+    if (!m)
+        return 0;
     hctx c = {o->f, o->kind == RL_SURF_EXPLICIT, r};
     rl_root_fn fn = {h_val, h_der, h_iv, &c};
     rl_root_opts ro = {0};

@@ -40,7 +40,7 @@ static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3],
     }
 }
 
-rl_param_fn rl_surf_parametric_fn(const rl_object *o)
+static rl_param_fn parametric_fn(const rl_object *o)
 {
     rl_param_fn fn = {p_eval, p_eval_iv, (void *)o, o->umin, o->umax, o->vmin, o->vmax, o->uperiod, o->vperiod};
     return fn;
@@ -49,7 +49,7 @@ rl_param_fn rl_surf_parametric_fn(const rl_object *o)
 static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
                            rl_hit *hits, int max, rl_trace_stats *st)
 {
-    rl_param_fn fn = rl_surf_parametric_fn(o);
+    rl_param_fn fn = parametric_fn(o);
     rl_interval P[3];
     p_eval_iv((void *)o, rl_iv(o->umin, o->umax), rl_iv(o->vmin, o->vmax), P, NULL, NULL);
     rl_vec3 lo = rl_v3(P[0].lo, P[1].lo, P[2].lo), hi = rl_v3(P[0].hi, P[1].hi, P[2].hi);
@@ -59,9 +59,11 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg
     }
     double t0, t1, tmin = opts ? opts->tmin : 0;
     const char *name = cfg->method ? cfg->method : "interval";
+    /* march and bisect solve h(t) of implicit surfaces; a parametric one
+     * keeps its default then. */
     const rl_param_method *m = rl_param_method_find(name);
     if (!m)
-        m = rl_param_method_find("newton");
+        m = rl_param_method_find("interval");
     if (!m)
         return 0;
     if (m->guaranteed) {

@@ -59,6 +59,8 @@ static const bad_case bad[] = {
      "vertex 4"},
     {"polygon degenerate", "object p { polygon vertex 0 0 0 vertex 1 1 1 vertex 2 2 2 }", 1, 8, "degenerate"},
     {"transform on a plane", "object p { plane point 0 0 0 normal 0 1 0 rotate 0 0 1 }", 1, 43, "quadrics only"},
+    {"method for another kind", "object a { implicit x\n box -1 -1 -1 1 1 1 method newton }", 1, 8, "does not solve"},
+    {"method for a closed form", "object a { sphere center 0 0 0 radius 1 method interval }", 1, 8, "closed form"},
     {"deep expression nesting", NULL, 2, 0, ""},
 };
 
