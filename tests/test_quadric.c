@@ -123,6 +123,10 @@ static void test_kind_table(void **state)
     rl_quadric sph = rl_quadric_sphere(o, 1), cyl = rl_quadric_cylinder(o, y, 1);
     rl_quadric cone = rl_quadric_cone(o, y, RL_PI / 4), par = rl_quadric_paraboloid(o, y, 1);
     rl_quadric hyp = rl_quadric_hyperboloid(o, y, 1, 1, 1), ell = rl_quadric_ellipsoid(o, rl_v3(1, 2, 3));
+    /* the 45-degree cone x^2 - y^2 + z^2 = 0 with exact coefficients (the
+     * named one carries the rounding of cos^2(pi/4), see above) */
+    const double k45[10] = {1, -1, 1, 0, 0, 0, 0, 0, 0, 0};
+    rl_quadric cone45 = rl_quadric_from_coeffs(k45);
     kind_case cases[] = {
         {"sphere through centre", sph, {{-5, 0, 0}, {1, 0, 0}}, 2, 4, 6, false},
         {"sphere tangent", sph, {{-5, 1, 0}, {1, 0, 0}}, 1, 5, NAN, true},
@@ -146,6 +150,27 @@ static void test_kind_table(void **state)
         {"hyperboloid waist", hyp, {{-5, 0, 0}, {1, 0, 0}}, 2, 4, 6, false},
         {"hyperboloid asymptote direction", hyp, {{0, 0, 0}, {1, 1, 0}}, 0, NAN, NAN, false},
         {"ellipsoid along z", ell, {{0, 0, -10}, {0, 0, 1}}, 2, 7, 13, false},
+        /* every kind: tangent, grazing, origin on the surface, origin inside */
+        {"ellipsoid tangent", ell, {{1, 0, -10}, {0, 0, 1}}, 1, 10, NAN, true},
+        {"ellipsoid grazing", ell, {{1 - 1e-9, 0, -10}, {0, 0, 1}}, 2, NAN, NAN, false},
+        {"ellipsoid origin on surface", ell, {{0, 0, 3}, {0, 0, -1}}, 2, 0, 6, false},
+        {"ellipsoid origin inside", ell, {{0, 0, 0}, {0, 0, 1}}, 2, -3, 3, false},
+        {"cylinder grazing", cyl, {{-3, 7, 1 - 1e-9}, {1, 0, 0}}, 2, NAN, NAN, false},
+        {"cylinder origin on surface", cyl, {{1, 0, 0}, {-1, 0, 0}}, 2, 0, 2, false},
+        {"cylinder origin inside", cyl, {{0, 5, 0}, {1, 0, 0}}, 2, -1, 1, false},
+        {"cone tangent", cone45, {{1, 1, -5}, {0, 0, 1}}, 1, 5, NAN, true},
+        {"cone grazing", cone45, {{1, 1 + 1e-9, -5}, {0, 0, 1}}, 2, NAN, NAN, false},
+        {"cone origin on surface", cone45, {{1, 1, 0}, {-1, 0, 0}}, 2, 0, 2, false},
+        {"cone origin inside", cone45, {{0, 2, 0}, {1, 0, 0}}, 2, -2, 2, false},
+        {"the named cone misses the exact cone's tangent by its rounding", cone, {{1, 1, -5}, {0, 0, 1}}, 0, NAN, NAN, false},
+        {"paraboloid tangent", par, {{1, 1, -5}, {0, 0, 1}}, 1, 5, NAN, true},
+        {"paraboloid origin on surface", par, {{1, 1, 0}, {-1, 0, 0}}, 2, 0, 2, false},
+        {"paraboloid origin inside", par, {{0, 1, 0}, {1, 0, 0}}, 2, -1, 1, false},
+        {"hyperboloid tangent", hyp, {{1, 0, -5}, {0, 0, 1}}, 1, 5, NAN, true},
+        {"hyperboloid origin on surface", hyp, {{1, 0, 0}, {1, 0, 0}}, 2, -2, 0, false},
+        {"hyperboloid origin inside", hyp, {{0, 0, 0}, {1, 0, 0}}, 2, -1, 1, false},
+        /* a ruling of the one-sheet hyperboloid lies in it: no isolated root */
+        {"hyperboloid ruling line", hyp, {{1, 0, 0}, {0, 1, 1}}, 0, NAN, NAN, false},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
         run_case(&cases[i]);
