@@ -12,11 +12,6 @@
 #include "cmp_impl.h"
 #include "rl_camera.h"
 
-static float display(unsigned short v)
-{
-    return (float)pow(v / 65535.0, 1 / 2.2);
-}
-
 static void put(rl_image *img, int x, int y, float r, float g, float b)
 {
     if (x < 0 || y < 0 || x >= img->width || y >= img->height)
@@ -49,7 +44,7 @@ rl_status rl_cmp_beauty(const rl_scene *s, const char *png, const rl_pov_hit *ph
 {
     int w, h;
     unsigned short *rgb = NULL;
-    if (rl_povgen_read_png16(png, &w, &h, &rgb) != RL_OK) {
+    if (rl_image_read_rgb16(png, &w, &h, &rgb, NULL) != RL_OK) {
         rl_diag_set(d, 0, 0, "%s: cannot read a PNG", png);
         return RL_EIO;
     }
@@ -64,7 +59,7 @@ rl_status rl_cmp_beauty(const rl_scene *s, const char *png, const rl_pov_hit *ph
                 const unsigned short *q = rgb + 3 * ((size_t)y * w + x);
                 float *a = rl_image_at(pic, x, y), *b = rl_image_at(over, x, y);
                 for (int c = 0; c < 3; c++)
-                    a[c] = b[c] = display(q[c]);
+                    a[c] = b[c] = rl_cmp_display(q[c]);
             }
         rl_trace_opts o = {{0}, 0, true};
         for (int i = 0; i < s->nrays; i++) {

@@ -27,6 +27,8 @@ int rl_cmp_line_roots(const rl_scene *s, rl_ray ray, rl_hit *hits, int max);
 bool rl_cmp_hit_certain(const rl_scene *s, const rl_hit *h);
 /* Angle between two directions as lines, radians. */
 double rl_cmp_angle(rl_vec3 a, rl_vec3 b);
+/* A linear 16-bit code shown on a display (gamma 1/2.2), for report images. */
+float rl_cmp_display(unsigned short code);
 /* Write DIR/PASS-WHAT.png (8-bit) and list REL/PASS-WHAT.png among the
  * result's images; nothing without a DIR. */
 rl_status rl_cmp_write_report_image(const char *dir, const char *rel, const char *pass, const char *what,

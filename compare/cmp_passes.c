@@ -340,10 +340,9 @@ static rl_blame pixel_blame(const rl_scene *s, rl_pov_pass pass, const pass_sets
 
 /* ---- images for the report ---- */
 
-static float display(double v)
+float rl_cmp_display(unsigned short code)
 {
-    v = v < 0 ? 0 : v > 1 ? 1 : v;
-    return (float)pow(v, 1 / 2.2);
+    return (float)pow(code / 65535.0, 1 / 2.2);
 }
 
 rl_status rl_cmp_write_report_image(const char *dir, const char *rel, const char *pass, const char *what,
@@ -377,7 +376,7 @@ static rl_status report_images(const char *dir, const char *rel, const char *pas
         for (int x = 0; x < w; x++) {
             float *p = rl_image_at(pov, x, y), *o = rl_image_at(over, x, y);
             for (int c = 0; c < 3; c++)
-                p[c] = o[c] = display(rgb[((size_t)y * w + x) * 3 + c] / 65535.0);
+                p[c] = o[c] = rl_cmp_display(rgb[((size_t)y * w + x) * 3 + c]);
             if (sol_outline && sol_outline->data[(size_t)y * w + x]) {
                 o[0] = 1, o[1] = 0.1f, o[2] = 0.1f;
             }
@@ -409,12 +408,12 @@ rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *png
     }
     int w, h, aw = 0, ah = 0;
     unsigned short *rgb = NULL, *aux = NULL;
-    rl_status st = rl_povgen_read_png16(png, &w, &h, &rgb);
+    rl_status st = rl_image_read_rgb16(png, &w, &h, &rgb, NULL);
     if (st != RL_OK) {
         rl_diag_set(d, 0, 0, "%s: cannot read a PNG", png);
         return st;
     }
-    if (pass == RL_PASS_POSITION && aux_png && rl_povgen_read_png16(aux_png, &aw, &ah, &aux) == RL_OK &&
+    if (pass == RL_PASS_POSITION && aux_png && rl_image_read_rgb16(aux_png, &aw, &ah, &aux, NULL) == RL_OK &&
         (aw != w || ah != h)) {
         free(aux);
         aux = NULL;

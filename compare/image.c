@@ -355,3 +355,32 @@ out:
     free(tmp);
     return st;
 }
+
+rl_status rl_image_read_rgb16(const char *path, int *w, int *h, unsigned short **rgb, rl_diag *d)
+{
+    rl_image *img = NULL;
+    *rgb = NULL;
+    rl_status st = rl_image_read_png(path, &img, NULL, d);
+    if (st != RL_OK)
+        return st;
+    size_t n = (size_t)img->width * img->height;
+    unsigned short *out = malloc(n * 3 * sizeof *out);
+    if (!out) {
+        rl_image_free(img);
+        return RL_ENOMEM;
+    }
+    /* Gray (1, 2 channels) spreads to RGB; alpha (2, 4) is dropped.  A
+     * sample is code / max in float, exact enough that rounding v * 65535
+     * gives the 16-bit code back (and 257 c for an 8-bit code c). */
+    int ch = img->channels, gray = ch < 3;
+    for (size_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            float v = img->data[i * ch + (gray ? 0 : c)];
+            out[3 * i + c] = (unsigned short)lrintf(v * 65535.0f);
+        }
+    *w = img->width;
+    *h = img->height;
+    *rgb = out;
+    rl_image_free(img);
+    return RL_OK;
+}

@@ -21,6 +21,11 @@
  *                                         truncated/corrupt data; RL_ENOMEM;
  *                                         RL_EINVAL: NULL arguments.
  *                                         On failure *img is NULL.
+ *   rl_image_read_rgb16(path, &w, &h, &rgb, d)
+ *                                         the same file as 16-bit RGB codes
+ *                                         (w*h*3, malloc'd): gray is spread to
+ *                                         RGB, alpha dropped, 8-bit codes c
+ *                                         become 257 c; what the passes decode
  *   rl_image_write_png(path, img, bits, d)
  *                                         encode with 8 or 16 bits per sample,
  *                                         code = round(v * max); writes a
@@ -71,6 +76,8 @@ static inline float *rl_image_at(const rl_image *img, int x, int y)
  * info may be NULL.  Returns RL_OK, or an error with *out = NULL. */
 rl_status rl_image_read_png(const char *path, rl_image **out,
                             rl_png_info *info, rl_diag *d);
+
+rl_status rl_image_read_rgb16(const char *path, int *w, int *h, unsigned short **rgb, rl_diag *d);
 
 /* Encode img into path with bits (8 or 16) per sample, atomically (temporary
  * file in the same directory, then rename).  The file carries gAMA 1.0.

@@ -13,7 +13,6 @@
  *                                             object over its container
  *   position pass:  rl_povgen_position_box, rl_povgen_position_decode
  *   object pass:    rl_povgen_object_color, rl_povgen_object_decode
- *   rl_povgen_read_png16(path, &w, &h, &rgb)  16-bit RGB pixels of a render
  *   rl_povgen_read_rays(path, &rays, &n, diag)   `raylab rays` input format
  *   rl_povgen_write_ray_list(out, rays, n)    the probe's POV-readable list
  *
@@ -98,10 +97,6 @@ void rl_povgen_object_color(int k, double rgb[3]);
 /* Object index, -1 for background, -2 for a colour that is no id
  * (a channel more than a quarter level off). */
 int rl_povgen_object_decode(const unsigned short rgb[3]);
-
-/* Read a PNG as 16-bit RGB (8-bit files scaled by 257; alpha dropped).
- * *rgb is malloc'ed, w*h*3 values, row 0 at the top. */
-rl_status rl_povgen_read_png16(const char *path, int *w, int *h, unsigned short **rgb);
 
 /* `qx qy qz vx vy vz` per line; blank lines and `#` comments skipped.
  * Errors: RL_EIO, or RL_ESYNTAX / RL_EINVAL (zero direction) with

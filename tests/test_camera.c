@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "rl_camera.h"
+#include "rl_image.h"
 #include "rl_povgen.h"
 
 static rl_camera near_cam(void)
@@ -227,7 +228,7 @@ static void check_render(const rl_view *v, const char *label)
     assert_int_equal(system(cmd), 0);
     int w, h;
     unsigned short *rgb;
-    assert_int_equal(rl_povgen_read_png16(png, &w, &h, &rgb), RL_OK);
+    assert_int_equal(rl_image_read_rgb16(png, &w, &h, &rgb, NULL), RL_OK);
     assert_int_equal(w, v->w);
     assert_int_equal(h, v->h);
     double *err = malloc(sizeof(double) * 3 * w * h);

@@ -18,6 +18,7 @@
 
 #include "rl_camera.h"
 #include "rl_compare.h"
+#include "rl_image.h"
 #include "rl_povgen.h"
 #include "rl_trace.h"
 #include "util.h"
@@ -412,9 +413,9 @@ static void check_primary(const char *scene, int w, int h)
     int pw, ph, ow, oh;
     unsigned short *pos, *obj;
     snprintf(path, sizeof path, "%s/position.png", dir);
-    assert_int_equal(rl_povgen_read_png16(path, &pw, &ph, &pos), RL_OK);
+    assert_int_equal(rl_image_read_rgb16(path, &pw, &ph, &pos, NULL), RL_OK);
     snprintf(path, sizeof path, "%s/object.png", dir);
-    assert_int_equal(rl_povgen_read_png16(path, &ow, &oh, &obj), RL_OK);
+    assert_int_equal(rl_image_read_rgb16(path, &ow, &oh, &obj, NULL), RL_OK);
     assert_true(pw == w && ph == h && ow == w && oh == h);
 
     rl_view v;
