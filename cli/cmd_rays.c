@@ -9,6 +9,7 @@
 
 #include "cli.h"
 #include "rl_optics.h"
+#include "rl_rayio.h"
 
 static void print_result(FILE *out, const rl_scene *s, rl_ray r, const rl_trace_opts *o, bool all,
                          rl_trace_stats *st)
@@ -32,40 +33,6 @@ static void print_result(FILE *out, const rl_scene *s, rl_ray r, const rl_trace_
     fputs("hit ", out);
     cli_print_hit(out, s, &h);
     fputc('\n', out);
-}
-
-/* Parse `qx qy qz vx vy vz`; on error set *col (1-based) and return false. */
-static bool parse_ray_line(const char *line, rl_ray *r, int *col, const char **why)
-{
-    double v[6];
-    const char *p = line;
-    for (int k = 0; k < 6; k++) {
-        while (*p == ' ' || *p == '\t' || *p == ',')
-            p++;
-        char *end;
-        v[k] = strtod(p, &end);
-        if (end == p || !(v[k] - v[k] == 0)) {
-            *col = (int)(p - line) + 1;
-            *why = end == p ? "expected 6 numbers: qx qy qz vx vy vz" : "not a finite number";
-            return false;
-        }
-        p = end;
-    }
-    while (*p == ' ' || *p == '\t' || *p == '\r' || *p == '\n' || *p == ',')
-        p++;
-    if (*p && *p != '#') {
-        *col = (int)(p - line) + 1;
-        *why = "unexpected text after 6 numbers";
-        return false;
-    }
-    r->q = rl_v3(v[0], v[1], v[2]);
-    r->v = rl_v3(v[3], v[4], v[5]);
-    if (rl_v3_len2(r->v) == 0) {
-        *col = 1;
-        *why = "the direction is zero";
-        return false;
-    }
-    return true;
 }
 
 static const char rays_help[] =
@@ -152,15 +119,13 @@ int rl_cmd_rays(int argc, char **argv)
     rc = CLI_EXIT_OK;
     while (getline(&line, &cap, stdin) > 0) {
         lineno++;
-        const char *p = line;
-        while (*p == ' ' || *p == '\t' || *p == '\r')
-            p++;
-        if (*p == '\n' || *p == 0 || *p == '#')
-            continue;
         rl_ray r;
         int col;
         const char *why;
-        if (!parse_ray_line(line, &r, &col, &why)) {
+        int k = rl_ray_parse_line(line, &r, &col, &why);
+        if (k == 0)
+            continue;
+        if (k < 0) { /* syntax, or a zero direction */
             fflush(stdout);
             fprintf(stderr, "<stdin>:%ld:%d: %s\n", lineno, col, why);
             rc = CLI_EXIT_USAGE;
