@@ -200,10 +200,10 @@ rl_vec3 rl_quadric_grad(const rl_quadric *Q, rl_vec3 p)
     return rl_v3_scale(rl_v3_add(Av(Q->A, p), Q->b), 2);
 }
 
-/* Coefficients with magnitudes: m* are the same sums over |terms|, so the
- * rounding error of each is at most gamma_k m* with k ~ the term count. */
-static void line_coeffs(const rl_quadric *Q, rl_ray r, double *a, double *b, double *c,
-                        double *ma, double *mb, double *mc)
+/* Magnitudes of the line coefficients: the same sums over |terms|, so the
+ * rounding error of each is at most a multiple of u (or u^2 in
+ * double-double) times them. */
+static void line_mags(const rl_quadric *Q, rl_ray r, double *ma, double *mb, double *mc)
 {
     double absA[3][3];
     for (int i = 0; i < 3; i++)
@@ -212,9 +212,6 @@ static void line_coeffs(const rl_quadric *Q, rl_ray r, double *a, double *b, dou
     rl_vec3 av = rl_v3(fabs(r.v.x), fabs(r.v.y), fabs(r.v.z));
     rl_vec3 aq = rl_v3(fabs(r.q.x), fabs(r.q.y), fabs(r.q.z));
     rl_vec3 ab = rl_v3(fabs(Q->b.x), fabs(Q->b.y), fabs(Q->b.z));
-    *a = vAv(Q->A, r.v, r.v);
-    *b = vAv(Q->A, r.v, r.q) + rl_v3_dot(Q->b, r.v);
-    *c = vAv(Q->A, r.q, r.q) + 2 * rl_v3_dot(Q->b, r.q) - Q->D;
     *ma = vAv(absA, av, av);
     *mb = vAv(absA, av, aq) + rl_v3_dot(ab, av);
     *mc = vAv(absA, aq, aq) + 2 * rl_v3_dot(ab, aq) + fabs(Q->D);
@@ -222,8 +219,9 @@ static void line_coeffs(const rl_quadric *Q, rl_ray r, double *a, double *b, dou
 
 void rl_quadric_line(const rl_quadric *Q, rl_ray r, double *a, double *b, double *c)
 {
-    double ma, mb, mc;
-    line_coeffs(Q, r, a, b, c, &ma, &mb, &mc);
+    *a = vAv(Q->A, r.v, r.v);
+    *b = vAv(Q->A, r.v, r.q) + rl_v3_dot(Q->b, r.v);
+    *c = vAv(Q->A, r.q, r.q) + 2 * rl_v3_dot(Q->b, r.q) - Q->D;
 }
 
 /* Double-double arithmetic (hi + lo, |lo| <= u |hi|): the line coefficients
@@ -323,13 +321,14 @@ int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], 
 {
     if (tangent)
         *tangent = false;
-    double a0, b0, c0, ma, mb, mc;
-    line_coeffs(Q, r, &a0, &b0, &c0, &ma, &mb, &mc);
-    if (!isfinite(a0) || !isfinite(b0) || !isfinite(c0))
+    double ma, mb, mc;
+    line_mags(Q, r, &ma, &mb, &mc);
+    if (!isfinite(ma) || !isfinite(mb) || !isfinite(mc))
         return 0;
     dd a = dd_form(Q->A, r.v, r.v);
     dd b = dd_add(dd_form(Q->A, r.v, r.q), dd_dot(Q->b, r.v));
-    dd c = dd_add(dd_add(dd_form(Q->A, r.q, r.q), dd_mul_d(dd_dot(Q->b, r.q), 2)), dd_neg(dd_prod(Q->D, 1)));
+    dd minus_D = {-Q->D, 0};
+    dd c = dd_add(dd_add(dd_form(Q->A, r.q, r.q), dd_mul_d(dd_dot(Q->b, r.q), 2)), minus_D);
     /* Error of each coefficient: ~16 double-double operations on terms of
      * the magnitudes m*; g2 covers them with a wide margin. */
     const double g2 = 64 * U * U;

@@ -19,16 +19,9 @@
 #include <string.h>
 
 #include "rl_expr.h"
+#include "util.h"
 
-static uint64_t seed, rng;
-
-static double uniform(void)
-{
-    uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return (double)((z ^ (z >> 31)) >> 11) / 9007199254740992.0;
-}
+static uint64_t seed;
 
 /* The book's constants, through the lookup callback. */
 static bool book_lookup(void *ctx, const char *name, size_t len, double *v)
@@ -197,8 +190,8 @@ static double rel_err(double a, double b) { return fabs(a - b) / fmax(1, fabs(b)
 
 static void random_point(double *p)
 {
-    p[0] = -12 + 24 * uniform();
-    p[1] = -12 + 24 * uniform();
+    p[0] = -12 + 24 * test_uniform();
+    p[1] = -12 + 24 * test_uniform();
     if (fabs(p[0]) < 1e-3)
         p[0] = 0.5;  /* keep f5 away from its pole */
 }
@@ -279,13 +272,13 @@ static void test_interval_encloses(void **st)
         for (int k = 0; k < 2000; k++) {
             double c[2];
             random_point(c);
-            double w = pow(10, -6 + 6.5 * uniform());
-            rl_interval box[2] = {rl_iv(c[0], c[0] + w), rl_iv(c[1], c[1] + w * uniform())}, ig[2];
+            double w = pow(10, -6 + 6.5 * test_uniform());
+            rl_interval box[2] = {rl_iv(c[0], c[0] + w), rl_iv(c[1], c[1] + w * test_uniform())}, ig[2];
             rl_interval r = rl_expr_eval_iv(e, box, ig), r2 = rl_expr_eval_iv(e, box, NULL);
             assert_true(r.lo == r2.lo && r.hi == r2.hi);
             for (int s = 0; s < 10; s++) {
-                double p[2] = {box[0].lo + (box[0].hi - box[0].lo) * uniform(),
-                               box[1].lo + (box[1].hi - box[1].lo) * uniform()}, g[2];
+                double p[2] = {box[0].lo + (box[0].hi - box[0].lo) * test_uniform(),
+                               box[1].lo + (box[1].hi - box[1].lo) * test_uniform()}, g[2];
                 if (s == 0) {
                     p[0] = box[0].lo;
                     p[1] = box[1].hi;
@@ -385,10 +378,7 @@ static void test_print_pov(void **st)
 
 int main(void)
 {
-    const char *env = getenv("RAYLAB_SEED");
-    seed = env ? strtoull(env, NULL, 10) : 20240611ull;
-    rng = seed;
-    printf("test_expr: seed %llu (set RAYLAB_SEED to replay)\n", (unsigned long long)seed);
+    seed = test_seed_or("test_expr", 20240611ull);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_limits),

@@ -20,16 +20,9 @@
 #include "rl_expr.h"
 #include "rl_root.h"
 #include "rl_vec.h"
+#include "util.h"
 
-static uint64_t seed, rng;
-
-static double uniform(void)
-{
-    uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return (double)((z ^ (z >> 31)) >> 11) / 9007199254740992.0;
-}
+static uint64_t seed;
 
 /* h(t) along a ray: explicit y = f(x, z) gives h = y - f; implicit f(x,y,z). */
 typedef struct ray_fn {
@@ -373,8 +366,8 @@ static void test_random_rays_interval_superset(void **st)
     (void)st;
     int fails = 0;
     for (int k = 0; k < 300; k++) {
-        rl_vec3 q = rl_v3(-12 + 24 * uniform(), 1.5 + uniform(), -12 + 24 * uniform());
-        rl_vec3 aim = rl_v3(-12 + 24 * uniform(), -1 + 1.5 * uniform(), -12 + 24 * uniform());
+        rl_vec3 q = rl_v3(-12 + 24 * test_uniform(), 1.5 + test_uniform(), -12 + 24 * test_uniform());
+        rl_vec3 aim = rl_v3(-12 + 24 * test_uniform(), -1 + 1.5 * test_uniform(), -12 + 24 * test_uniform());
         ray_fn r = {ex17.f, true, q, rl_v3_norm(rl_v3_sub(aim, q))};
         double t0, t1;
         if (!box_span(r.q, r.V, rl_v3(-12, -2, -12), rl_v3(12, 2, 12), &t0, &t1))
@@ -401,10 +394,7 @@ static void test_random_rays_interval_superset(void **st)
 
 int main(void)
 {
-    const char *env = getenv("RAYLAB_SEED");
-    seed = env ? strtoull(env, NULL, 10) : 20240611ull;
-    rng = seed;
-    printf("test_root: seed %llu (set RAYLAB_SEED to replay)\n", (unsigned long long)seed);
+    seed = test_seed_or("test_root", 20240611ull);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_ex17_span),
         cmocka_unit_test(test_ex17_book_march),

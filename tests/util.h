@@ -2,6 +2,7 @@
  * every test).
  *   test_seed(name)     the seed of a property test: RAYLAB_SEED if set, else
  *                       a fixed default; printed, so a failure can be re-run
+ *   test_seed_or(name, dflt)   the same with the program's own default
  *   test_uniform(), test_range(lo, hi), test_log_range(lo, hi)  splitmix64
  *   test_scene(text)    parse a scene from a string, or fail the test
  */
@@ -13,6 +14,7 @@
 #include "rl_scene.h"
 
 uint64_t test_seed(const char *name);
+uint64_t test_seed_or(const char *name, uint64_t dflt);
 double test_uniform(void);
 double test_range(double lo, double hi);
 double test_log_range(double lo, double hi);

@@ -8,8 +8,13 @@ static uint64_t state;
 
 uint64_t test_seed(const char *name)
 {
+    return test_seed_or(name, 20261213u);
+}
+
+uint64_t test_seed_or(const char *name, uint64_t dflt)
+{
     const char *env = getenv("RAYLAB_SEED");
-    uint64_t s = env ? strtoull(env, NULL, 0) : 20261213u;
+    uint64_t s = env ? strtoull(env, NULL, 0) : dflt;
     printf("# %s: seed %llu (set RAYLAB_SEED to repeat)\n", name, (unsigned long long)s);
     state = s;
     return s;
