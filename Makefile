@@ -8,9 +8,11 @@
 #   make docs         POV-Ray gallery in docs/gallery/
 #   make install PREFIX=/usr/local DESTDIR=
 #
-# Sources are found by wildcard: a new module is a new file, not a Makefile
-# edit.  solver/ is the library proper; povgen/ and compare/ are tool modules
-# linked into the CLI and the tests.
+# Sources are found by wildcard: a new module is a new file (or a new folder
+# solver/MODULE/), not a Makefile edit.  solver/ is the library proper, one
+# folder per module (docs/architecture.md); its public headers rl_*.h are
+# installed side by side in one include directory.  povgen/ and compare/ are
+# tool modules linked into the CLI and the tests.
 
 CC      ?= cc
 PREFIX  ?= /usr/local
@@ -34,12 +36,15 @@ CMOCKA_LIBS := $(shell pkg-config --libs cmocka 2>/dev/null || echo -lcmocka)
 BENCH_CFLAGS := $(shell pkg-config --exists muparser 2>/dev/null && echo -DHAVE_MUPARSER $$(pkg-config --cflags muparser))
 BENCH_LIBS   := $(shell pkg-config --libs muparser 2>/dev/null)
 
+SOLVER_DIRS := $(sort $(patsubst %/,%,$(dir $(wildcard solver/*/rl_*.h))))
+SOLVER_PUB  := $(wildcard solver/*/rl_*.h)
+
 CFLAGS  ?=
 CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -Wall -Wextra -Werror \
-           -Isolver -Ipovgen -Icompare $(PNG_CFLAGS)
+           $(addprefix -I,$(SOLVER_DIRS)) -Ipovgen -Icompare $(PNG_CFLAGS)
 LDLIBS  := $(PNG_LIBS) -lm
 
-SOLVER_SRC := $(wildcard solver/*.c)
+SOLVER_SRC := $(wildcard solver/*/*.c)
 TOOLS_SRC  := $(wildcard povgen/*.c compare/*.c)
 CLI_SRC    := $(wildcard cli/*.c)
 TEST_SRC   := $(wildcard tests/test_*.c)
@@ -113,7 +118,7 @@ install: $(RAYLAB) $(LIB)
 	  $(DESTDIR)$(PREFIX)/include/raylab $(DESTDIR)$(PREFIX)/lib/pkgconfig
 	install -m 755 $(RAYLAB) $(DESTDIR)$(PREFIX)/bin/raylab
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/libraylab.a
-	install -m 644 solver/rl_*.h $(DESTDIR)$(PREFIX)/include/raylab/
+	install -m 644 $(SOLVER_PUB) $(DESTDIR)$(PREFIX)/include/raylab/
 	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' \
 	  solver/raylab.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/raylab.pc
 

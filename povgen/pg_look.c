@@ -54,7 +54,7 @@ void pg_header(pg_out *o, const char *pass)
 
 void pg_camera(pg_out *o, const rl_view *v)
 {
-    pg_printf(o, "// pixel (i, j) of a %d x %d render: rl_view_ray (solver/rl_camera.h)\n", v->w, v->h);
+    pg_printf(o, "// pixel (i, j) of a %d x %d render: rl_view_ray (solver/geom/rl_camera.h)\n", v->w, v->h);
     pg_printf(o, "camera {\n  %s\n  location ", v->ortho ? "orthographic" : "perspective");
     pg_vec(o, v->location);
     pg_printf(o, "\n  direction ");

@@ -1,4 +1,4 @@
-/* test_camera.c: the solver's camera (solver/rl_camera.h) against its
+/* test_camera.c: the solver's camera (solver/geom/rl_camera.h) against its
  * contract and against POV-Ray itself: a position-encoded render of a
  * hand-written SDL scene, decoded per pixel, must equal the analytic hit of
  * rl_view_ray for the same pixel (SPEC section 8). */

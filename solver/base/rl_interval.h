@@ -10,7 +10,7 @@
  * Division by an interval holding 0 gives the whole line [-inf, +inf] (or a
  * half-line where the signs are known).  Periodic functions are correct over
  * any width (sin of a wide interval is [-1, 1]).
- * Implementation: solver/interval.c (helper-owned module, see rl_expr.h).
+ * Implementation: solver/base/interval.c.
  */
 #ifndef RL_INTERVAL_H
 #define RL_INTERVAL_H
