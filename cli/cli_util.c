@@ -3,7 +3,7 @@
 #include <string.h>
 
 #include "cli.h"
-#include "rl_root.h"
+#include "rl_method.h"
 
 bool cli_is_help(const char *a)
 {
@@ -31,8 +31,6 @@ bool cli_parse_double(const char *s, double *v)
     return end != s && *end == 0 && errno != ERANGE;
 }
 
-static const char *const methods[] = {"march", "bisect", "interval", "newton", "gradient", NULL};
-
 bool cli_solve_option(int argc, char **argv, int *i, rl_solve_opts *o, bool *ok)
 {
     const char *a = argv[*i];
@@ -42,12 +40,10 @@ bool cli_solve_option(int argc, char **argv, int *i, rl_solve_opts *o, bool *ok)
         if (!has_arg)
             goto missing;
         const char *m = argv[++*i];
-        o->method = NULL;
-        for (int k = 0; methods[k]; k++)
-            if (!strcmp(methods[k], m))
-                o->method = methods[k];
+        o->method = rl_method_find(m);
         if (!o->method) {
-            fprintf(stderr, "raylab: unknown method '%s' (march, bisect, interval, newton, gradient)\n", m);
+            char names[128];
+            fprintf(stderr, "raylab: unknown method '%s' (%s)\n", m, rl_method_names(names, sizeof names));
             *ok = false;
         }
         return true;
@@ -69,8 +65,9 @@ bool cli_solve_option(int argc, char **argv, int *i, rl_solve_opts *o, bool *ok)
         if (!has_arg)
             goto missing;
         const char *w = argv[++*i];
-        o->stop = !strcmp(w, "delta") ? 1 : !strcmp(w, "residual") ? 2 : !strcmp(w, "both") ? 3 : 0;
-        if (!o->stop) {
+        int k = rl_stop_find(w, strlen(w));
+        o->stop = k > 0 ? (rl_stop)k : RL_STOP_DEFAULT;
+        if (k < 0) {
             fprintf(stderr, "raylab: --stop is delta, residual or both\n");
             *ok = false;
         }

@@ -63,7 +63,7 @@ int rl_cmd_check(int argc, char **argv)
                 rc = CLI_EXIT_FAIL;
             if (quiet && !rl_check_failed(&r))
                 continue;
-            printf("%-5s %s:%d %s.%s", rl_check_status_str(r.status), argv[i], e->line, e->ray, e->quantity);
+            printf("%-5s %s:%d %s.%s", rl_check_status_str(r.status), argv[i], e->line, e->ray, rl_quantity_name(e->quantity));
             if (e->index)
                 printf("[%d]", e->index);
             if (r.nvalues) {

@@ -279,7 +279,7 @@ int rl_cmd_compare(int argc, char **argv)
         if (p == RL_PASS_OBJECT)
             snprintf(obj_path, sizeof obj_path, "%s", file);
         rl_diag d = {0};
-        rl_status st = rl_cmp_image_pass(s, p, file, obj_path[0] ? obj_path : NULL, out_dir, rel, &r, &d);
+        rl_status st = rl_cmp_image_pass(s, p, NULL, file, obj_path[0] ? obj_path : NULL, out_dir, rel, &r, &d);
         if (st != RL_OK)
             rl_cmp_add_check(&r, pname, "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : rl_status_str(st));
     }
@@ -289,7 +289,7 @@ int rl_cmd_compare(int argc, char **argv)
         rl_check_result cr;
         rl_check_eval(s, e, &cr);
         char metric[160];
-        snprintf(metric, sizeof metric, "line %d %s.%s", e->line, e->ray, e->quantity);
+        snprintf(metric, sizeof metric, "line %d %s.%s", e->line, e->ray, rl_quantity_name(e->quantity));
         metric[47] = 0;
         bool failed = cr.status == RL_CHECK_FAIL || cr.status == RL_CHECK_XFAIL || cr.status == RL_CHECK_ERROR;
         rl_cmp_check *c = rl_cmp_add_check(&r, "expect", metric, cr.nvalues ? cr.error : NAN, e->tol, e->tol, 0, 0,

@@ -150,21 +150,13 @@ static void verbose_optics(const rl_scene *s, rl_ray r, const rl_trace_opts *o)
     rl_hit h;
     if (!rl_scene_first_hit(s, r, o, &h, NULL))
         return;
-    const rl_object *ob = &s->objects[h.obj];
-    double ior = ob->material >= 0 ? s->materials[ob->material].ior : 0;
     rl_vec3 M = rl_reflect(r.v, h.N);
     printf("normal %.17g %.17g %.17g  |N| %.17g  err %.3g\n", h.N.x, h.N.y, h.N.z, rl_v3_len(h.N), h.err);
     printf("reflected %.17g %.17g %.17g\n", M.x, M.y, M.z);
-    /* Entering when V o N < 0 (N points out of the body, as grad f does). */
-    double n1 = o->solve.n1, n2 = o->solve.n2;
-    if (!(n1 > 0 && n2 > 0)) {
-        if (ior <= 0) {
-            printf("refracted none (opaque: no ior)\n");
-            return;
-        }
-        bool entering = rl_v3_dot(r.v, h.N) < 0;
-        n1 = entering ? 1 : ior;
-        n2 = entering ? ior : 1;
+    double n1, n2;
+    if (!rl_scene_media_at(s, h.obj, r.v, h.N, &s->media, &n1, &n2)) {
+        printf("refracted none (opaque: no ior)\n");
+        return;
     }
     rl_vec3 R;
     if (rl_refract(r.v, h.N, n1 / n2, &R))

@@ -9,6 +9,13 @@
 #include "rl_trace.h"
 
 bool rl_cmp_is_numeric(const rl_object *o);
+
+/* POV-Ray's error model of one surface kind: a bound on the distance of
+ * its reported point from the true hit along the ray. */
+typedef struct cmp_kind {
+    double (*pov_error)(const rl_scene *s, int k, rl_ray ray, const rl_hit *h);
+} cmp_kind;
+const cmp_kind *rl_cmp_kind_of(rl_surface_kind k);
 /* True when the line is tangent to quadric k within POV-Ray's rounding of
  * the discriminant (disc and its error bound returned). */
 bool rl_cmp_quadric_tangent(const rl_scene *s, int k, rl_ray ray, double *disc, double *disc_err);
@@ -19,7 +26,7 @@ bool rl_cmp_on_edge(const rl_object *o, rl_vec3 p, double tol, double *dist);
  * no equation in p alone (parametric, meshes). */
 bool rl_cmp_residual(const rl_object *o, rl_vec3 p, double *f, double *dist);
 /* First hit with a forced method (NULL: each object's default). */
-bool rl_cmp_first_hit(const rl_scene *s, rl_ray ray, const char *method, rl_hit *h);
+bool rl_cmp_first_hit(const rl_scene *s, rl_ray ray, const rl_method *method, rl_hit *h);
 /* Every root on the line over all objects, by the interval method, sorted,
  * flagged BEHIND / OUTSIDE / CERTIFIED / UNRESOLVED. */
 int rl_cmp_line_roots(const rl_scene *s, rl_ray ray, rl_hit *hits, int max);

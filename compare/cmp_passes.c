@@ -7,6 +7,8 @@
  * the area metrics (IoU, outline distance) see them. */
 #include "cmp_impl.h"
 
+#include "rl_surface.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -21,32 +23,12 @@
 
 static bool is_surface(const rl_object *o)
 {
-    return o->kind != RL_SURF_POLYLINE && o->kind != RL_SURF_POINTS;
-}
-
-static bool mat_reflects(const rl_scene *s, int k)
-{
-    int m = s->objects[k].material;
-    return m >= 0 && m < s->nmaterials && s->materials[m].reflect > 0;
-}
-
-static bool mat_glass(const rl_scene *s, int k)
-{
-    int m = s->objects[k].material;
-    return m >= 0 && m < s->nmaterials && s->materials[m].ior > 0 && s->materials[m].transmit > 0;
+    return rl_surface_type_of(o->kind)->surface;
 }
 
 static bool is_caster(const rl_object *o)
 {
     return !is_surface(o) || o->kind == RL_SURF_POLYHEDRON;
-}
-
-static const rl_effect *find_effect(const rl_scene *s, const char *kind)
-{
-    for (int i = 0; i < s->neffects; i++)
-        if (!strcmp(s->effects[i].kind, kind))
-            return &s->effects[i];
-    return NULL;
 }
 
 bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass)
@@ -56,8 +38,8 @@ bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass)
         const rl_object *o = &s->objects[k];
         nsurf += is_surface(o);
         nparam += o->kind == RL_SURF_PARAMETRIC;
-        nmirror += mat_reflects(s, k);
-        nglass += mat_glass(s, k);
+        nmirror += rl_scene_reflects(s, k);
+        nglass += rl_scene_glass(s, k);
         ncaster += is_caster(o);
     }
     if (pass == RL_PASS_PROBE)
@@ -76,11 +58,11 @@ bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass)
     case RL_PASS_OBJECT:
         return true;
     case RL_PASS_SHADOW:
-        return s->nlights > 0 && (find_effect(s, "shadow") || nsurf >= 2);
+        return s->nlights > 0 && (rl_scene_find_effect(s, "shadow") || nsurf >= 2);
     case RL_PASS_MIRROR:
-        return find_effect(s, "mirror") || (nmirror > 0 && ncaster > 0);
+        return rl_scene_find_effect(s, "mirror") || (nmirror > 0 && ncaster > 0);
     case RL_PASS_REFRACTION:
-        return find_effect(s, "refraction") || (nglass > 0 && ncaster > 0);
+        return rl_scene_find_effect(s, "refraction") || (nglass > 0 && ncaster > 0);
     default:
         return false;
     }
@@ -90,7 +72,7 @@ bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass)
 
 typedef struct tracer {
     const rl_scene *s;
-    const char *method;    /* NULL: each object's default; "interval": certified */
+    const rl_method *method;   /* NULL: each object's default; interval: certified */
     bool certain;          /* every hit on the path was proven */
     bool numeric;          /* the path met a numeric object */
     bool tangent;          /* the path met a quadric within rounding of tangency */
@@ -131,7 +113,7 @@ static bool subset_hit(tracer *tr, rl_ray ray, const unsigned char *set, rl_hit 
         for (int k = 0; k < s->nobjects; k++)
             if ((!set || set[k]) && rl_cmp_is_numeric(&s->objects[k])) {
                 tr->numeric = true;
-                if (!tr->method || strcmp(tr->method, "interval"))
+                if (tr->method != rl_method_default())
                     tr->certain = false;
             }
     }
@@ -152,61 +134,22 @@ static void sets_free(pass_sets *ps)
     free(ps->target);
 }
 
-/* The objects povgen instantiates for a pass (povgen/pg_passes.c). */
-static rl_status sets_for(const rl_scene *s, rl_pov_pass pass, pass_sets *ps)
+/* The sets of the pass's plan (povgen/pg_plan.c): povgen writes the
+ * pass from the same plan. */
+static rl_status sets_for(const rl_scene *s, const rl_pass_plan *plan, pass_sets *ps)
 {
     int n = s->nobjects > 0 ? s->nobjects : 1;
     ps->visible = calloc((size_t)n, 1);
     ps->scene = calloc((size_t)n, 1);
     ps->target = calloc((size_t)n, 1);
-    ps->light = 0;
+    ps->light = plan->light;
     if (!ps->visible || !ps->scene || !ps->target)
         return RL_ENOMEM;
-    const rl_effect *e = NULL;
-    if (pass == RL_PASS_SHADOW)
-        e = find_effect(s, "shadow");
-    else if (pass == RL_PASS_MIRROR)
-        e = find_effect(s, "mirror");
-    else if (pass == RL_PASS_REFRACTION)
-        e = find_effect(s, "refraction");
     for (int k = 0; k < s->nobjects; k++) {
-        const rl_object *o = &s->objects[k];
-        switch (pass) {
-        case RL_PASS_SHADOW:
-            if (e) {
-                ps->visible[k] = k == e->surface;
-                ps->scene[k] = k == e->surface || k == e->object;
-            } else {
-                ps->visible[k] = is_surface(o);
-                ps->scene[k] = 1;
-            }
-            break;
-        case RL_PASS_MIRROR:
-            if (e) {
-                ps->visible[k] = k == e->surface;
-                ps->target[k] = k == e->object;
-            } else {
-                ps->visible[k] = mat_reflects(s, k);
-                ps->target[k] = !mat_reflects(s, k) && is_caster(o);
-            }
-            ps->scene[k] = ps->visible[k] || ps->target[k];
-            break;
-        case RL_PASS_REFRACTION:
-            if (e) {
-                ps->visible[k] = k == e->surface;
-                ps->target[k] = k == e->object;
-            } else {
-                ps->visible[k] = mat_glass(s, k);
-                ps->target[k] = !mat_glass(s, k) && is_caster(o);
-            }
-            ps->scene[k] = ps->visible[k] || ps->target[k];
-            break;
-        default:
-            ps->visible[k] = ps->scene[k] = is_surface(o);
-        }
+        ps->visible[k] = rl_pass_visible(plan, k);
+        ps->scene[k] = rl_pass_scene(plan, k);
+        ps->target[k] = rl_pass_target(plan, k);
     }
-    if (e && pass == RL_PASS_SHADOW && e->light >= 0)
-        ps->light = e->light;
     return RL_OK;
 }
 
@@ -260,12 +203,12 @@ static int predict_refraction(tracer *tr, const pass_sets *ps, rl_ray ray, int *
     rl_vec3 dir = ray.v;
     /* max_trace_level 10: up to nine more segments */
     for (int depth = 1; depth < 10; depth++) {
-        int m = s->objects[h.obj].material;
-        double ior = m >= 0 && m < s->nmaterials ? s->materials[m].ior : 1;
-        bool entering = rl_v3_dot(dir, h.N) < 0;
-        double n = entering ? 1 / ior : ior;
+        /* only bodies (povgen refuses one without an ior) and targets take
+         * part: n1 = n2 = 1 is never used */
+        double n1 = 1, n2 = 1;
+        rl_scene_media_at(s, h.obj, dir, h.N, NULL, &n1, &n2);
         rl_vec3 R;
-        if (!rl_refract(dir, h.N, n, &R))
+        if (!rl_refract(dir, h.N, n1 / n2, &R))
             R = rl_reflect(dir, h.N); /* total internal reflection */
         rl_ray next = rl_hit_spawn(&h, R);
         rl_hit h2;
@@ -308,7 +251,7 @@ static void predict(tracer *tr, rl_pov_pass pass, const pass_sets *ps, rl_ray ra
 static rl_blame pixel_blame(const rl_scene *s, rl_pov_pass pass, const pass_sets *ps, rl_ray ray,
                             const pixel_pred *sol, int pov_obj, char *ev, size_t nev)
 {
-    tracer tc = {s, "interval", true, false, false};
+    tracer tc = {s, rl_method_default(), true, false, false};
     pixel_pred cert;
     predict(&tc, pass, ps, ray, &cert);
     bool same = cert.value == sol->value && cert.obj == sol->obj;
@@ -397,218 +340,288 @@ done:
 
 #define MAX_FINDINGS_PER_PASS 8
 
-rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *png, const char *aux_png,
-                            const char *outdir, const char *rel, rl_cmp_result *r, rl_diag *d)
+/* One image pass being compared: POV-Ray's picture, the plan, and the
+ * per-pixel predictions and masks of both sides. */
+typedef struct img_cmp {
+    const rl_scene *s;
+    rl_pov_pass pass;
+    const char *pname;
+    int w, h;
+    size_t np;
+    unsigned short *rgb, *aux;
+    rl_pass_plan plan;
+    pass_sets ps;
+    pixel_pred *pred;
+    int *ids_sol, *ids_pov;
+    rl_mask *msol, *mpov, *band;
+    double *diff;
+    unsigned char *valid;
+    double quantum, tol_lo, tol_hi;
+    rl_vec3 plo, phi;
+} img_cmp;
+
+static void ic_free(img_cmp *c)
 {
-    const char *pname = rl_povgen_pass_name(pass);
-    if (pass != RL_PASS_POSITION && pass != RL_PASS_OBJECT && pass != RL_PASS_SHADOW && pass != RL_PASS_MIRROR &&
-        pass != RL_PASS_REFRACTION) {
-        rl_diag_set(d, 0, 0, "compare has no image check for the %s pass", pname);
-        return RL_EINVAL;
-    }
-    int w, h, aw = 0, ah = 0;
-    unsigned short *rgb = NULL, *aux = NULL;
-    rl_status st = rl_image_read_rgb16(png, &w, &h, &rgb, NULL);
+    sets_free(&c->ps);
+    rl_povgen_plan_free(&c->plan);
+    free(c->pred);
+    free(c->ids_sol);
+    free(c->ids_pov);
+    free(c->diff);
+    free(c->valid);
+    free(c->rgb);
+    free(c->aux);
+    rl_mask_free(c->msol);
+    rl_mask_free(c->mpov);
+    rl_mask_free(c->band);
+}
+
+static rl_status ic_load(img_cmp *c, const char *effect, const char *png, const char *aux_png, rl_diag *d)
+{
+    rl_status st = rl_image_read_rgb16(png, &c->w, &c->h, &c->rgb, NULL);
     if (st != RL_OK) {
         rl_diag_set(d, 0, 0, "%s: cannot read a PNG", png);
         return st;
     }
-    if (pass == RL_PASS_POSITION && aux_png && rl_image_read_rgb16(aux_png, &aw, &ah, &aux, NULL) == RL_OK &&
-        (aw != w || ah != h)) {
-        free(aux);
-        aux = NULL;
+    int aw = 0, ah = 0;
+    if (c->pass == RL_PASS_POSITION && aux_png && rl_image_read_rgb16(aux_png, &aw, &ah, &c->aux, NULL) == RL_OK &&
+        (aw != c->w || ah != c->h)) {
+        free(c->aux);
+        c->aux = NULL;
     }
-    rl_view view;
-    if ((st = rl_povgen_view(s, w, h, &view)) != RL_OK) {
-        free(rgb);
-        free(aux);
-        rl_diag_set(d, 0, 0, "the scene's camera is degenerate");
+    rl_povgen_opts po = {.pass = c->pass, .w = c->w, .h = c->h, .effect = effect};
+    if ((st = rl_povgen_plan(c->s, &po, &c->plan, d)) != RL_OK)
         return st;
-    }
-    size_t np = (size_t)w * h;
-    pass_sets ps;
-    memset(&ps, 0, sizeof ps);
-    pixel_pred *pred = calloc(np, sizeof *pred);
-    int *ids_sol = calloc(np, sizeof *ids_sol), *ids_pov = calloc(np, sizeof *ids_pov);
-    rl_mask *msol = rl_mask_create(w, h), *mpov = rl_mask_create(w, h), *band = NULL, *band2 = NULL,
-            *outline = NULL;
-    double *diff = calloc(np, sizeof *diff);
-    unsigned char *valid = calloc(np, 1);
-    if (!pred || !ids_sol || !ids_pov || !msol || !mpov || !diff || !valid || sets_for(s, pass, &ps) != RL_OK) {
-        st = RL_ENOMEM;
-        goto done;
-    }
-    tracer tr = {s, NULL, true, false, false};
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            size_t i = (size_t)y * w + x;
+    c->np = (size_t)c->w * c->h;
+    c->pred = calloc(c->np, sizeof *c->pred);
+    c->ids_sol = calloc(c->np, sizeof *c->ids_sol);
+    c->ids_pov = calloc(c->np, sizeof *c->ids_pov);
+    c->msol = rl_mask_create(c->w, c->h);
+    c->mpov = rl_mask_create(c->w, c->h);
+    c->diff = calloc(c->np, sizeof *c->diff);
+    c->valid = calloc(c->np, 1);
+    if (!c->pred || !c->ids_sol || !c->ids_pov || !c->msol || !c->mpov || !c->diff || !c->valid ||
+        sets_for(c->s, &c->plan, &c->ps) != RL_OK)
+        return RL_ENOMEM;
+    return RL_OK;
+}
+
+/* Both sides' value of every pixel: the solver's prediction, POV-Ray's
+ * decoded picture. */
+static void ic_classify(img_cmp *c)
+{
+    tracer tr = {c->s, NULL, true, false, false};
+    for (int y = 0; y < c->h; y++)
+        for (int x = 0; x < c->w; x++) {
+            size_t i = (size_t)y * c->w + x;
             rl_ray ray;
-            rl_view_ray(&view, x, y, &ray);
-            predict(&tr, pass, &ps, ray, &pred[i]);
-            const unsigned short *px = rgb + 3 * i;
-            ids_sol[i] = (pred[i].obj + 1) * 4 + (pred[i].value + 1);
-            switch (pass) {
-            case RL_PASS_OBJECT:
-            case RL_PASS_POSITION: {
-                int po = pred[i].obj;   /* position without the object pass: assume the solver's */
-                if (pass == RL_PASS_OBJECT)
+            rl_view_ray(&c->plan.view, x, y, &ray);
+            predict(&tr, c->pass, &c->ps, ray, &c->pred[i]);
+            const pixel_pred *pp = &c->pred[i];
+            const unsigned short *px = c->rgb + 3 * i;
+            bool black = px[0] == 0 && px[1] == 0 && px[2] == 0;
+            c->ids_sol[i] = (pp->obj + 1) * 4 + (pp->value + 1);
+            if (c->pass == RL_PASS_OBJECT || c->pass == RL_PASS_POSITION) {
+                int po = pp->obj;   /* position without the object pass: assume the solver's */
+                if (c->pass == RL_PASS_OBJECT)
                     po = rl_povgen_object_decode(px);
-                else if (aux)
-                    po = rl_povgen_object_decode(aux + 3 * i);
-                ids_pov[i] = po + 2;
-                ids_sol[i] = pred[i].obj + 2;
-                msol->data[i] = pred[i].hit;
-                mpov->data[i] = po >= 0;
-                break;
-            }
-            case RL_PASS_SHADOW:
-                msol->data[i] = pred[i].value == 1;
+                else if (c->aux)
+                    po = rl_povgen_object_decode(c->aux + 3 * i);
+                c->ids_pov[i] = po + 2;
+                c->ids_sol[i] = pp->obj + 2;
+                c->msol->data[i] = pp->hit;
+                c->mpov->data[i] = po >= 0;
+            } else if (c->pass == RL_PASS_SHADOW) {
+                c->msol->data[i] = pp->value == 1;
                 /* POV-Ray's shadow: a receiver pixel lit by geometry that it renders black */
-                mpov->data[i] = pred[i].value >= 0 && px[0] == 0 && px[1] == 0 && px[2] == 0;
-                ids_pov[i] = px[0] == 0 && px[1] == 0 && px[2] == 0;
-                break;
-            default:
-                msol->data[i] = pred[i].value == 1;
-                mpov->data[i] = px[0] > 32767 || px[1] > 32767 || px[2] > 32767;
-                ids_pov[i] = mpov->data[i];
+                c->mpov->data[i] = pp->value >= 0 && black;
+                c->ids_pov[i] = black;
+            } else {
+                c->msol->data[i] = pp->value == 1;
+                c->mpov->data[i] = px[0] > 32767 || px[1] > 32767 || px[2] > 32767;
+                c->ids_pov[i] = c->mpov->data[i];
             }
         }
-    /* one-pixel band: a different 8-neighbour in either side's picture */
-    if ((st = rl_mask_band(ids_sol, w, h, &band, d)) != RL_OK || (st = rl_mask_band(ids_pov, w, h, &band2, d)) != RL_OK)
-        goto done;
-    for (size_t i = 0; i < np; i++)
-        band->data[i] |= band2->data[i];
-    long nband = rl_mask_count(band);
+}
 
-    /* per-pixel disagreements off the band */
+/* Whether pixel i differs, with a description; false (skipped) for a
+ * position pixel the object pass judges. */
+static bool ic_differs(img_cmp *c, int x, int y, size_t i, bool *differ, char *what, size_t nwhat, int *pov_obj)
+{
+    const pixel_pred *pp = &c->pred[i];
+    if (c->pass == RL_PASS_POSITION) {
+        rl_vec3 p = {0, 0, 0};
+        bool pov_has = rl_povgen_position_decode(c->plo, c->phi, c->rgb + 3 * i, &p);
+        *pov_obj = c->ids_pov[i] - 2;
+        if (!pov_has || !pp->hit || *pov_obj != pp->obj)
+            return false; /* the object pass judges coverage */
+        rl_ray ray;
+        rl_view_ray(&c->plan.view, x, y, &ray);
+        double tol = c->quantum + rl_cmp_pov_error(c->s, pp->obj, ray, &pp->h) + pp->h.err;
+        c->tol_lo = fmin(c->tol_lo, tol);
+        c->tol_hi = fmax(c->tol_hi, tol);
+        c->diff[i] = rl_v3_len(rl_v3_sub(p, pp->h.p)) / tol;
+        c->valid[i] = 1;
+        *differ = c->diff[i] > 1;
+        snprintf(what, nwhat, "hit point %.3g x tolerance off", c->diff[i]);
+    } else if (c->pass == RL_PASS_OBJECT) {
+        *pov_obj = c->ids_pov[i] - 2;
+        *differ = *pov_obj != pp->obj;
+        snprintf(what, nwhat, "object %d where the solver sees %d", *pov_obj, pp->obj);
+    } else {
+        *differ = c->msol->data[i] != c->mpov->data[i];
+        snprintf(what, nwhat, "%s where the solver predicts %s", c->mpov->data[i] ? "set" : "clear",
+                 c->msol->data[i] ? "set" : "clear");
+    }
+    return true;
+}
+
+/* Per-pixel disagreements off the one-pixel band, each settled. */
+static void ic_disagreements(img_cmp *c, rl_cmp_result *r, long nband)
+{
     int nblame[5] = {0}, nfind = 0;
     long ndiff = 0, ncomp = 0;
-    rl_vec3 plo, phi;
-    rl_povgen_position_box(s, &plo, &phi);
-    double quantum = 0.5 * rl_v3_len(rl_v3_sub(phi, plo)) / 65535;
-    double tol_lo = INFINITY, tol_hi = 0;
-    for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++) {
-            size_t i = (size_t)y * w + x;
-            if (band->data[i])
+    for (int y = 0; y < c->h; y++)
+        for (int x = 0; x < c->w; x++) {
+            size_t i = (size_t)y * c->w + x;
+            if (c->band->data[i])
                 continue;
             ncomp++;
-            bool differ;
+            bool differ = false;
             char what[64];
             int pov_obj = -1;
-            rl_vec3 pp = {0, 0, 0};
-            if (pass == RL_PASS_POSITION) {
-                bool pov_has = rl_povgen_position_decode(plo, phi, rgb + 3 * i, &pp);
-                pov_obj = ids_pov[i] - 2;
-                if (!pov_has || !pred[i].hit || pov_obj != pred[i].obj)
-                    continue; /* the object pass judges coverage */
-                rl_ray ray;
-                rl_view_ray(&view, x, y, &ray);
-                double tol = quantum + rl_cmp_pov_error(s, pred[i].obj, ray, &pred[i].h) + pred[i].h.err;
-                tol_lo = fmin(tol_lo, tol);
-                tol_hi = fmax(tol_hi, tol);
-                diff[i] = rl_v3_len(rl_v3_sub(pp, pred[i].h.p)) / tol;
-                valid[i] = 1;
-                differ = diff[i] > 1;
-                snprintf(what, sizeof what, "hit point %.3g x tolerance off", diff[i]);
-            } else if (pass == RL_PASS_OBJECT) {
-                pov_obj = ids_pov[i] - 2;
-                differ = pov_obj != pred[i].obj;
-                snprintf(what, sizeof what, "object %d where the solver sees %d", pov_obj, pred[i].obj);
-            } else {
-                differ = msol->data[i] != mpov->data[i];
-                snprintf(what, sizeof what, "%s where the solver predicts %s", mpov->data[i] ? "set" : "clear",
-                         msol->data[i] ? "set" : "clear");
-            }
-            if (!differ)
+            if (!ic_differs(c, x, y, i, &differ, what, sizeof what, &pov_obj) || !differ)
                 continue;
             ndiff++;
             rl_ray ray;
-            rl_view_ray(&view, x, y, &ray);
+            rl_view_ray(&c->plan.view, x, y, &ray);
             char ev[RL_CMP_TEXT - 64];
-            rl_blame b = pixel_blame(s, pass, &ps, ray, &pred[i], pov_obj, ev, sizeof ev);
+            rl_blame b = pixel_blame(c->s, c->pass, &c->ps, ray, &c->pred[i], pov_obj, ev, sizeof ev);
             nblame[b]++;
             if (b == RL_BLAME_POVRAY)
-                valid[i] = 0;   /* a proven POV-Ray defect does not count as error */
+                c->valid[i] = 0;   /* a proven POV-Ray defect does not count as error */
             if (nfind++ < MAX_FINDINGS_PER_PASS)
-                rl_cmp_add_finding(r, pname, -1, x, y, b, what, "%s", ev);
+                rl_cmp_add_finding(r, c->pname, -1, x, y, b, what, "%s", ev);
         }
     if (nfind > MAX_FINDINGS_PER_PASS)
-        rl_cmp_add_finding(r, pname, -1, -1, -1, RL_BLAME_NONE, "more pixels",
+        rl_cmp_add_finding(r, c->pname, -1, -1, -1, RL_BLAME_NONE, "more pixels",
                            "%d more differing pixels not listed", nfind - MAX_FINDINGS_PER_PASS);
     int unexplained = nblame[RL_BLAME_SOLVER] + nblame[RL_BLAME_INPUT] + nblame[RL_BLAME_UNKNOWN];
-    rl_cmp_add_check(r, pname, "differing pixels off band", unexplained, 0, 0, 0, 0,
+    rl_cmp_add_check(r, c->pname, "differing pixels off band", unexplained, 0, 0, 0, 0,
                      "%ld of %ld pixels outside the %ld-pixel silhouette band differ (%.3g%%): %d POV-Ray "
                      "defects, %d solver, %d input, %d unproven (limit 0 not proven to be POV-Ray's)",
                      ndiff, ncomp, nband, ncomp ? 100.0 * ndiff / ncomp : 0.0, nblame[RL_BLAME_POVRAY],
                      nblame[RL_BLAME_SOLVER], nblame[RL_BLAME_INPUT], nblame[RL_BLAME_UNKNOWN]);
-    rl_cmp_add_check(r, pname, "POV-Ray defects", nblame[RL_BLAME_POVRAY], 0, INFINITY, 0, 0,
+    rl_cmp_add_check(r, c->pname, "POV-Ray defects", nblame[RL_BLAME_POVRAY], 0, INFINITY, 0, 0,
                      "%d pixels where POV-Ray is proven wrong (WARN when any)", nblame[RL_BLAME_POVRAY]);
+}
 
-    if (pass == RL_PASS_POSITION) {
-        rl_pixel_limits lim = {1, 0, INFINITY, 1, 0, INFINITY};
-        rl_pixel_result pr;
-        if ((st = rl_verdict_pixels(&lim, diff, valid, np, &pr, d)) != RL_OK)
-            goto done;
-        char buf[200];
-        rl_verdict_format_pixels(buf, sizeof buf, &lim, &pr);
-        rl_cmp_check *c = rl_cmp_add_check(
-            r, pname, "hit point error / tolerance", pr.n ? pr.max : 0, 1, 1, 0, 0.05,
-            "%s; error in units of the per-pixel tolerance = half a 16-bit quantum of the position box "
-            "(%.3g) + POV-Ray error + solver err = %.3g .. %.3g",
-            buf, quantum, isfinite(tol_lo) ? tol_lo : 0, tol_hi);
-        if (c) {
-            c->verdict = pr.verdict;
-            if (pr.n == 0)
-                c->verdict = RL_WARN;
-        }
-    } else if (pass != RL_PASS_OBJECT) {
-        rl_mask_overlap ov;
-        rl_outline_dist od;
-        if ((st = rl_mask_iou(msol, mpov, &ov, d)) != RL_OK || (st = rl_mask_outline_distance(msol, mpov, &od, d)) != RL_OK)
-            goto done;
-        long uni = ov.both + ov.only_a + ov.only_b;
-        long nb_union = 0;
-        for (size_t i = 0; i < np; i++)
-            nb_union += band->data[i] && (msol->data[i] || mpov->data[i]);
-        double fail = uni > 0 ? fmax(0, 1 - (double)nb_union / uni) : 1;
-        double warn = uni > 0 ? 1 - 0.5 * nb_union / uni : 1;
-        rl_cmp_add_check(r, pname, "IoU", ov.iou, warn, fail, 1, 0.1 * (1 - fail),
-                         "IoU %.5f (both %ld, solver only %ld, POV-Ray only %ld); fail below %.5f = every band "
-                         "pixel of the union (%ld of %ld) wrong, warn below %.5f = half of them",
-                         ov.iou, ov.both, ov.only_a, ov.only_b, fail, nb_union, uni, warn);
-        rl_cmp_add_check(r, pname, "outline distance mean", od.mean, 0.5, 1, 0, 0.05,
-                         "%.3g px between the outlines (solver %ld px, POV-Ray %ld px); warn > 0.5, fail > 1 px "
-                         "(outlines agree within the one-pixel band)",
-                         od.mean, od.n_a, od.n_b);
-        rl_cmp_add_check(r, pname, "outline distance max", od.max, 1, 1.5, 0, 0.05,
-                         "%.3g px; warn > 1, fail > 1.5 px (a diagonal neighbour is 1.41 px)", od.max);
+static rl_status ic_position_check(img_cmp *c, rl_cmp_result *r, rl_diag *d)
+{
+    rl_pixel_limits lim = {1, 0, INFINITY, 1, 0, INFINITY};
+    rl_pixel_result pr;
+    rl_status st = rl_verdict_pixels(&lim, c->diff, c->valid, c->np, &pr, d);
+    if (st != RL_OK)
+        return st;
+    char buf[200];
+    rl_verdict_format_pixels(buf, sizeof buf, &lim, &pr);
+    rl_cmp_check *k = rl_cmp_add_check(
+        r, c->pname, "hit point error / tolerance", pr.n ? pr.max : 0, 1, 1, 0, 0.05,
+        "%s; error in units of the per-pixel tolerance = half a 16-bit quantum of the position box "
+        "(%.3g) + POV-Ray error + solver err = %.3g .. %.3g",
+        buf, c->quantum, isfinite(c->tol_lo) ? c->tol_lo : 0, c->tol_hi);
+    if (k) {
+        k->verdict = pr.verdict;
+        if (pr.n == 0)
+            k->verdict = RL_WARN;
     }
-    if (outdir) {
-        if ((st = rl_mask_outline(msol, &outline, d)) != RL_OK)
-            goto done;
-        if (pass == RL_PASS_OBJECT || pass == RL_PASS_POSITION) {
-            /* silhouettes: the solver's band drawn over POV-Ray's picture */
-            rl_mask_free(outline);
-            outline = NULL;
-            if ((st = rl_mask_band(ids_sol, w, h, &outline, d)) != RL_OK)
-                goto done;
-        }
-        st = report_images(outdir, rel, pname, rgb, w, h, outline, msol, mpov, r, d);
-    }
-done:
-    sets_free(&ps);
-    free(pred);
-    free(ids_sol);
-    free(ids_pov);
-    free(diff);
-    free(valid);
-    free(rgb);
-    free(aux);
-    rl_mask_free(msol);
-    rl_mask_free(mpov);
-    rl_mask_free(band);
-    rl_mask_free(band2);
+    return RL_OK;
+}
+
+static rl_status ic_mask_checks(img_cmp *c, rl_cmp_result *r, rl_diag *d)
+{
+    rl_mask_overlap ov;
+    rl_outline_dist od;
+    rl_status st;
+    if ((st = rl_mask_iou(c->msol, c->mpov, &ov, d)) != RL_OK ||
+        (st = rl_mask_outline_distance(c->msol, c->mpov, &od, d)) != RL_OK)
+        return st;
+    long uni = ov.both + ov.only_a + ov.only_b, nb_union = 0;
+    for (size_t i = 0; i < c->np; i++)
+        nb_union += c->band->data[i] && (c->msol->data[i] || c->mpov->data[i]);
+    double fail = uni > 0 ? fmax(0, 1 - (double)nb_union / uni) : 1;
+    double warn = uni > 0 ? 1 - 0.5 * nb_union / uni : 1;
+    rl_cmp_add_check(r, c->pname, "IoU", ov.iou, warn, fail, 1, 0.1 * (1 - fail),
+                     "IoU %.5f (both %ld, solver only %ld, POV-Ray only %ld); fail below %.5f = every band "
+                     "pixel of the union (%ld of %ld) wrong, warn below %.5f = half of them",
+                     ov.iou, ov.both, ov.only_a, ov.only_b, fail, nb_union, uni, warn);
+    rl_cmp_add_check(r, c->pname, "outline distance mean", od.mean, 0.5, 1, 0, 0.05,
+                     "%.3g px between the outlines (solver %ld px, POV-Ray %ld px); warn > 0.5, fail > 1 px "
+                     "(outlines agree within the one-pixel band)",
+                     od.mean, od.n_a, od.n_b);
+    rl_cmp_add_check(r, c->pname, "outline distance max", od.max, 1, 1.5, 0, 0.05,
+                     "%.3g px; warn > 1, fail > 1.5 px (a diagonal neighbour is 1.41 px)", od.max);
+    return RL_OK;
+}
+
+static rl_status ic_report(img_cmp *c, const char *outdir, const char *rel, rl_cmp_result *r, rl_diag *d)
+{
+    rl_mask *outline = NULL;
+    rl_status st;
+    if (c->pass == RL_PASS_OBJECT || c->pass == RL_PASS_POSITION)
+        st = rl_mask_band(c->ids_sol, c->w, c->h, &outline, d); /* silhouettes over POV-Ray's picture */
+    else
+        st = rl_mask_outline(c->msol, &outline, d);
+    if (st == RL_OK)
+        st = report_images(outdir, rel, c->pname, c->rgb, c->w, c->h, outline, c->msol, c->mpov, r, d);
     rl_mask_free(outline);
+    return st;
+}
+
+/* one-pixel band: a different 8-neighbour in either side's picture */
+static rl_status ic_band(img_cmp *c, long *nband, rl_diag *d)
+{
+    rl_mask *band2 = NULL;
+    rl_status st = rl_mask_band(c->ids_sol, c->w, c->h, &c->band, d);
+    if (st == RL_OK)
+        st = rl_mask_band(c->ids_pov, c->w, c->h, &band2, d);
+    if (st == RL_OK)
+        for (size_t i = 0; i < c->np; i++)
+            c->band->data[i] |= band2->data[i];
+    rl_mask_free(band2);
+    *nband = st == RL_OK ? rl_mask_count(c->band) : 0;
+    return st;
+}
+
+rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *effect, const char *png,
+                            const char *aux_png, const char *outdir, const char *rel, rl_cmp_result *r, rl_diag *d)
+{
+    img_cmp c;
+    memset(&c, 0, sizeof c);
+    c.s = s, c.pass = pass, c.pname = rl_povgen_pass_name(pass);
+    if (pass != RL_PASS_POSITION && pass != RL_PASS_OBJECT && pass != RL_PASS_SHADOW && pass != RL_PASS_MIRROR &&
+        pass != RL_PASS_REFRACTION) {
+        rl_diag_set(d, 0, 0, "compare has no image check for the %s pass", c.pname);
+        return RL_EINVAL;
+    }
+    long nband = 0;
+    rl_status st = ic_load(&c, effect, png, aux_png, d);
+    if (st == RL_OK) {
+        ic_classify(&c);
+        st = ic_band(&c, &nband, d);
+    }
+    if (st == RL_OK) {
+        rl_povgen_position_box(s, &c.plo, &c.phi);
+        c.quantum = 0.5 * rl_v3_len(rl_v3_sub(c.phi, c.plo)) / 65535;
+        c.tol_lo = INFINITY, c.tol_hi = 0;
+        ic_disagreements(&c, r, nband);
+        if (pass == RL_PASS_POSITION)
+            st = ic_position_check(&c, r, d);
+        else if (pass != RL_PASS_OBJECT)
+            st = ic_mask_checks(&c, r, d);
+    }
+    if (st == RL_OK && outdir)
+        st = ic_report(&c, outdir, rel, r, d);
+    ic_free(&c);
     return st;
 }

@@ -142,7 +142,7 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
 {
     rl_ray ray = scene_ray(s, i);
     rl_hit hc;
-    bool cert_hit = rl_cmp_first_hit(s, ray, "interval", &hc);
+    bool cert_hit = rl_cmp_first_hit(s, ray, rl_method_default(), &hc);
     bool cert_sure = !cert_hit || rl_cmp_hit_certain(s, &hc);
     char ev_sol[160], ev_cert[200], ev_pov[1024];
     const rl_hit *hs = &ev->hs;

@@ -28,7 +28,8 @@
  *   rl_cmp_accuracy(s, k)               the accuracy povgen writes for k
  * Passes
  *   rl_cmp_pass_needed(s, pass)         true when the scene's checks use it
- *   rl_cmp_image_pass(s, pass, png, aux, outdir, r, d)
+ *   rl_cmp_image_pass(s, pass, effect, png, aux, outdir, r, d)   (effect: by
+ *                                       name, NULL: the first of the pass's kind)
  *       position / object / shadow / mirror / refraction; aux: the object
  *       pass (may be NULL) for position; outdir (may be NULL): where the
  *       overlay and difference images go
@@ -154,7 +155,7 @@ struct rl_hit;
 double rl_cmp_pov_error(const rl_scene *s, int k, rl_ray ray, const struct rl_hit *h);
 
 bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass);
-rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *png, const char *aux_png,
+rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *effect, const char *png, const char *aux_png,
                             const char *outdir, const char *relprefix, rl_cmp_result *r, rl_diag *d);
 
 /* The report's pictures of a scene: POV-Ray's beauty pass (PNG), and the

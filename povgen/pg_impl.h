@@ -30,8 +30,27 @@ void pg_comment(pg_out *o, const char *text);
 /* pg_objects.c */
 /* #declare RL_obj_K = <shape>;  for every object, in order */
 void pg_declare_objects(pg_out *o);
-bool pg_is_surface(const rl_object *obj);    /* something a ray can hit */
-rl_status pg_object_box(const rl_scene *s, const rl_object *obj, rl_vec3 *lo, rl_vec3 *hi);
+/* An expression as a POV-Ray function of `names`; false (and o failed) when
+ * it does not print as one. */
+bool pg_expr(pg_out *o, const rl_object *obj, const rl_expr *e, const char *const *names);
+void pg_box(pg_out *o, rl_vec3 lo, rl_vec3 hi);
+/* clipped_by for psi: the box (unless skip_box: the container is it) and
+ * each half-space */
+void pg_clip(pg_out *o, const rl_bounds *b, bool skip_box);
+
+/* What POV-Ray's numeric shapes need: accuracy, container, max_gradient. */
+typedef struct pg_numeric {
+    double acc, grad;
+    rl_vec3 lo, hi;
+} pg_numeric;
+bool pg_numeric_setup(pg_out *o, int k, pg_numeric *n);
+
+/* pg_shapes.c: the POV-Ray writer of each kind, indexed by rl_surface_kind
+ * (tests/test_surface.c checks that every kind has one). */
+typedef struct pg_kind {
+    void (*declare)(pg_out *o, int k, const rl_object *obj);   /* #declare RL_obj_K = ... */
+} pg_kind;
+extern const pg_kind pg_kinds[RL_SURF_KIND_COUNT];
 
 /* pg_look.c */
 void pg_header(pg_out *o, const char *pass);

@@ -3,6 +3,8 @@
  * instantiates the ones it needs with the pass's textures and flags. */
 #include "pg_impl.h"
 
+#include "rl_surface.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -65,7 +67,7 @@ static void pass_beauty(pg_out *o, const rl_view *v)
     for (int k = 0; k < s->nobjects && o->st == RL_OK; k++) {
         const rl_object *obj = &s->objects[k];
         pg_printf(o, "object { RL_obj_%d\n", k);
-        if (!pg_is_surface(obj) && (obj->material < 0 || obj->material >= s->nmaterials))
+        if (!rl_surface_type_of(obj->kind)->surface && (obj->material < 0 || obj->material >= s->nmaterials))
             pg_printf(o, "  texture { pigment { rgb <0.75, 0.12, 0.08> } finish { ambient 0.2 diffuse 0.8 } }\n");
         else
             pg_texture(o, obj->material);
@@ -126,7 +128,7 @@ static void pass_position(pg_out *o, const rl_view *v)
     pg_printf(o, " } }\n %s\n}\n", flat_finish);
     pg_declare_objects(o);
     for (int k = 0; k < s->nobjects; k++)
-        if (pg_is_surface(&s->objects[k]))
+        if (rl_surface_type_of(s->objects[k].kind)->surface)
             instance(o, k, "texture { RL_position }", NULL);
 }
 
@@ -144,7 +146,7 @@ static void pass_object(pg_out *o, const rl_view *v)
         return;
     }
     for (int k = 0; k < s->nobjects; k++) {
-        if (!pg_is_surface(&s->objects[k]))
+        if (!rl_surface_type_of(s->objects[k].kind)->surface)
             continue;
         double c[3];
         rl_povgen_object_color(k, c);
@@ -156,39 +158,12 @@ static void pass_object(pg_out *o, const rl_view *v)
 
 /* ---- effects: shadow, mirror, refraction ---- */
 
-/* The effect the pass shows: by name, else the first of `kind`; NULL and
- * no error when the scene has none (the pass falls back to materials). */
-static const rl_effect *pick_effect(pg_out *o, const rl_povgen_opts *opts, const char *kind)
-{
-    const rl_scene *s = o->s;
-    for (int i = 0; i < s->neffects; i++) {
-        const rl_effect *e = &s->effects[i];
-        if (opts->effect ? !strcmp(e->name, opts->effect) : !strcmp(e->kind, kind)) {
-            if (strcmp(e->kind, kind)) {
-                pg_fail(o, RL_EINVAL, NULL, "effect %s is a %s, not a %s", e->name, e->kind, kind);
-                return NULL;
-            }
-            if (e->object < 0 || e->object >= s->nobjects || e->surface < 0 || e->surface >= s->nobjects) {
-                pg_fail(o, RL_EINVAL, NULL, "effect %s refers to no object", e->name);
-                return NULL;
-            }
-            return e;
-        }
-    }
-    if (opts->effect)
-        pg_fail(o, RL_EINVAL, NULL, "no effect named %s", opts->effect);
-    return NULL;
-}
-
 static const char *const white_flat = "texture { pigment { rgb 1 } finish { ambient 0 diffuse 0 emission 1 } }";
 
-static void pass_shadow(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
+static void pass_shadow(pg_out *o, const rl_view *v, const rl_pass_plan *plan)
 {
     const rl_scene *s = o->s;
-    const rl_effect *e = pick_effect(o, opts, "shadow");
-    if (o->st != RL_OK)
-        return;
-    int li = e && e->light >= 0 ? e->light : 0;
+    int li = plan->light;
     settings(o, true, 2);
     pg_printf(o, "// receivers white (diffuse 1, no ambient), one light; casters no_image\n");
     pg_camera(o, v);
@@ -201,49 +176,37 @@ static void pass_shadow(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
     }
     pg_declare_objects(o);
     const char *recv = "texture { pigment { rgb 1 } finish { ambient 0 diffuse 1 } }";
-    if (e) {
-        instance(o, e->surface, recv, NULL);
-        instance(o, e->object, recv, "no_image");
+    /* the effect's receiver first, then its caster (the order povgen has
+     * always written; without an effect, file order) */
+    if (plan->effect) {
+        instance(o, plan->effect->surface, recv, NULL);
+        instance(o, plan->effect->object, recv, "no_image");
         return;
     }
     for (int k = 0; k < s->nobjects; k++)
-        instance(o, k, recv, pg_is_surface(&s->objects[k]) ? NULL : "no_image");
+        if (plan->role[k] != RL_ROLE_ABSENT)
+            instance(o, k, recv, plan->role[k] == RL_ROLE_CASTER ? "no_image" : NULL);
 }
 
-static bool is_mirror(const rl_scene *s, int k)
-{
-    int m = s->objects[k].material;
-    return m >= 0 && m < s->nmaterials && s->materials[m].reflect > 0;
-}
-
-static bool is_glass(const rl_scene *s, int k)
-{
-    int m = s->objects[k].material;
-    return m >= 0 && m < s->nmaterials && s->materials[m].ior > 0 && s->materials[m].transmit > 0;
-}
-
-static void pass_mirror(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
+static void pass_mirror(pg_out *o, const rl_view *v, const rl_pass_plan *plan)
 {
     const rl_scene *s = o->s;
-    const rl_effect *e = pick_effect(o, opts, "mirror");
-    if (o->st != RL_OK)
-        return;
     settings(o, true, 2);
     pg_printf(o, "// the mirror reflects only; the object is no_image, its image white\n");
     pg_camera(o, v);
     pg_declare_objects(o);
     const char *mirror = "texture { pigment { rgb 0 } finish { ambient 0 diffuse 0 reflection 1 } }";
-    if (e) {
-        instance(o, e->surface, mirror, NULL);
-        instance(o, e->object, white_flat, "no_image");
+    if (plan->effect) {
+        instance(o, plan->effect->surface, mirror, NULL);
+        instance(o, plan->effect->object, white_flat, "no_image");
         return;
     }
     int nm = 0;
     for (int k = 0; k < s->nobjects; k++) {
-        if (is_mirror(s, k)) {
+        if (plan->role[k] == RL_ROLE_MIRROR) {
             instance(o, k, mirror, NULL);
             nm++;
-        } else if (!pg_is_surface(&s->objects[k]) || s->objects[k].kind == RL_SURF_POLYHEDRON) {
+        } else if (plan->role[k] == RL_ROLE_IMAGE) {
             instance(o, k, white_flat, "no_image");
         }
     }
@@ -251,12 +214,9 @@ static void pass_mirror(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
         pg_printf(o, "// the scene has no mirror effect and no reflecting material: this pass is black\n");
 }
 
-static void pass_refraction(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
+static void pass_refraction(pg_out *o, const rl_view *v, const rl_pass_plan *plan)
 {
     const rl_scene *s = o->s;
-    const rl_effect *e = pick_effect(o, opts, "refraction");
-    if (o->st != RL_OK)
-        return;
     settings(o, true, 10);
     /* no_image would hide the object from refracted camera rays too (POV-Ray
      * 3.7, checked by rendering): the object stays visible, so a part of
@@ -273,11 +233,9 @@ static void pass_refraction(pg_out *o, const rl_view *v, const rl_povgen_opts *o
     pg_declare_objects(o);
     int nb = 0;
     for (int k = 0; k < s->nobjects && o->st == RL_OK; k++) {
-        bool body = e ? k == e->surface : is_glass(s, k);
-        bool caster = e ? k == e->object : (!pg_is_surface(&s->objects[k]) || s->objects[k].kind == RL_SURF_POLYHEDRON);
+        bool body = plan->role[k] == RL_ROLE_BODY, caster = plan->role[k] == RL_ROLE_OBJECT;
         if (body) {
-            int m = s->objects[k].material;
-            double ior = m >= 0 && m < s->nmaterials ? s->materials[m].ior : 0;
+            double ior = rl_scene_ior(s, k);
             if (!(ior > 0)) {
                 pg_fail(o, RL_EINVAL, &s->objects[k], "refracting body without an index of refraction");
                 return;
@@ -314,14 +272,14 @@ static void pass_probe(pg_out *o, const rl_view *v, const rl_povgen_opts *opts)
     pg_declare_objects(o);
     int ns = 0;
     for (int k = 0; k < s->nobjects; k++)
-        ns += pg_is_surface(&s->objects[k]);
+        ns += rl_surface_type_of(s->objects[k].kind)->surface;
     if (ns == 0) {
         pg_fail(o, RL_EINVAL, NULL, "the probe pass needs a surface");
         return;
     }
     pg_printf(o, "#declare RL_all = %s\n", ns > 1 ? "union {" : "object {");
     for (int k = 0; k < s->nobjects; k++)
-        if (pg_is_surface(&s->objects[k]))
+        if (rl_surface_type_of(s->objects[k].kind)->surface)
             pg_printf(o, "  object { RL_obj_%d }\n", k);
     pg_printf(o, "}\n");
     pg_printf(o,
@@ -354,25 +312,25 @@ rl_status rl_povgen_write(FILE *f, const rl_scene *s, const rl_povgen_opts *opts
     o.radius = 0.5 * rl_v3_len(rl_v3_sub(o.hi, o.lo));
     if (!(o.radius > 0))
         o.radius = 1;
-    int w, h;
-    rl_povgen_image_size(s, opts->w, opts->h, &w, &h);
-    rl_view v;
-    rl_status st = rl_povgen_view(s, w, h, &v);
+    rl_pass_plan plan;
+    rl_status st = rl_povgen_plan(s, opts, &plan, diag);
     if (st != RL_OK) {
-        rl_diag_set(diag, 0, 0, "the camera is degenerate (look_at, up, angle or width)");
+        rl_povgen_plan_free(&plan);
         return st;
     }
+    const rl_view *v = &plan.view;
     pg_header(&o, rl_povgen_pass_name(opts->pass));
     switch (opts->pass) {
-    case RL_PASS_BEAUTY: pass_beauty(&o, &v); break;
-    case RL_PASS_POSITION: pass_position(&o, &v); break;
-    case RL_PASS_OBJECT: pass_object(&o, &v); break;
-    case RL_PASS_SHADOW: pass_shadow(&o, &v, opts); break;
-    case RL_PASS_MIRROR: pass_mirror(&o, &v, opts); break;
-    case RL_PASS_REFRACTION: pass_refraction(&o, &v, opts); break;
-    case RL_PASS_PROBE: pass_probe(&o, &v, opts); break;
+    case RL_PASS_BEAUTY: pass_beauty(&o, v); break;
+    case RL_PASS_POSITION: pass_position(&o, v); break;
+    case RL_PASS_OBJECT: pass_object(&o, v); break;
+    case RL_PASS_SHADOW: pass_shadow(&o, v, &plan); break;
+    case RL_PASS_MIRROR: pass_mirror(&o, v, &plan); break;
+    case RL_PASS_REFRACTION: pass_refraction(&o, v, &plan); break;
+    case RL_PASS_PROBE: pass_probe(&o, v, opts); break;
     default: pg_fail(&o, RL_EINVAL, NULL, "unknown pass"); break;
     }
+    rl_povgen_plan_free(&plan);
     if (o.st == RL_OK && fflush(f) != 0)
         o.st = RL_EIO;
     return o.st;

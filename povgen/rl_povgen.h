@@ -8,6 +8,7 @@
  *                                             scene's observer or, without
  *                                             one, a default from the extent
  *   rl_povgen_extent(scene, &lo, &hi)         box of the scene's finite parts
+ *   rl_povgen_accuracy(scene, k, picture)     the accuracy written for object k
  *   rl_povgen_max_gradient(obj, lo, hi, &g)   the max_gradient written for an
  *                                             implicit, explicit or parametric
  *                                             object over its container
@@ -60,6 +61,41 @@ typedef struct rl_povgen_opts {
 
 rl_status rl_povgen_write(FILE *out, const rl_scene *s, const rl_povgen_opts *opts, rl_diag *diag);
 
+/* What a pass renders, decided once for povgen (which writes it) and
+ * compare (which predicts it): each object's role, the effect and light,
+ * the image size and the view.  Shared decisions are not shared numbers:
+ * tests/test_povgen.c reads the SDL back to check the plan was written. */
+typedef enum rl_pass_role {
+    RL_ROLE_ABSENT,     /* not in the pass */
+    RL_ROLE_SURFACE,    /* seen by every ray (shadow pass: a receiver) */
+    RL_ROLE_CASTER,     /* shadow: casts shadows, unseen (no_image) */
+    RL_ROLE_MIRROR,     /* mirror: reflects only */
+    RL_ROLE_IMAGE,      /* mirror: seen only in the mirror, white */
+    RL_ROLE_BODY,       /* refraction: the clear refracting body */
+    RL_ROLE_OBJECT      /* refraction: white, seen through the body */
+} rl_pass_role;
+
+typedef struct rl_pass_plan {
+    rl_pov_pass pass;
+    const rl_effect *effect;    /* the effect the pass shows; NULL: by materials */
+    int light;                  /* shadow: the light's index (0 if none chosen) */
+    int nobjects;
+    unsigned char *role;        /* rl_pass_role of each object */
+    int w, h;                   /* image size */
+    rl_view view;
+} rl_pass_plan;
+
+/* The plan of opts->pass (opts->effect picks an effect by name).  Errors:
+ * RL_EINVAL with a message in diag (no such effect, wrong kind, a bad
+ * camera), RL_ENOMEM.  rl_povgen_plan_free releases it (NULL is fine). */
+rl_status rl_povgen_plan(const rl_scene *s, const rl_povgen_opts *opts, rl_pass_plan *plan, rl_diag *diag);
+void rl_povgen_plan_free(rl_pass_plan *plan);
+/* The objects camera rays may meet (visible), secondary rays may meet
+ * (scene), and that make a mirror / refraction pixel white (target). */
+bool rl_pass_visible(const rl_pass_plan *p, int k);
+bool rl_pass_scene(const rl_pass_plan *p, int k);
+bool rl_pass_target(const rl_pass_plan *p, int k);
+
 const char *rl_povgen_pass_name(rl_pov_pass p);
 /* -1 when unknown */
 int rl_povgen_pass_parse(const char *name);
@@ -81,6 +117,12 @@ bool rl_povgen_extent(const rl_scene *s, rl_vec3 *lo, rl_vec3 *hi);
  *               bounds each component along each parameter by it.
  * RL_EINVAL when the enclosure is not finite. */
 rl_status rl_povgen_max_gradient(const rl_object *o, rl_vec3 lo, rl_vec3 hi, double *g);
+
+/* The accuracy povgen writes for object k: 0 for closed forms; the
+ * object's `accuracy`, else its (or the scene's) eps capped at 1e-3
+ * (parametric: at least 1e-6, POV-Ray's stack limit); a picture (the
+ * beauty pass) at least 1e-3.  Compare derives POV-Ray's error from it. */
+double rl_povgen_accuracy(const rl_scene *s, int k, bool picture);
 
 /* Position pass: colour channel c = (p_c - lo_c)/(hi_c - lo_c), clamped to
  * [0, 1], 16-bit linear.  The box is the extent widened by 5 % of its

@@ -327,7 +327,7 @@ static void test_shadow_mask(void **state)
     char *good = render_shadow(s, dir, 0), *bad = render_shadow(s, dir, 6);
     rl_cmp_result r;
     rl_cmp_result_init(&r, "shadow");
-    assert_int_equal(rl_cmp_image_pass(s, RL_PASS_SHADOW, good, NULL, dir, "img", &r, NULL), RL_OK);
+    assert_int_equal(rl_cmp_image_pass(s, RL_PASS_SHADOW, NULL, good, NULL, dir, "img", &r, NULL), RL_OK);
     assert_int_equal(rl_cmp_finish(&r), RL_PASS);
     bool iou = false;
     for (int i = 0; i < r.nchecks; i++)
@@ -340,7 +340,7 @@ static void test_shadow_mask(void **state)
     rl_cmp_result_free(&r);
 
     rl_cmp_result_init(&r, "shadow");
-    assert_int_equal(rl_cmp_image_pass(s, RL_PASS_SHADOW, bad, NULL, NULL, NULL, &r, NULL), RL_OK);
+    assert_int_equal(rl_cmp_image_pass(s, RL_PASS_SHADOW, NULL, bad, NULL, NULL, NULL, &r, NULL), RL_OK);
     assert_int_equal(rl_cmp_finish(&r), RL_FAIL);
     assert_int_equal(rl_cmp_exit_code(&r), 2);
     assert_true(count_blame(&r, RL_BLAME_INPUT) > 0);

@@ -211,16 +211,17 @@ static void test_max_gradient_bounds(void **state)
                     double gr[3];
                     if (k == 0) {
                         double v[3] = {-1 + i / 30.0, -1 + j / 30.0, -1 + l / 30.0};
-                        rl_expr_eval_grad(o->f, v, gr);
+                        rl_expr_eval_grad(o->func.f, v, gr);
                         sampled = fmax(sampled, sqrt(gr[0] * gr[0] + gr[1] * gr[1] + gr[2] * gr[2]));
                     } else if (k == 1) {
                         double v[2] = {-12 + i * 0.4, -12 + j * 0.4};
-                        rl_expr_eval_grad(o->f, v, gr);
+                        rl_expr_eval_grad(o->func.f, v, gr);
                         sampled = fmax(sampled, sqrt(gr[0] * gr[0] + 1 + gr[1] * gr[1]));
                     } else {
-                        double v[2] = {o->umin + (o->umax - o->umin) * i / 60, o->vmin + (o->vmax - o->vmin) * j / 60};
+                        const rl_param_geom *pg = &o->param;
+                        double v[2] = {pg->umin + (pg->umax - pg->umin) * i / 60, pg->vmin + (pg->vmax - pg->vmin) * j / 60};
                         for (int c = 0; c < 3; c++) {
-                            rl_expr_eval_grad(o->p[c], v, gr);
+                            rl_expr_eval_grad(pg->p[c], v, gr);
                             sampled = fmax(sampled, fmax(fabs(gr[0]), fabs(gr[1])));
                         }
                     }
@@ -549,19 +550,9 @@ static rl_ray *scene_rays(const rl_scene *s)
  * double precision formulas (1e-9 covers their rounding at these sizes). */
 static double pov_tolerance(const rl_scene *s, int k)
 {
-    const rl_object *o = &s->objects[k];
-    double eps = o->accuracy > 0 ? o->accuracy : o->eps > 0 ? o->eps : s->defaults.eps > 0 ? s->defaults.eps : 1e-6;
-    if (o->kind == RL_SURF_PARAMETRIC && !(o->accuracy > 0) && eps < 1e-6)
-        eps = 1e-6;
-    switch (o->kind) {
-    case RL_SURF_IMPLICIT:
-    case RL_SURF_EXPLICIT:
-        return fmin(eps, 1e-3); /* the bracket, reported at its far end */
-    case RL_SURF_PARAMETRIC:
-        return fmin(eps, 1e-3);
-    default:
-        return 1e-9;
-    }
+    /* numeric kinds: the bracket povgen asked for, reported at its far end */
+    double a = rl_povgen_accuracy(s, k, false);
+    return a > 0 ? a : 1e-9;
 }
 
 /* POV-Ray's parametric is held to the bound derived from its algorithm
@@ -679,7 +670,7 @@ static void test_povray_parametric_skips_hit(void **state)
     while (k < s->nobjects && s->objects[k].kind != RL_SURF_PARAMETRIC)
         k++;
     assert_true(k < s->nobjects);
-    s->objects[k].accuracy = 1e-7;
+    s->objects[k].pov.accuracy = 1e-7;
     rl_ray r = {s->rays[0].q, s->rays[0].v};
     probe_hit *h = run_probe(s, &r, 1);
     rl_hit all[RL_MAX_HITS];
@@ -692,8 +683,8 @@ static void test_povray_parametric_skips_hit(void **state)
     double res[2];
     for (int i = 0; i < 2; i++) {
         double uv[2] = {all[i].u, all[i].v};
-        rl_vec3 ps = rl_v3(rl_expr_eval(s->objects[k].p[0], uv), rl_expr_eval(s->objects[k].p[1], uv),
-                           rl_expr_eval(s->objects[k].p[2], uv));
+        rl_vec3 ps = rl_v3(rl_expr_eval(s->objects[k].param.p[0], uv), rl_expr_eval(s->objects[k].param.p[1], uv),
+                           rl_expr_eval(s->objects[k].param.p[2], uv));
         res[i] = rl_v3_len(rl_v3_sub(ps, all[i].p));
     }
     printf("  POV-Ray defect (parametric, accuracy 1e-7): returns [%.6f %.6f %.6f]; solver roots t = %.6f "

@@ -268,13 +268,13 @@ static void test_property_scales(void **state)
         rl_scene sc = {0};
         rl_object ob = {0};
         ob.kind = RL_SURF_QUADRIC;
-        ob.quad = (i & 1) ? rl_quadric_ellipsoid(c, rad) : rl_quadric_sphere(c, rad.x);
+        ob.quadric.Q = (i & 1) ? rl_quadric_ellipsoid(c, rad) : rl_quadric_sphere(c, rad.x);
         sc.objects = &ob;
         sc.nobjects = 1;
         rl_vec3 q = rl_v3_add(c, rl_v3(test_range(-10, 10) * s, test_range(-10, 10) * s, test_range(-10, 10) * s));
         rl_vec3 aim = rl_v3_add(c, rl_v3(test_range(-1, 1) * s, test_range(-1, 1) * s, test_range(-1, 1) * s));
         rl_ray r = {q, rl_v3_scale(rl_v3_sub(aim, q), test_log_range(1e-3, 1e3))};
-        if (rl_quadric_eval(&ob.quad, q) <= 0)
+        if (rl_quadric_eval(&ob.quadric.Q, q) <= 0)
             continue; /* start outside */
         rl_trace_opts o = {{0}, 0, true};
         rl_hit h;
@@ -285,16 +285,16 @@ static void test_property_scales(void **state)
          * order), evaluated in long double to keep the test's own rounding
          * out of it. */
         long double px = h.p.x, py = h.p.y, pz = h.p.z, f = 0;
-        const double(*A)[3] = ob.quad.A;
-        long double pv[3] = {px, py, pz}, bv[3] = {ob.quad.b.x, ob.quad.b.y, ob.quad.b.z};
+        const double(*A)[3] = ob.quadric.Q.A;
+        long double pv[3] = {px, py, pz}, bv[3] = {ob.quadric.Q.b.x, ob.quadric.Q.b.y, ob.quadric.Q.b.z};
         for (int a = 0; a < 3; a++)
             for (int b = 0; b < 3; b++)
                 f += pv[a] * A[a][b] * pv[b];
         for (int a = 0; a < 3; a++)
             f += 2 * bv[a] * pv[a];
-        f -= ob.quad.D;
+        f -= ob.quadric.Q.D;
         double g = rl_v3_len(h.N);
-        if (!(fabsl(f) <= 2 * g * h.err + 64 * DBL_EPSILON * fabs(ob.quad.D))) {
+        if (!(fabsl(f) <= 2 * g * h.err + 64 * DBL_EPSILON * fabs(ob.quadric.Q.D))) {
             fprintf(stderr, "ray %d scale %g: |f| = %Lg > |grad f| err = %g\n", i, s, fabsl(f), g * h.err);
             fail();
         }

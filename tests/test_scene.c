@@ -135,13 +135,18 @@ static void test_every_truncation(void **state)
 /* `#` is a comment everywhere outside strings, so SDL directives after an
  * expression are inert: the expression is what precedes them, and it is
  * kept as a tree, never as text to paste. */
+static const char *const xyz_names[] = {"x", "y", "z"};
+
 static void test_directive_is_inert(void **state)
 {
     (void)state;
     rl_scene *s = test_scene("object a {\n implicit x^2 + y^2 - 1 #declare A = 1; #system(\"rm\")\n"
                              " box -1 -1 -1 1 1 1 }");
-    assert_string_equal(s->objects[0].f_text, "x^2 + y^2 - 1");
-    double v[3] = {0.5, 0.5, 9}, val = rl_expr_eval(s->objects[0].f, v);
+    char pov[64];
+    rl_expr_print_pov(s->objects[0].func.f, xyz_names, pov, sizeof pov);
+    assert_null(strstr(pov, "declare"));
+    assert_null(strstr(pov, "system"));
+    double v[3] = {0.5, 0.5, 9}, val = rl_expr_eval(s->objects[0].func.f, v);
     assert_true(val == -0.5);
     rl_scene_free(s);
 }
@@ -155,9 +160,9 @@ static void test_forms(void **state)
                              "camera { far 1 1 sqrt(7) look_at 0 0 0 width 8 }\n"
                              "light l { far 0 0 1 }\n");
     /* x/1 + y/2 + z/3 = 1: N = [6 3 2], p0 = [0 0 3] (Example 1.10). */
-    assert_true(s->objects[0].N.x == 6 && s->objects[0].N.y == 3 && s->objects[0].N.z == 2);
-    assert_true(s->objects[0].p0.z == 3);
-    assert_true(s->objects[1].N.z == 1 && s->objects[1].plane_form == RL_PLANE_PARAMETRIC);
+    assert_true(s->objects[0].plane.N.x == 6 && s->objects[0].plane.N.y == 3 && s->objects[0].plane.N.z == 2);
+    assert_true(s->objects[0].plane.p0.z == 3);
+    assert_true(s->objects[1].plane.N.z == 1 && s->objects[1].plane.form == RL_PLANE_PARAMETRIC);
     assert_true(s->camera.far && s->camera.width == 8);
     assert_true(s->lights[0].far && s->lights[0].pos.z == -1);
     rl_scene_free(s);
@@ -190,7 +195,7 @@ static void test_bundled_scenes(void **state)
             rl_check_eval(s, &s->expects[k], &r);
             if (rl_check_failed(&r)) {
                 fprintf(stderr, "%s:%d: %s.%s %s (%s)\n", path, s->expects[k].line, s->expects[k].ray,
-                        s->expects[k].quantity, rl_check_status_str(r.status), r.message);
+                        rl_quantity_name(s->expects[k].quantity), rl_check_status_str(r.status), r.message);
                 fail();
             }
         }

@@ -23,6 +23,7 @@
  *       passes: a failure of the check) or ERROR (quantity undefined here:
  *       r.message says why)
  *   rl_check_failed(r)        true for FAIL, XPASS and ERROR
+ *   rl_check_has_evaluator(q) the quantity table has an entry for q
  */
 #ifndef RL_CHECK_H
 #define RL_CHECK_H
@@ -43,6 +44,8 @@ typedef struct rl_check_result {
 
 void rl_check_eval(const rl_scene *s, const rl_expect *e, rl_check_result *r);
 bool rl_check_failed(const rl_check_result *r);
+/* Whether quantity q has an evaluator (every one must: a test checks). */
+bool rl_check_has_evaluator(rl_quantity q);
 const char *rl_check_status_str(rl_check_status st);
 
 #endif

@@ -44,9 +44,19 @@
 
 #include <stdbool.h>
 
-#include "rl_scene.h"
 #include "rl_status.h"
 #include "rl_vec.h"
+
+/* The observer as the scene file states it. */
+typedef struct rl_camera {
+    bool present;
+    bool far;                   /* far observer: orthographic along dir */
+    rl_vec3 pos;                /* near: eye; far: a point on the view axis (look_at - dir) */
+    rl_vec3 look_at, up;
+    double fov_deg;             /* near: horizontal angle */
+    double width;               /* far: width of the view in scene units */
+    int image_w, image_h;
+} rl_camera;
 
 typedef struct rl_view {
     bool ortho;                  /* far observer: orthographic */

@@ -20,8 +20,19 @@
 
 #include <stdbool.h>
 
-#include "rl_scene.h"
 #include "rl_vec.h"
+
+#define RL_MAX_HALFSPACES 16
+
+/* psi(p) >= 0 (SPEC section 1): the AND of an optional box and half-spaces
+ * n o p <= d. */
+typedef struct rl_bounds {
+    bool has_box;
+    rl_vec3 lo, hi;
+    int nhalf;
+    rl_vec3 half_n[RL_MAX_HALFSPACES];
+    double half_d[RL_MAX_HALFSPACES];
+} rl_bounds;
 
 bool rl_plane_from_vectors(rl_vec3 p0, rl_vec3 V, rl_vec3 W, rl_vec3 *N);
 bool rl_plane_from_intercepts(rl_vec3 h, rl_vec3 *p0, rl_vec3 *N);

@@ -35,8 +35,13 @@
 
 #include <stdbool.h>
 
-#include "rl_scene.h"
 #include "rl_vec.h"
+
+typedef struct rl_quadric {
+    double A[3][3];   /* F11, symmetric */
+    rl_vec3 b;        /* F21 */
+    double D;         /* so that f = p A p^T + 2 b o p - D */
+} rl_quadric;
 
 rl_quadric rl_quadric_sphere(rl_vec3 c, double r);
 rl_quadric rl_quadric_ellipsoid(rl_vec3 c, rl_vec3 r);

@@ -31,7 +31,9 @@
 
 #include <stdbool.h>
 
+#include "rl_expr.h"
 #include "rl_interval.h"
+#include "rl_vec.h"
 
 typedef struct rl_root_fn {
     double (*h)(void *ctx, double t);
@@ -82,5 +84,18 @@ extern const rl_root_method rl_root_interval;
 extern const rl_root_method *const rl_root_methods[]; /* NULL-terminated */
 
 const rl_root_method *rl_root_method_find(const char *name);
+
+/* h(t) of an expression along a ray, the function every root finder of an
+ * implicit or explicit surface is given: implicit h = f(q + V t), explicit
+ * h = (q + V t).y - f(x, z), with exact derivative and interval enclosure
+ * from the same tree.  rl_expr_ray_fn wraps a context that outlives it. */
+typedef struct rl_expr_ray {
+    const rl_expr *f;
+    bool is_explicit;
+    rl_ray r;
+} rl_expr_ray;
+
+rl_root_fn rl_expr_ray_fn(const rl_expr_ray *c);
+double rl_expr_ray_h(const rl_expr_ray *c, double t);
 
 #endif

@@ -11,6 +11,7 @@
 #include <stddef.h>
 
 #include "rl_scene.h"
+#include "rl_surface.h"
 
 typedef enum { TK_EOF, TK_WORD, TK_STRING, TK_LBRACE, TK_RBRACE, TK_EQUALS } tk_kind;
 
@@ -20,6 +21,8 @@ typedef struct token {
     size_t len;
     int line, col;
 } token;
+
+typedef struct obj_spec obj_spec;   /* an object block being read (scene_object.c) */
 
 typedef struct parser {
     const char *text, *pos;
@@ -32,6 +35,7 @@ typedef struct parser {
     jmp_buf fail;     /* every error longjmps here after filling diag */
     rl_status status;
     char *pending;    /* text owned by nobody yet: freed on failure */
+    obj_spec *spec;   /* likewise, the object block being read */
 } parser;
 
 token lex_next(parser *p);
@@ -55,11 +59,16 @@ void expect_kind(parser *p, tk_kind k, const char *what);
 double parse_number(parser *p);                        /* one token, a constant expression */
 int parse_int(parser *p);
 rl_vec3 parse_vec(parser *p);
-const char *parse_method(parser *p);                   /* a method name, as a static string */
-rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars, char **text_out);
+const rl_method *parse_method(parser *p);              /* a method name, into rl_methods */
+rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars);
 void *xrealloc(parser *p, void *ptr, size_t n, size_t size);
 
+/* One option of a `solver { }` block or an expect's `with` list; false if
+ * `t` is not an option word.  media may be NULL (no n1, n2 there). */
+bool parse_solve_option(parser *p, token t, rl_solve_opts *o, rl_media *media);
+
 void parse_object(parser *p, rl_object *o);
+void obj_spec_free(obj_spec *sp);
 void object_free(rl_object *o);
 
 #endif

@@ -262,7 +262,7 @@ rl_vec3 parse_vec(parser *p)
     return rl_v3(x, y, z);
 }
 
-rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars, char **text_out)
+rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars)
 {
     int line, col;
     char *text = lex_rest_of_line(p, &line, &col);
@@ -274,19 +274,16 @@ rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars, char **t
     p->pending = text;
     rl_expr *e = parse_text_expr(p, text, line, col, vars, nvars);
     p->pending = NULL;
-    if (text_out)
-        *text_out = text;
-    else
-        free(text);
+    free(text);
     return e;
 }
 
-const char *parse_method(parser *p)
+const rl_method *parse_method(parser *p)
 {
-    static const char *const methods[] = {"march", "bisect", "interval", "newton", "gradient", NULL};
     token t = expect_word(p, "a method name");
-    for (int i = 0; methods[i]; i++)
-        if (tok_is(t, methods[i]))
-            return methods[i];
-    parse_fail(p, t.line, t.col, "unknown method (march, bisect, interval, newton, gradient)");
+    for (int i = 0; rl_methods[i]; i++)
+        if (tok_is(t, rl_methods[i]->name))
+            return rl_methods[i];
+    char names[128];
+    parse_fail(p, t.line, t.col, "unknown method (%s)", rl_method_names(names, sizeof names));
 }

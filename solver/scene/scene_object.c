@@ -33,15 +33,30 @@ typedef struct plane_spec {
     rl_vec3 point, normal, v, w, h;
 } plane_spec;
 
-static void add_vertex(parser *p, rl_object *o, rl_vec3 v)
+/* Everything an object block may say, gathered before the kind is known
+ * (keys come in any order); finish() moves it into the object's geometry.
+ * The parser owns it while the block is read, so a failure frees it. */
+struct obj_spec {
+    rl_object *o;
+    const char *kw;
+    quad_spec q;
+    plane_spec ps;
+    rl_mesh_geom mesh;          /* vertex, face, closed */
+    rl_expr *f;                 /* implicit, explicit */
+    rl_param_geom param;        /* x =, y =, z =, u, v */
+};
+
+static void add_vertex(parser *p, obj_spec *sp, rl_vec3 v)
 {
-    o->verts = xrealloc(p, o->verts, (size_t)o->nverts + 1, sizeof *o->verts);
-    o->verts[o->nverts++] = v;
+    rl_mesh_geom *m = &sp->mesh;
+    m->verts = xrealloc(p, m->verts, (size_t)m->nverts + 1, sizeof *m->verts);
+    m->verts[m->nverts++] = v;
 }
 
-static void add_face(parser *p, rl_object *o, token at)
+static void add_face(parser *p, obj_spec *sp, token at)
 {
-    int start = o->nfaces ? o->face_start[o->nfaces - 1] + o->face_len[o->nfaces - 1] : 0, len = 0;
+    rl_mesh_geom *m = &sp->mesh;
+    int start = m->nfaces ? m->face_start[m->nfaces - 1] + m->face_len[m->nfaces - 1] : 0, len = 0;
     while (!lex_at_eol(p)) {
         token t = lex_peek(p);
         if (t.kind != TK_WORD)
@@ -49,15 +64,15 @@ static void add_face(parser *p, rl_object *o, token at)
         int k = parse_int(p);
         if (k < 1)
             parse_fail(p, t.line, t.col, "vertex numbers start at 1");
-        o->face_idx = xrealloc(p, o->face_idx, (size_t)start + len + 1, sizeof *o->face_idx);
-        o->face_idx[start + len++] = k - 1;
+        m->face_idx = xrealloc(p, m->face_idx, (size_t)start + len + 1, sizeof *m->face_idx);
+        m->face_idx[start + len++] = k - 1;
     }
     if (len < 3)
         parse_fail(p, at.line, at.col, "a face needs at least 3 vertices");
-    o->face_start = xrealloc(p, o->face_start, (size_t)o->nfaces + 1, sizeof *o->face_start);
-    o->face_len = xrealloc(p, o->face_len, (size_t)o->nfaces + 1, sizeof *o->face_len);
-    o->face_start[o->nfaces] = start;
-    o->face_len[o->nfaces++] = len;
+    m->face_start = xrealloc(p, m->face_start, (size_t)m->nfaces + 1, sizeof *m->face_start);
+    m->face_len = xrealloc(p, m->face_len, (size_t)m->nfaces + 1, sizeof *m->face_len);
+    m->face_start[m->nfaces] = start;
+    m->face_len[m->nfaces++] = len;
 }
 
 static void parse_domain(parser *p, double *lo, double *hi, double *period)
@@ -68,7 +83,7 @@ static void parse_domain(parser *p, double *lo, double *hi, double *period)
         lex_next(p);
         token t = lex_peek(p);
         *period = parse_number(p);
-        if (!(*period > 0))
+        if (!(*period > 0) || !isfinite(*period))
             parse_fail_status(p, RL_EINVAL, t.line, t.col, "a period must be positive");
     }
 }
@@ -93,6 +108,17 @@ static rl_surface_kind surface_kind(const char *w)
     return RL_SURF_QUADRIC;
 }
 
+static rl_quadric_form quadric_form(const char *w)
+{
+    static const struct { const char *w; rl_quadric_form f; } map[] = {
+        {"sphere", RL_QUAD_SPHERE},         {"ellipsoid", RL_QUAD_ELLIPSOID},   {"cylinder", RL_QUAD_CYLINDER},
+        {"cone", RL_QUAD_CONE},             {"paraboloid", RL_QUAD_PARABOLOID}, {"hyperboloid", RL_QUAD_HYPERBOLOID}};
+    for (size_t i = 0; i < sizeof map / sizeof map[0]; i++)
+        if (!strcmp(map[i].w, w))
+            return map[i].f;
+    return RL_QUAD_RAW;
+}
+
 static void need(parser *p, bool have, const rl_object *o, const char *key)
 {
     if (!have)
@@ -102,166 +128,440 @@ static void need(parser *p, bool have, const rl_object *o, const char *key)
 static void positive(parser *p, double v, token at, const char *what)
 {
     if (!(v > 0) || !isfinite(v))
-        parse_fail_status(p, RL_EINVAL, at.line, at.col, what);
+        parse_fail_status(p, RL_EINVAL, at.line, at.col, "%s", what);
 }
 
-static void build_quadric(parser *p, rl_object *o, quad_spec *q)
+/* Only translations keep a sphere a sphere povgen may write as one. */
+static void quadric_transforms(parser *p, rl_quadric_geom *g, const quad_spec *q)
 {
-    const char *n = q->named;
-    rl_vec3 axis = q->has_axis ? q->axis : rl_v3(0, 1, 0);
+    bool only_translate = true;
+    for (int i = 0; i < q->nx; i++) {
+        rl_vec3 v = q->xval[i];
+        if (q->xkind[i] == 't') {
+            g->Q = rl_quadric_translate(&g->Q, v);
+            g->center = rl_v3_add(g->center, v);
+            continue;
+        }
+        only_translate = false;
+        if (q->xkind[i] == 'r') {
+            g->Q = rl_quadric_rotate(&g->Q, v);
+        } else {
+            if (v.x == 0 || v.y == 0 || v.z == 0)
+                parse_fail_status(p, RL_EINVAL, q->xline[i], q->xcol[i], "scale factors must not be zero");
+            g->Q = rl_quadric_scale(&g->Q, v);
+        }
+    }
+    if (!only_translate && g->form == RL_QUAD_SPHERE)
+        g->form = RL_QUAD_RAW;
+}
+
+static void build_quadric(parser *p, rl_object *o, const quad_spec *q)
+{
+    rl_quadric_geom *g = &o->quadric;
+    rl_vec3 axis = q->has_axis ? q->axis : rl_v3(0, 1, 0), origin = rl_v3(0, 0, 0);
     if (q->has_axis && rl_v3_len2(axis) == 0)
         parse_fail_status(p, RL_EINVAL, o->line, o->col, "the axis must not be zero");
-    o->quad_name = n;
-    if (!strcmp(n, "sphere")) {
+    g->form = quadric_form(q->named);
+    switch (g->form) {
+    case RL_QUAD_SPHERE:
         need(p, q->has_center && q->has_radius, o, "center and radius");
-        o->quad = rl_quadric_sphere(q->center, q->radius);
-        o->sphere_c = q->center;
-        o->sphere_r = q->radius;
-    } else if (!strcmp(n, "ellipsoid")) {
+        g->Q = rl_quadric_sphere(q->center, q->radius);
+        g->center = q->center;
+        g->radius = q->radius;
+        break;
+    case RL_QUAD_ELLIPSOID:
         need(p, q->has_center && q->has_radii, o, "center and radii");
-        o->quad = rl_quadric_ellipsoid(q->center, q->radii);
-    } else if (!strcmp(n, "cylinder")) {
+        g->Q = rl_quadric_ellipsoid(q->center, q->radii);
+        break;
+    case RL_QUAD_CYLINDER:
         need(p, q->has_radius, o, "radius");
-        o->quad = rl_quadric_cylinder(q->has_center ? q->center : rl_v3(0, 0, 0), axis, q->radius);
-    } else if (!strcmp(n, "cone")) {
+        g->Q = rl_quadric_cylinder(q->has_center ? q->center : origin, axis, q->radius);
+        break;
+    case RL_QUAD_CONE:
         need(p, q->has_angle, o, "angle");
         if (!(q->angle_deg > 0 && q->angle_deg < 90))
             parse_fail_status(p, RL_EINVAL, o->line, o->col, "a cone's half angle is between 0 and 90 degrees");
-        o->quad = rl_quadric_cone(q->has_apex ? q->apex : rl_v3(0, 0, 0), axis, q->angle_deg * RL_PI / 180);
-    } else if (!strcmp(n, "paraboloid")) {
+        g->Q = rl_quadric_cone(q->has_apex ? q->apex : origin, axis, q->angle_deg * RL_PI / 180);
+        break;
+    case RL_QUAD_PARABOLOID:
         need(p, q->has_coef, o, "coef");
-        o->quad = rl_quadric_paraboloid(q->has_apex ? q->apex : rl_v3(0, 0, 0), axis, q->coef);
-    } else if (!strcmp(n, "hyperboloid")) {
+        g->Q = rl_quadric_paraboloid(q->has_apex ? q->apex : origin, axis, q->coef);
+        break;
+    case RL_QUAD_HYPERBOLOID:
         need(p, q->has_radius, o, "radius");
-        o->quad = rl_quadric_hyperboloid(q->has_center ? q->center : rl_v3(0, 0, 0), axis, q->radius,
-                                         q->slope ? q->slope : 1, q->sheets ? q->sheets : 1);
-    } else {
+        g->Q = rl_quadric_hyperboloid(q->has_center ? q->center : origin, axis, q->radius, q->slope ? q->slope : 1,
+                                      q->sheets ? q->sheets : 1);
+        break;
+    case RL_QUAD_RAW:
         need(p, q->has_coeffs, o, "coeffs");
-        o->quad = rl_quadric_from_coeffs(q->coeffs);
-        o->quad_name = NULL;
+        g->Q = rl_quadric_from_coeffs(q->coeffs);
+        break;
     }
-    for (int i = 0; i < q->nx; i++) {
-        rl_vec3 v = q->xval[i];
-        if (q->xkind[i] == 't')
-            o->quad = rl_quadric_translate(&o->quad, v);
-        else if (q->xkind[i] == 'r')
-            o->quad = rl_quadric_rotate(&o->quad, v);
-        else {
-            if (v.x == 0 || v.y == 0 || v.z == 0)
-                parse_fail_status(p, RL_EINVAL, q->xline[i], q->xcol[i], "scale factors must not be zero");
-            o->quad = rl_quadric_scale(&o->quad, v);
-        }
-    }
-    /* A transformed sphere is no longer the sphere povgen may write. */
-    if (q->nx && o->quad_name && !strcmp(o->quad_name, "sphere")) {
-        bool only_translate = true;
-        for (int i = 0; i < q->nx; i++)
-            if (q->xkind[i] != 't')
-                only_translate = false;
-        if (only_translate)
-            for (int i = 0; i < q->nx; i++)
-                o->sphere_c = rl_v3_add(o->sphere_c, q->xval[i]);
-        else
-            o->quad_name = "quadric";
-    }
+    quadric_transforms(p, g, q);
 }
 
-static void build_plane(parser *p, rl_object *o, plane_spec *s)
+static void build_plane(parser *p, rl_object *o, const plane_spec *s)
 {
+    rl_plane_geom *g = &o->plane;
     if (s->has_intercepts) {
-        if (!rl_plane_from_intercepts(s->h, &o->p0, &o->N))
+        if (!rl_plane_from_intercepts(s->h, &g->p0, &g->N))
             parse_fail_status(p, RL_EINVAL, o->line, o->col, "plane intercepts must be nonzero");
-        o->plane_form = RL_PLANE_INTERCEPT;
+        g->form = RL_PLANE_INTERCEPT;
     } else if (s->has_vectors) {
         need(p, s->has_point, o, "point");
-        o->p0 = s->point;
-        o->pv = s->v;
-        o->pw = s->w;
-        if (!rl_plane_from_vectors(s->point, s->v, s->w, &o->N))
+        g->p0 = s->point;
+        g->V = s->v;
+        g->W = s->w;
+        if (!rl_plane_from_vectors(s->point, s->v, s->w, &g->N))
             parse_fail_status(p, RL_EINVAL, o->line, o->col, "plane vectors are parallel");
-        o->plane_form = RL_PLANE_PARAMETRIC;
+        g->form = RL_PLANE_PARAMETRIC;
     } else {
         need(p, s->has_point && s->has_normal, o, "point and normal (or vectors, or intercepts)");
         if (rl_v3_len2(s->normal) == 0)
             parse_fail_status(p, RL_EINVAL, o->line, o->col, "a plane's normal must not be zero");
-        o->p0 = s->point;
-        o->N = s->normal;
-        o->plane_form = RL_PLANE_NORMAL;
+        g->p0 = s->point;
+        g->N = s->normal;
+        g->form = RL_PLANE_NORMAL;
     }
 }
 
-static void finish(parser *p, rl_object *o, const char *kw, quad_spec *q, plane_spec *ps)
+static void build_polygon(parser *p, rl_object *o, obj_spec *sp)
 {
-    if (!kw)
+    rl_plane_geom *g = &o->plane;
+    if (sp->mesh.nverts < 3)
+        parse_fail(p, o->line, o->col, "polygon '%s' needs at least 3 vertices", o->name);
+    g->nverts = sp->mesh.nverts;
+    g->verts = sp->mesh.verts;
+    sp->mesh.verts = NULL, sp->mesh.nverts = 0;
+    g->N = rl_polygon_newell(g->verts, g->nverts);
+    g->p0 = g->verts[0];
+    g->form = RL_PLANE_NORMAL;
+    if (rl_v3_len2(g->N) == 0)
+        parse_fail_status(p, RL_EINVAL, o->line, o->col, "polygon '%s' is degenerate", o->name);
+}
+
+static void build_mesh(parser *p, rl_object *o, obj_spec *sp)
+{
+    const rl_mesh_geom *m = &sp->mesh;
+    if (o->kind == RL_SURF_POLYHEDRON) {
+        need(p, m->nfaces > 0, o, "face");
+        for (int i = 0; i < m->face_start[m->nfaces - 1] + m->face_len[m->nfaces - 1]; i++)
+            if (m->face_idx[i] >= m->nverts)
+                parse_fail_status(p, RL_EINVAL, o->line, o->col, "a face names vertex %d of %d", m->face_idx[i] + 1,
+                                  m->nverts);
+    } else if (o->kind == RL_SURF_POLYLINE && m->nverts < 2) {
+        parse_fail(p, o->line, o->col, "polyline '%s' needs at least 2 vertices", o->name);
+    } else {
+        need(p, m->nverts > 0, o, "vertex");
+    }
+    o->mesh = sp->mesh;
+    memset(&sp->mesh, 0, sizeof sp->mesh);
+}
+
+static void build_numeric(parser *p, rl_object *o, obj_spec *sp)
+{
+    if (o->kind == RL_SURF_PARAMETRIC) {
+        const rl_param_geom *g = &sp->param;
+        need(p, g->p[0] && g->p[1] && g->p[2], o, "x =, y = and z =");
+        need(p, g->umax > g->umin && g->vmax > g->vmin, o, "u MIN MAX and v MIN MAX");
+        o->param = sp->param;
+        memset(&sp->param, 0, sizeof sp->param);
+        return;
+    }
+    need(p, sp->f != NULL, o, sp->kw);
+    need(p, o->bounds.has_box, o, "box (numeric surfaces are searched inside it)");
+    o->func.f = sp->f;
+    sp->f = NULL;
+}
+
+/* Geometry keys that belong to other kinds are errors, not silently lost. */
+static void check_unused(parser *p, const rl_object *o, const obj_spec *sp)
+{
+    bool verts = o->kind == RL_SURF_POLYGON || o->kind == RL_SURF_POLYHEDRON || o->kind == RL_SURF_POLYLINE ||
+                 o->kind == RL_SURF_POINTS;
+    if ((sp->mesh.nverts && !verts) || (sp->mesh.nfaces && o->kind != RL_SURF_POLYHEDRON))
+        parse_fail(p, o->line, o->col, "object '%s': vertex and face are for polygons, polyhedra, polylines, points",
+                   o->name);
+    if (sp->q.nx && o->kind != RL_SURF_QUADRIC)
+        parse_fail(p, sp->q.xline[0], sp->q.xcol[0], "translate, scale and rotate apply to quadrics only");
+    if ((sp->param.umax > sp->param.umin || sp->param.vmax > sp->param.vmin) && o->kind != RL_SURF_PARAMETRIC)
+        parse_fail(p, o->line, o->col, "object '%s': u and v are the domain of a parametric surface", o->name);
+}
+
+static void check_method(parser *p, const rl_object *o, const char *kw)
+{
+    const rl_method *m = o->solve.method;
+    if (!m)
+        return;
+    rl_family fam = rl_surface_type_of(o->kind)->family;
+    char names[96];
+    if (fam == RL_FAMILY_CLOSED)
+        parse_fail(p, o->line, o->col, "object '%s': a %s is solved in closed form; 'method' is for implicit, "
+                   "explicit and parametric surfaces", o->name, kw);
+    if (!rl_method_solves(m, fam))
+        parse_fail(p, o->line, o->col, "object '%s': method %s does not solve a %s surface (%s)", o->name, m->name,
+                   kw, rl_method_names_for(fam, names, sizeof names));
+}
+
+static void finish(parser *p, obj_spec *sp)
+{
+    rl_object *o = sp->o;
+    if (!sp->kw)
         parse_fail(p, o->line, o->col, "object '%s' has no surface kind (plane, sphere, implicit, ...)", o->name);
-    o->kind = surface_kind(kw);
+    o->kind = surface_kind(sp->kw);
+    check_unused(p, o, sp);
     switch (o->kind) {
-    case RL_SURF_PLANE: build_plane(p, o, ps); break;
-    case RL_SURF_QUADRIC: build_quadric(p, o, q); break;
-    case RL_SURF_POLYGON:
-        if (o->nverts < 3)
-            parse_fail(p, o->line, o->col, "polygon '%s' needs at least 3 vertices", o->name);
-        o->N = rl_polygon_newell(o->verts, o->nverts);
-        o->p0 = o->verts[0];
-        if (rl_v3_len2(o->N) == 0)
-            parse_fail_status(p, RL_EINVAL, o->line, o->col, "polygon '%s' is degenerate", o->name);
-        break;
+    case RL_SURF_PLANE: build_plane(p, o, &sp->ps); break;
+    case RL_SURF_POLYGON: build_polygon(p, o, sp); break;
+    case RL_SURF_QUADRIC: build_quadric(p, o, &sp->q); break;
     case RL_SURF_IMPLICIT:
     case RL_SURF_EXPLICIT:
-        need(p, o->f != NULL, o, kw);
-        need(p, o->bounds.has_box, o, "box (numeric surfaces are searched inside it)");
-        break;
-    case RL_SURF_PARAMETRIC:
-        need(p, o->p[0] && o->p[1] && o->p[2], o, "x =, y = and z =");
-        need(p, o->umax > o->umin && o->vmax > o->vmin, o, "u MIN MAX and v MIN MAX");
-        break;
+    case RL_SURF_PARAMETRIC: build_numeric(p, o, sp); break;
     case RL_SURF_POLYHEDRON:
-        need(p, o->nfaces > 0, o, "face");
-        for (int i = 0; i < o->face_start[o->nfaces - 1] + o->face_len[o->nfaces - 1]; i++)
-            if (o->face_idx[i] >= o->nverts)
-                parse_fail_status(p, RL_EINVAL, o->line, o->col, "a face names vertex %d of %d", o->face_idx[i] + 1,
-                                  o->nverts);
-        break;
     case RL_SURF_POLYLINE:
-        if (o->nverts < 2)
-            parse_fail(p, o->line, o->col, "polyline '%s' needs at least 2 vertices", o->name);
-        break;
-    case RL_SURF_POINTS:
-        need(p, o->nverts > 0, o, "vertex");
-        break;
-    default: break;
+    case RL_SURF_POINTS: build_mesh(p, o, sp); break;
+    case RL_SURF_KIND_COUNT: break;
     }
-    if (o->method) {
-        bool implicit = o->kind == RL_SURF_IMPLICIT || o->kind == RL_SURF_EXPLICIT;
-        bool param = o->kind == RL_SURF_PARAMETRIC;
-        bool for_implicit = !strcmp(o->method, "march") || !strcmp(o->method, "bisect") ||
-                            !strcmp(o->method, "interval");
-        bool for_param = !strcmp(o->method, "newton") || !strcmp(o->method, "gradient") ||
-                         !strcmp(o->method, "interval");
-        if (!implicit && !param)
-            parse_fail(p, o->line, o->col, "object '%s': a %s is solved in closed form; 'method' is for implicit, "
-                       "explicit and parametric surfaces", o->name, kw);
-        if ((implicit && !for_implicit) || (param && !for_param))
-            parse_fail(p, o->line, o->col, "object '%s': method %s does not solve a %s surface (%s)", o->name,
-                       o->method, kw, implicit ? "march, bisect or interval" : "newton, gradient or interval");
-    }
-    if (q->nx && o->kind != RL_SURF_QUADRIC)
-        parse_fail(p, q->xline[0], q->xcol[0], "translate, scale and rotate apply to quadrics only");
+    check_method(p, o, sp->kw);
     if (o->bounds.has_box && !(o->bounds.lo.x <= o->bounds.hi.x && o->bounds.lo.y <= o->bounds.hi.y &&
                                o->bounds.lo.z <= o->bounds.hi.z))
         parse_fail_status(p, RL_EINVAL, o->line, o->col, "box corners must be given low then high");
 }
 
+/* ---- keys ---- */
+
 static const char *const xyz[] = {"x", "y", "z"};
 static const char *const xz[] = {"x", "z"};
 static const char *const uv[] = {"u", "v"};
 
+typedef void key_fn(parser *p, obj_spec *sp, token t);
+
+static void key_kind(parser *p, obj_spec *sp, token t, const char *k)
+{
+    if (sp->kw)
+        parse_fail(p, t.line, t.col, "object '%s' already is a %s", sp->o->name, sp->kw);
+    sp->kw = sp->q.named = k;
+    if (!strcmp(k, "implicit")) {
+        sp->f = parse_expr_rest(p, xyz, 3);
+    } else if (!strcmp(k, "explicit")) {
+        token y = lex_next(p);
+        if (!tok_is(y, "y"))
+            parse_fail(p, y.line, y.col, "explicit surfaces are written 'explicit y = f(x, z)'");
+        expect_kind(p, TK_EQUALS, "'='");
+        sp->f = parse_expr_rest(p, xz, 2);
+    }
+}
+
+static void key_component(parser *p, obj_spec *sp, token t)
+{
+    if (!sp->kw || strcmp(sp->kw, "parametric"))
+        parse_fail(p, t.line, t.col, "'%.*s =' is a component of a parametric surface", (int)t.len, t.s);
+    int c = t.s[0] - 'x';
+    if (sp->param.p[c])
+        parse_fail(p, t.line, t.col, "component %c given twice", t.s[0]);
+    expect_kind(p, TK_EQUALS, "'='");
+    sp->param.p[c] = parse_expr_rest(p, uv, 2);
+}
+
+static void key_u(parser *p, obj_spec *sp, token t)
+{
+    (void)t;
+    parse_domain(p, &sp->param.umin, &sp->param.umax, &sp->param.uperiod);
+}
+
+static void key_v(parser *p, obj_spec *sp, token t)
+{
+    (void)t;
+    parse_domain(p, &sp->param.vmin, &sp->param.vmax, &sp->param.vperiod);
+}
+
+static void key_vertex(parser *p, obj_spec *sp, token t)
+{
+    (void)t;
+    add_vertex(p, sp, parse_vec(p));
+}
+
+static void key_closed(parser *p, obj_spec *sp, token t)
+{
+    (void)p, (void)t;
+    sp->mesh.closed = true;
+}
+
+static void key_plane(parser *p, obj_spec *sp, token t)
+{
+    plane_spec *s = &sp->ps;
+    if (tok_is(t, "point"))
+        s->point = parse_vec(p), s->has_point = true;
+    else if (tok_is(t, "normal"))
+        s->normal = parse_vec(p), s->has_normal = true;
+    else if (tok_is(t, "vectors"))
+        s->v = parse_vec(p), s->w = parse_vec(p), s->has_vectors = true;
+    else
+        s->h = parse_vec(p), s->has_intercepts = true;
+}
+
+static void key_quadric_vec(parser *p, obj_spec *sp, token t)
+{
+    quad_spec *q = &sp->q;
+    token at = lex_peek(p);
+    rl_vec3 v = parse_vec(p);
+    if (tok_is(t, "center")) {
+        q->center = v, q->has_center = true;
+    } else if (tok_is(t, "radii")) {
+        q->radii = v, q->has_radii = true;
+        positive(p, v.x * v.y * v.z * (v.x > 0 && v.y > 0), at, "radii must be positive");
+    } else if (tok_is(t, "axis")) {
+        q->axis = v, q->has_axis = true;
+    } else {
+        q->apex = v, q->has_apex = true;
+    }
+}
+
+static void key_quadric_num(parser *p, obj_spec *sp, token t)
+{
+    quad_spec *q = &sp->q;
+    token at = lex_peek(p);
+    if (tok_is(t, "sheets")) {
+        q->sheets = parse_int(p);
+        if (q->sheets != 1 && q->sheets != 2)
+            parse_fail_status(p, RL_EINVAL, at.line, at.col, "a hyperboloid has 1 or 2 sheets");
+        return;
+    }
+    double v = parse_number(p);
+    if (tok_is(t, "radius")) {
+        q->radius = v, q->has_radius = true;
+        positive(p, v, at, "a radius must be positive");
+    } else if (tok_is(t, "angle")) {
+        q->angle_deg = v, q->has_angle = true;
+    } else if (tok_is(t, "coef")) {
+        q->coef = v, q->has_coef = true;
+    } else {
+        q->slope = v;
+    }
+}
+
+static void key_coeffs(parser *p, obj_spec *sp, token t)
+{
+    (void)t;
+    for (int i = 0; i < 10; i++)
+        sp->q.coeffs[i] = parse_number(p);
+    sp->q.has_coeffs = true;
+}
+
+static void key_transform(parser *p, obj_spec *sp, token t)
+{
+    quad_spec *q = &sp->q;
+    if (q->nx == MAX_XFORMS)
+        parse_fail_status(p, RL_ELIMIT, t.line, t.col, "more than %d transforms", MAX_XFORMS);
+    q->xkind[q->nx] = t.s[0] == 't' ? 't' : t.s[1] == 'c' ? 's' : 'r';
+    q->xline[q->nx] = t.line, q->xcol[q->nx] = t.col;
+    rl_vec3 v = rl_v3(0, 0, 0);
+    v.x = parse_number(p);
+    if (q->xkind[q->nx] == 's' && lex_at_eol(p))
+        v.y = v.z = v.x;
+    else
+        v.y = parse_number(p), v.z = parse_number(p);
+    q->xval[q->nx++] = v;
+}
+
+static void key_box(parser *p, obj_spec *sp, token t)
+{
+    (void)t;
+    rl_bounds *b = &sp->o->bounds;
+    b->lo = parse_vec(p);
+    b->hi = parse_vec(p);
+    b->has_box = true;
+}
+
+static void key_halfspace(parser *p, obj_spec *sp, token t)
+{
+    rl_bounds *b = &sp->o->bounds;
+    if (b->nhalf == RL_MAX_HALFSPACES)
+        parse_fail_status(p, RL_ELIMIT, t.line, t.col, "more than %d half-spaces", RL_MAX_HALFSPACES);
+    b->half_n[b->nhalf] = parse_vec(p);
+    b->half_d[b->nhalf++] = parse_number(p);
+}
+
+static void key_material(parser *p, obj_spec *sp, token t)
+{
+    (void)t;
+    char name[RL_NAME_MAX];
+    token nt = lex_next(p);
+    tok_name(p, nt, name);
+    sp->o->material = rl_scene_find_material(p->scene, name);
+    if (sp->o->material < 0)
+        parse_fail(p, nt.line, nt.col, "no material named '%s' (define it before use)", name);
+}
+
+static void key_solver(parser *p, obj_spec *sp, token t)
+{
+    rl_object *o = sp->o;
+    if (tok_is(t, "accuracy")) {
+        token at = lex_peek(p);
+        o->pov.accuracy = parse_number(p);
+        positive(p, o->pov.accuracy, at, "must be positive");
+    } else if (tok_is(t, "dt") || tok_is(t, "eps")) {
+        token at = lex_peek(p);
+        double v = parse_number(p);
+        positive(p, v, at, "must be positive");
+        *(t.s[0] == 'd' ? &o->solve.dt : &o->solve.eps) = v;
+    } else {
+        parse_solve_option(p, t, &o->solve, NULL);
+    }
+}
+
+static const struct { const char *key; key_fn *fn; } keys[] = {
+    {"x", key_component},         {"y", key_component},        {"z", key_component},
+    {"u", key_u},                 {"v", key_v},                {"vertex", key_vertex},
+    {"face", add_face},           {"closed", key_closed},      {"point", key_plane},
+    {"normal", key_plane},        {"vectors", key_plane},      {"intercepts", key_plane},
+    {"center", key_quadric_vec},  {"radii", key_quadric_vec},  {"axis", key_quadric_vec},
+    {"apex", key_quadric_vec},    {"radius", key_quadric_num}, {"angle", key_quadric_num},
+    {"coef", key_quadric_num},    {"slope", key_quadric_num},  {"sheets", key_quadric_num},
+    {"coeffs", key_coeffs},       {"translate", key_transform}, {"scale", key_transform},
+    {"rotate", key_transform},    {"box", key_box},            {"halfspace", key_halfspace},
+    {"material", key_material},   {"method", key_solver},      {"dt", key_solver},
+    {"eps", key_solver},          {"accuracy", key_solver},    {"starts", key_solver},
+};
+
+static void parse_key(parser *p, obj_spec *sp, token t)
+{
+    const char *k = kind_of(t);
+    if (k) {
+        key_kind(p, sp, t, k);
+        return;
+    }
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+        if (tok_is(t, keys[i].key)) {
+            keys[i].fn(p, sp, t);
+            return;
+        }
+    parse_fail(p, t.line, t.col, "unknown object key '%.*s'", (int)t.len, t.s);
+}
+
+void obj_spec_free(obj_spec *sp)
+{
+    if (!sp)
+        return;
+    free(sp->mesh.verts);
+    free(sp->mesh.face_start);
+    free(sp->mesh.face_len);
+    free(sp->mesh.face_idx);
+    rl_expr_free(sp->f);
+    for (int i = 0; i < 3; i++)
+        rl_expr_free(sp->param.p[i]);
+    free(sp);
+}
+
+/* The spec lives on the heap, owned by the parser: a failure longjmps out
+ * of this frame, and the top level frees what the spec holds. */
 void parse_object(parser *p, rl_object *o)
 {
-    quad_spec q = {0};
-    plane_spec ps = {0};
-    const char *kw = NULL;
+    obj_spec *sp = xrealloc(p, NULL, 1, sizeof *sp);
+    memset(sp, 0, sizeof *sp);
+    sp->o = o;
     o->material = -1;
+    p->spec = sp;
     expect_kind(p, TK_LBRACE, "'{'");
     for (;;) {
         token t = lex_next(p);
@@ -271,139 +571,31 @@ void parse_object(parser *p, rl_object *o)
             parse_fail(p, o->line, o->col, "object '%s': block not closed", o->name);
         if (t.kind != TK_WORD)
             parse_fail(p, t.line, t.col, "expected a key");
-        const char *k = kind_of(t);
-        if (k) {
-            if (kw)
-                parse_fail(p, t.line, t.col, "object '%s' already is a %s", o->name, kw);
-            kw = k;
-            q.named = k;
-            if (!strcmp(k, "implicit")) {
-                o->f = parse_expr_rest(p, xyz, 3, &o->f_text);
-            } else if (!strcmp(k, "explicit")) {
-                token y = lex_next(p);
-                if (!tok_is(y, "y"))
-                    parse_fail(p, y.line, y.col, "explicit surfaces are written 'explicit y = f(x, z)'");
-                expect_kind(p, TK_EQUALS, "'='");
-                o->f = parse_expr_rest(p, xz, 2, &o->f_text);
-            }
-            continue;
-        }
-        if (tok_is(t, "x") || tok_is(t, "y") || tok_is(t, "z")) {
-            if (!kw || strcmp(kw, "parametric"))
-                parse_fail(p, t.line, t.col, "'%.*s =' is a component of a parametric surface", (int)t.len, t.s);
-            int c = t.s[0] - 'x';
-            if (o->p[c])
-                parse_fail(p, t.line, t.col, "component %c given twice", t.s[0]);
-            expect_kind(p, TK_EQUALS, "'='");
-            o->p[c] = parse_expr_rest(p, uv, 2, NULL);
-        } else if (tok_is(t, "u")) {
-            parse_domain(p, &o->umin, &o->umax, &o->uperiod);
-        } else if (tok_is(t, "v")) {
-            parse_domain(p, &o->vmin, &o->vmax, &o->vperiod);
-        } else if (tok_is(t, "vertex")) {
-            add_vertex(p, o, parse_vec(p));
-        } else if (tok_is(t, "face")) {
-            add_face(p, o, t);
-        } else if (tok_is(t, "closed")) {
-            o->closed = true;
-        } else if (tok_is(t, "point")) {
-            ps.point = parse_vec(p), ps.has_point = true;
-        } else if (tok_is(t, "normal")) {
-            ps.normal = parse_vec(p), ps.has_normal = true;
-        } else if (tok_is(t, "vectors")) {
-            ps.v = parse_vec(p), ps.w = parse_vec(p), ps.has_vectors = true;
-        } else if (tok_is(t, "intercepts")) {
-            ps.h = parse_vec(p), ps.has_intercepts = true;
-        } else if (tok_is(t, "center")) {
-            q.center = parse_vec(p), q.has_center = true;
-        } else if (tok_is(t, "radius")) {
-            token at = lex_peek(p);
-            q.radius = parse_number(p), q.has_radius = true;
-            positive(p, q.radius, at, "a radius must be positive");
-        } else if (tok_is(t, "radii")) {
-            token at = lex_peek(p);
-            q.radii = parse_vec(p), q.has_radii = true;
-            positive(p, q.radii.x * q.radii.y * q.radii.z * (q.radii.x > 0 && q.radii.y > 0), at,
-                     "radii must be positive");
-        } else if (tok_is(t, "axis")) {
-            q.axis = parse_vec(p), q.has_axis = true;
-        } else if (tok_is(t, "apex")) {
-            q.apex = parse_vec(p), q.has_apex = true;
-        } else if (tok_is(t, "angle")) {
-            q.angle_deg = parse_number(p), q.has_angle = true;
-        } else if (tok_is(t, "coef")) {
-            q.coef = parse_number(p), q.has_coef = true;
-        } else if (tok_is(t, "slope")) {
-            q.slope = parse_number(p);
-        } else if (tok_is(t, "sheets")) {
-            token at = lex_peek(p);
-            q.sheets = parse_int(p);
-            if (q.sheets != 1 && q.sheets != 2)
-                parse_fail_status(p, RL_EINVAL, at.line, at.col, "a hyperboloid has 1 or 2 sheets");
-        } else if (tok_is(t, "coeffs")) {
-            for (int i = 0; i < 10; i++)
-                q.coeffs[i] = parse_number(p);
-            q.has_coeffs = true;
-        } else if (tok_is(t, "translate") || tok_is(t, "scale") || tok_is(t, "rotate")) {
-            if (q.nx == MAX_XFORMS)
-                parse_fail_status(p, RL_ELIMIT, t.line, t.col, "more than %d transforms", MAX_XFORMS);
-            q.xkind[q.nx] = t.s[0] == 't' ? 't' : t.s[1] == 'c' ? 's' : 'r';
-            q.xline[q.nx] = t.line, q.xcol[q.nx] = t.col;
-            rl_vec3 v = rl_v3(0, 0, 0);
-            v.x = parse_number(p);
-            if (q.xkind[q.nx] == 's' && lex_at_eol(p))
-                v.y = v.z = v.x;
-            else
-                v.y = parse_number(p), v.z = parse_number(p);
-            q.xval[q.nx++] = v;
-        } else if (tok_is(t, "box")) {
-            o->bounds.lo = parse_vec(p);
-            o->bounds.hi = parse_vec(p);
-            o->bounds.has_box = true;
-        } else if (tok_is(t, "halfspace")) {
-            if (o->bounds.nhalf == RL_MAX_HALFSPACES)
-                parse_fail_status(p, RL_ELIMIT, t.line, t.col, "more than %d half-spaces", RL_MAX_HALFSPACES);
-            o->bounds.half_n[o->bounds.nhalf] = parse_vec(p);
-            o->bounds.half_d[o->bounds.nhalf++] = parse_number(p);
-        } else if (tok_is(t, "material")) {
-            char name[RL_NAME_MAX];
-            token nt = lex_next(p);
-            tok_name(p, nt, name);
-            o->material = rl_scene_find_material(p->scene, name);
-            if (o->material < 0)
-                parse_fail(p, nt.line, nt.col, "no material named '%s' (define it before use)", name);
-        } else if (tok_is(t, "method")) {
-            o->method = parse_method(p);
-        } else if (tok_is(t, "dt") || tok_is(t, "eps") || tok_is(t, "accuracy")) {
-            token at = lex_peek(p);
-            double v = parse_number(p);
-            positive(p, v, at, "must be positive");
-            if (t.s[0] == 'd')
-                o->dt = v;
-            else if (t.s[0] == 'e')
-                o->eps = v;
-            else
-                o->accuracy = v;
-        } else if (tok_is(t, "starts")) {
-            o->nu = parse_int(p);
-            o->nv = parse_int(p);
-            if (o->nu < 1 || o->nv < 1)
-                parse_fail_status(p, RL_EINVAL, t.line, t.col, "starts must be positive");
-        } else {
-            parse_fail(p, t.line, t.col, "unknown object key '%.*s'", (int)t.len, t.s);
-        }
+        parse_key(p, sp, t);
     }
-    finish(p, o, kw, &q, &ps);
+    finish(p, sp);
+    p->spec = NULL;
+    obj_spec_free(sp);
 }
 
 void object_free(rl_object *o)
 {
-    free(o->verts);
-    free(o->face_start);
-    free(o->face_len);
-    free(o->face_idx);
-    rl_expr_free(o->f);
-    free(o->f_text);
-    for (int i = 0; i < 3; i++)
-        rl_expr_free(o->p[i]);
+    switch (o->kind) {
+    case RL_SURF_POLYGON: free(o->plane.verts); break;
+    case RL_SURF_IMPLICIT:
+    case RL_SURF_EXPLICIT: rl_expr_free(o->func.f); break;
+    case RL_SURF_PARAMETRIC:
+        for (int i = 0; i < 3; i++)
+            rl_expr_free(o->param.p[i]);
+        break;
+    case RL_SURF_POLYHEDRON:
+    case RL_SURF_POLYLINE:
+    case RL_SURF_POINTS:
+        free(o->mesh.verts);
+        free(o->mesh.face_start);
+        free(o->mesh.face_len);
+        free(o->mesh.face_idx);
+        break;
+    default: break;
+    }
 }

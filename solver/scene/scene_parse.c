@@ -16,13 +16,11 @@ static void dup_check(parser *p, token t, const char *name, int found, const cha
         parse_fail(p, t.line, t.col, "%s '%s' is defined twice", what, name);
 }
 
-/* One option of a solver block or an expect's `with` list; false if `t` is
- * not an option word. */
-static bool solve_option(parser *p, token t, rl_solve_opts *o)
+bool parse_solve_option(parser *p, token t, rl_solve_opts *o, rl_media *media)
 {
     if (tok_is(t, "method")) {
         o->method = parse_method(p);
-    } else if (tok_is(t, "dt") || tok_is(t, "eps") || tok_is(t, "n1") || tok_is(t, "n2")) {
+    } else if (tok_is(t, "dt") || tok_is(t, "eps") || (media && (tok_is(t, "n1") || tok_is(t, "n2")))) {
         token at = lex_peek(p);
         double v = parse_number(p);
         if (!(v > 0))
@@ -32,14 +30,15 @@ static bool solve_option(parser *p, token t, rl_solve_opts *o)
         else if (t.s[0] == 'e')
             o->eps = v;
         else if (t.s[1] == '1')
-            o->n1 = v;
+            media->n1 = v;
         else
-            o->n2 = v;
+            media->n2 = v;
     } else if (tok_is(t, "stop")) {
         token w = expect_word(p, "delta, residual or both");
-        o->stop = tok_is(w, "delta") ? 1 : tok_is(w, "residual") ? 2 : tok_is(w, "both") ? 3 : 0;
-        if (!o->stop)
+        int k = rl_stop_find(w.s, w.len);
+        if (k < 0)
             parse_fail(p, w.line, w.col, "stop is delta, residual or both");
+        o->stop = (rl_stop)k;
     } else if (tok_is(t, "starts")) {
         o->nu = parse_int(p);
         o->nv = parse_int(p);
@@ -63,7 +62,7 @@ static void parse_const(parser *p)
         if (!strcmp(p->scene->consts[i].name, name))
             parse_fail(p, t.line, t.col, "constant '%s' is defined twice", name);
     expect_kind(p, TK_EQUALS, "'='");
-    rl_expr *e = parse_expr_rest(p, NULL, 0, NULL);
+    rl_expr *e = parse_expr_rest(p, NULL, 0);
     double v;
     bool ok = rl_expr_is_const(e, &v);
     rl_expr_free(e);
@@ -82,7 +81,7 @@ static void parse_solver(parser *p)
         token t = lex_next(p);
         if (t.kind == TK_RBRACE)
             return;
-        if (!solve_option(p, t, &p->scene->defaults))
+        if (!parse_solve_option(p, t, &p->scene->defaults, &p->scene->media))
             parse_fail(p, t.line, t.col, "unknown solver key (method, dt, eps, starts, n1, n2)");
     }
 }
@@ -281,9 +280,11 @@ static void parse_expect(parser *p, token at)
         parse_fail(p, w.line, w.col, "no ray named '%s' (define it before use)", e->ray);
     const char *qs = dot + 1, *end = w.s + w.len, *br = memchr(qs, '[', (size_t)(end - qs));
     size_t qlen = (size_t)((br ? br : end) - qs);
-    if (qlen == 0 || qlen >= sizeof e->quantity)
-        parse_fail(p, w.line, w.col + (int)(qs - w.s), "expected a quantity name");
-    memcpy(e->quantity, qs, qlen);
+    int q = rl_quantity_find(qs, qlen);
+    if (q < 0)
+        parse_fail(p, w.line, w.col + (int)(qs - w.s), "unknown quantity '%.*s' (docs/scene-format.md lists them)",
+                   (int)(qlen > 40 ? 40 : qlen), qs);
+    e->quantity = (rl_quantity)q;
     if (br) {
         char *stop;
         long k = strtol(br + 1, &stop, 10);
@@ -300,7 +301,7 @@ static void parse_expect(parser *p, token at)
             tok_name(p, ot, e->object);
             if (rl_scene_find_object(p->scene, e->object) < 0)
                 parse_fail(p, ot.line, ot.col, "no object named '%s'", e->object);
-        } else if (!solve_option(p, t, &e->opts)) {
+        } else if (!parse_solve_option(p, t, &e->opts, &e->media)) {
             parse_fail(p, t.line, t.col, "expected '=' or an option (on, method, dt, eps, stop, starts, n1, n2)");
         }
     }
@@ -426,6 +427,7 @@ rl_status rl_scene_parse(const char *text, const char *name, rl_scene **out, rl_
     }
     if (setjmp(p.fail)) {
         free(p.pending);
+        obj_spec_free(p.spec);
         if (diag)
             diag->file = name;
         rl_scene_free(s);

@@ -1,99 +1,62 @@
 /* Implicit f(x,y,z) = 0 and explicit y = f(x,z) surfaces: h(t) = f(q + V t)
  * (explicit: y - f(x,z)) on the ray's span inside the object's box, handed
- * to a root finder of rl_root.h.  Derivatives are exact (the expression's
- * forward mode), the interval enclosure comes from the same tree.
- * Default method: interval, the one that cannot miss a root. */
+ * to the root finder of the resolved method (rl_expr_ray, rl_root.h).
+ * Derivatives are exact (the expression's forward mode), the interval
+ * enclosure comes from the same tree. */
+#include <assert.h>
 #include <math.h>
-#include <string.h>
 
 #include "rl_geom.h"
 #include "rl_root.h"
-#include "rl_trace.h"
-
-typedef struct hctx {
-    const rl_expr *f;
-    bool explicit_;
-    rl_ray r;
-} hctx;
-
-static void point(const hctx *c, double t, double v[3])
-{
-    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, t);
-    if (c->explicit_)
-        v[0] = p.x, v[1] = p.z;
-    else
-        v[0] = p.x, v[1] = p.y, v[2] = p.z;
-}
-
-static double h_val(void *ctx, double t)
-{
-    hctx *c = ctx;
-    double v[3];
-    point(c, t, v);
-    double f = rl_expr_eval(c->f, v);
-    return c->explicit_ ? c->r.q.y + c->r.v.y * t - f : f;
-}
-
-static double h_der(void *ctx, double t, double *dh)
-{
-    hctx *c = ctx;
-    double v[3], g[3];
-    point(c, t, v);
-    double f = rl_expr_eval_grad(c->f, v, g);
-    rl_vec3 V = c->r.v;
-    if (c->explicit_) {
-        *dh = V.y - (g[0] * V.x + g[1] * V.z);
-        return c->r.q.y + V.y * t - f;
-    }
-    *dh = g[0] * V.x + g[1] * V.y + g[2] * V.z;
-    return f;
-}
-
-static rl_interval lin(double q, double v, rl_interval t)
-{
-    return rl_iv_add(rl_iv_point(q), rl_iv_mul(rl_iv_point(v), t));
-}
-
-static rl_interval h_iv(void *ctx, rl_interval t, rl_interval *dh)
-{
-    hctx *c = ctx;
-    rl_vec3 q = c->r.q, V = c->r.v;
-    rl_interval x[3], g[3];
-    if (c->explicit_) {
-        x[0] = lin(q.x, V.x, t), x[1] = lin(q.z, V.z, t);
-    } else {
-        x[0] = lin(q.x, V.x, t), x[1] = lin(q.y, V.y, t), x[2] = lin(q.z, V.z, t);
-    }
-    rl_interval f = rl_expr_eval_iv(c->f, x, dh ? g : NULL);
-    if (c->explicit_) {
-        if (dh)
-            *dh = rl_iv_sub(rl_iv_point(V.y),
-                            rl_iv_add(rl_iv_mul(g[0], rl_iv_point(V.x)), rl_iv_mul(g[1], rl_iv_point(V.z))));
-        return rl_iv_sub(lin(q.y, V.y, t), f);
-    }
-    if (dh)
-        *dh = rl_iv_add(rl_iv_add(rl_iv_mul(g[0], rl_iv_point(V.x)), rl_iv_mul(g[1], rl_iv_point(V.y))),
-                        rl_iv_mul(g[2], rl_iv_point(V.z)));
-    return f;
-}
+#include "surf_bound.h"
+#include "surface_impl.h"
 
 /* Raw normal (1.61a): grad f, or [-df/dx, 1, -df/dz] for y = f(x,z). */
-static rl_vec3 normal_at(const hctx *c, rl_vec3 p)
+static rl_vec3 normal_at(const rl_object *o, rl_vec3 p, double *f)
 {
     double g[3];
-    if (c->explicit_) {
+    if (o->kind == RL_SURF_EXPLICIT) {
         double v[2] = {p.x, p.z};
-        rl_expr_eval_grad(c->f, v, g);
+        double h = rl_expr_eval_grad(o->func.f, v, g);
+        if (f)
+            *f = p.y - h;
         return rl_v3(-g[0], 1, -g[1]);
     }
     double v[3] = {p.x, p.y, p.z};
-    rl_expr_eval_grad(c->f, v, g);
+    double h = rl_expr_eval_grad(o->func.f, v, g);
+    if (f)
+        *f = h;
     return rl_v3(g[0], g[1], g[2]);
 }
 
-static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
+static void add_stats(rl_trace_stats *st, const rl_root_stats *rs)
+{
+    if (!st)
+        return;
+    st->evals += rs->evals;
+    st->iv_evals += rs->iv_evals;
+    st->steps += rs->steps;
+    st->divisions += rs->divisions;
+}
+
+static void fill(const rl_object *o, const rl_expr_ray *c, const rl_root *root, rl_hit *h, rl_trace_stats *st)
+{
+    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, root->t);
+    rl_hit_fill(h, c->r, root->t, root->err, normal_at(o, p, NULL));
+    h->residual = fabs(rl_expr_ray_h(c, root->t));
+    if (root->flags & RL_ROOT_CERTIFIED)
+        h->flags |= RL_HIT_CERTIFIED;
+    if (root->flags & RL_ROOT_UNRESOLVED) {
+        h->flags |= RL_HIT_UNRESOLVED;
+        if (st)
+            st->unresolved++;
+    }
+}
+
+static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, const rl_trace_opts *opts,
                          rl_hit *hits, int max, rl_trace_stats *st)
 {
+    assert(cfg->method && cfg->method->root);
     double t0, t1;
     if (!rl_bounds_box_span(o->bounds.lo, o->bounds.hi, r, &t0, &t1))
         return 0;
@@ -102,60 +65,110 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, 
         t0 = tmin;
     if (t1 < t0)
         return 0;
-    /* newton and gradient solve parametric surfaces; an implicit one keeps
-     * its default then (a mixed scene takes --method for the kinds it fits). */
-    const rl_root_method *m = rl_root_method_find(cfg->method ? cfg->method : "interval");
-    if (!m)
-        m = rl_root_method_find("interval");
-    if (!m)
-        return 0;
-    hctx c = {o->f, o->kind == RL_SURF_EXPLICIT, r};
-    rl_root_fn fn = {h_val, h_der, h_iv, &c};
+    const rl_root_method *m = cfg->method->root;
+    rl_expr_ray c = {o->func.f, o->kind == RL_SURF_EXPLICIT, r};
+    rl_root_fn fn = rl_expr_ray_fn(&c);
     rl_root_opts ro = {0};
     ro.dt = cfg->dt;
     /* Default: 1e-12 in distance along the ray (interval Newton converges
      * quadratically, so the last digits are cheap). */
     ro.eps = cfg->eps > 0 ? cfg->eps : 1e-12 / fmax(rl_v3_len(r.v), 1e-300);
-    ro.stop = cfg->stop;
+    ro.stop = (int)cfg->stop;
     ro.first_only = opts && opts->first_only;
     rl_root roots[RL_MAX_HITS];
     rl_root_stats rs = {0};
-    int n = 0;
+    int n = 0, cap = max < RL_MAX_HITS ? max : RL_MAX_HITS;
     /* A first-hit query stops at the first root the method finds; if the
      * bounds reject it, search on past it. */
     for (;;) {
-        int k = m->solve(&fn, t0, t1, &ro, roots + n, (max < RL_MAX_HITS ? max : RL_MAX_HITS) - n, &rs);
+        int k = m->solve(&fn, t0, t1, &ro, roots + n, cap - n, &rs);
         if (k <= 0)
             break;
-        for (int i = n; i < n + k; i++) {
-            rl_hit *h = &hits[i];
-            rl_vec3 p = rl_v3_at(r.q, r.v, roots[i].t);
-            rl_hit_fill(h, o, r, roots[i].t, roots[i].err, normal_at(&c, p));
-            h->residual = fabs(h_val(&c, roots[i].t));
-            if (roots[i].flags & RL_ROOT_CERTIFIED)
-                h->flags |= RL_HIT_CERTIFIED;
-            if (roots[i].flags & RL_ROOT_UNRESOLVED) {
-                h->flags |= RL_HIT_UNRESOLVED;
-                if (st)
-                    st->unresolved++;
-            }
-        }
+        for (int i = n; i < n + k; i++)
+            fill(o, &c, &roots[i], &hits[i], st);
         n += k;
-        if (!ro.first_only || n >= max || rl_bounds_contains(&o->bounds, hits[n - 1].p, 0))
+        if (!ro.first_only || n >= cap || rl_bounds_contains(&o->bounds, hits[n - 1].p, 0))
             break;
         double next = roots[n - 1].t + roots[n - 1].err + ro.eps;
         if (!(next < t1))
             break;
         t0 = next;
     }
-    if (st) {
-        st->evals += rs.evals;
-        st->iv_evals += rs.iv_evals;
-        st->steps += rs.steps;
-        st->divisions += rs.divisions;
-    }
+    add_stats(st, &rs);
     return n;
 }
 
-const rl_surface_type rl_surf_implicit = {"implicit", implicit_hits};
-const rl_surface_type rl_surf_explicit = {"explicit", implicit_hits};
+static bool implicit_residual(const rl_object *o, rl_vec3 p, double *f, double *dist)
+{
+    double h;
+    rl_vec3 g = normal_at(o, p, &h);
+    return rl_surface_dist(h, g, f, dist);
+}
+
+/* |grad f| over one box of the variables (explicit: of y - f, so the
+ * y-partial is 1). */
+static double grad_box(const void *ctx, const rl_interval *b)
+{
+    const rl_object *o = ctx;
+    rl_interval g[3];
+    rl_interval val = rl_expr_eval_iv(o->func.f, b, g);
+    if (rl_iv_is_empty(val))
+        return 0;
+    if (o->kind == RL_SURF_EXPLICIT)
+        return sqrt(rl_iv_mag(g[0]) * rl_iv_mag(g[0]) + 1 + rl_iv_mag(g[1]) * rl_iv_mag(g[1]));
+    return sqrt(rl_iv_mag(g[0]) * rl_iv_mag(g[0]) + rl_iv_mag(g[1]) * rl_iv_mag(g[1]) +
+                rl_iv_mag(g[2]) * rl_iv_mag(g[2]));
+}
+
+static bool implicit_grad_bound(const rl_object *o, rl_vec3 lo, rl_vec3 hi, double *g)
+{
+    if (o->kind == RL_SURF_EXPLICIT) {
+        double l[2] = {lo.x, lo.z}, h[2] = {hi.x, hi.z};
+        return rl_grad_bound_grid(grad_box, o, 2, l, h, 4 * RL_GRAD_SPLIT, g);
+    }
+    double l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+    return rl_grad_bound_grid(grad_box, o, 3, l, h, RL_GRAD_SPLIT, g);
+}
+
+/* p(x, z) = [x, f(x, z), z]: the explicit surface's own parameters. */
+static void explicit_eval(void *ctx, double x, double z, rl_vec3 *p, rl_vec3 *px, rl_vec3 *pz)
+{
+    const rl_object *o = ctx;
+    double v[2] = {x, z}, g[2];
+    double y = rl_expr_eval_grad(o->func.f, v, g);
+    if (p)
+        *p = rl_v3(x, y, z);
+    if (px)
+        *px = rl_v3(1, g[0], 0);
+    if (pz)
+        *pz = rl_v3(0, g[1], 1);
+}
+
+static void explicit_eval_iv(void *ctx, rl_interval x, rl_interval z, rl_interval p[3], rl_interval px[3],
+                             rl_interval pz[3])
+{
+    const rl_object *o = ctx;
+    rl_interval v[2] = {x, z}, g[2];
+    rl_interval y = rl_expr_eval_iv(o->func.f, v, (px || pz) ? g : NULL);
+    if (p)
+        p[0] = x, p[1] = y, p[2] = z;
+    if (px)
+        px[0] = rl_iv_point(1), px[1] = g[0], px[2] = rl_iv_point(0);
+    if (pz)
+        pz[0] = rl_iv_point(0), pz[1] = g[1], pz[2] = rl_iv_point(1);
+}
+
+static bool explicit_params(const rl_object *o, rl_param_fn *fn)
+{
+    rl_param_fn f = {explicit_eval, explicit_eval_iv, (void *)o, o->bounds.lo.x, o->bounds.hi.x,
+                     o->bounds.lo.z, o->bounds.hi.z, 0, 0};
+    *fn = f;
+    return true;
+}
+
+const rl_surface_type rl_surf_implicit = {
+    "implicit", RL_FAMILY_ROOT, true, implicit_hits, rl_surface_any_hit, implicit_residual, rl_surface_no_box,
+    rl_surface_no_edges, implicit_grad_bound, rl_surface_no_params};
+const rl_surface_type rl_surf_explicit = {
+    "explicit", RL_FAMILY_ROOT, true, implicit_hits, rl_surface_any_hit, implicit_residual, rl_surface_no_box,
+    rl_surface_no_edges, implicit_grad_bound, explicit_params};

@@ -6,16 +6,19 @@
  * newton and gradient are the book's multi-start methods. */
 #include <math.h>
 
+#include <assert.h>
+
 #include "rl_geom.h"
 #include "rl_param.h"
-#include "rl_trace.h"
+#include "surf_bound.h"
+#include "surface_impl.h"
 
 static void p_eval(void *ctx, double u, double v, rl_vec3 *p, rl_vec3 *pu, rl_vec3 *pv)
 {
     const rl_object *o = ctx;
     double x[2] = {u, v}, g[3][2], val[3];
     for (int i = 0; i < 3; i++)
-        val[i] = rl_expr_eval_grad(o->p[i], x, g[i]);
+        val[i] = rl_expr_eval_grad(o->param.p[i], x, g[i]);
     if (p)
         *p = rl_v3(val[0], val[1], val[2]);
     if (pu)
@@ -30,7 +33,7 @@ static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3],
     const rl_object *o = ctx;
     rl_interval x[2] = {u, v}, g[2];
     for (int i = 0; i < 3; i++) {
-        rl_interval val = rl_expr_eval_iv(o->p[i], x, (pu || pv) ? g : NULL);
+        rl_interval val = rl_expr_eval_iv(o->param.p[i], x, (pu || pv) ? g : NULL);
         if (p)
             p[i] = val;
         if (pu)
@@ -40,32 +43,59 @@ static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3],
     }
 }
 
-static rl_param_fn parametric_fn(const rl_object *o)
+static bool parametric_params(const rl_object *o, rl_param_fn *out)
 {
-    rl_param_fn fn = {p_eval, p_eval_iv, (void *)o, o->umin, o->umax, o->vmin, o->vmax, o->uperiod, o->vperiod};
-    return fn;
+    const rl_param_geom *g = &o->param;
+    rl_param_fn fn = {p_eval, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod};
+    *out = fn;
+    return true;
 }
 
-static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
+static void add_stats(rl_trace_stats *st, const rl_param_stats *ps)
+{
+    if (!st)
+        return;
+    st->evals += ps->evals;
+    st->iv_evals += ps->iv_evals;
+    st->iters += ps->iters;
+    st->starts += ps->starts;
+    st->rejected += ps->rejected_local_min;
+}
+
+static void fill(const rl_object *o, rl_ray r, const rl_param_sol *sol, rl_hit *h, rl_trace_stats *st)
+{
+    rl_vec3 pu, pv;
+    p_eval((void *)o, sol->u, sol->v, NULL, &pu, &pv);
+    rl_hit_fill(h, r, sol->t, sol->err, rl_v3_cross(pu, pv));
+    h->u = sol->u;
+    h->v = sol->v;
+    h->residual = sol->J;
+    if (sol->flags & RL_PSOL_OUTSIDE)
+        h->flags |= RL_HIT_OUTSIDE;
+    if (sol->flags & RL_PSOL_CERTIFIED)
+        h->flags |= RL_HIT_CERTIFIED;
+    if (sol->flags & RL_PSOL_UNRESOLVED) {
+        h->flags |= RL_HIT_UNRESOLVED;
+        if (st)
+            st->unresolved++;
+    }
+}
+
+static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, const rl_trace_opts *opts,
                            rl_hit *hits, int max, rl_trace_stats *st)
 {
-    rl_param_fn fn = parametric_fn(o);
+    assert(cfg->method && cfg->method->param);
+    rl_param_fn fn;
+    parametric_params(o, &fn);
     rl_interval P[3];
-    p_eval_iv((void *)o, rl_iv(o->umin, o->umax), rl_iv(o->vmin, o->vmax), P, NULL, NULL);
+    p_eval_iv((void *)o, rl_iv(fn.umin, fn.umax), rl_iv(fn.vmin, fn.vmax), P, NULL, NULL);
     rl_vec3 lo = rl_v3(P[0].lo, P[1].lo, P[2].lo), hi = rl_v3(P[0].hi, P[1].hi, P[2].hi);
     if (o->bounds.has_box) {
         lo = rl_v3(fmax(lo.x, o->bounds.lo.x), fmax(lo.y, o->bounds.lo.y), fmax(lo.z, o->bounds.lo.z));
         hi = rl_v3(fmin(hi.x, o->bounds.hi.x), fmin(hi.y, o->bounds.hi.y), fmin(hi.z, o->bounds.hi.z));
     }
     double t0, t1, tmin = opts ? opts->tmin : 0;
-    const char *name = cfg->method ? cfg->method : "interval";
-    /* march and bisect solve h(t) of implicit surfaces; a parametric one
-     * keeps its default then. */
-    const rl_param_method *m = rl_param_method_find(name);
-    if (!m)
-        m = rl_param_method_find("interval");
-    if (!m)
-        return 0;
+    const rl_param_method *m = cfg->method->param;
     if (m->guaranteed) {
         /* The guaranteed search covers the enclosure only: that is where
          * every in-domain solution lies. */
@@ -93,31 +123,63 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg
     int n = m->solve(&fn, r.q, r.v, t0, t1, &po, sols, max < RL_MAX_HITS ? max : RL_MAX_HITS, &ps);
     if (n < 0)
         n = 0;
-    for (int i = 0; i < n; i++) {
-        rl_vec3 pu, pv;
-        p_eval((void *)o, sols[i].u, sols[i].v, NULL, &pu, &pv);
-        rl_hit_fill(&hits[i], o, r, sols[i].t, sols[i].err, rl_v3_cross(pu, pv));
-        hits[i].u = sols[i].u;
-        hits[i].v = sols[i].v;
-        hits[i].residual = sols[i].J;
-        if (sols[i].flags & RL_PSOL_OUTSIDE)
-            hits[i].flags |= RL_HIT_OUTSIDE;
-        if (sols[i].flags & RL_PSOL_CERTIFIED)
-            hits[i].flags |= RL_HIT_CERTIFIED;
-        if (sols[i].flags & RL_PSOL_UNRESOLVED) {
-            hits[i].flags |= RL_HIT_UNRESOLVED;
-            if (st)
-                st->unresolved++;
-        }
-    }
-    if (st) {
-        st->evals += ps.evals;
-        st->iv_evals += ps.iv_evals;
-        st->iters += ps.iters;
-        st->starts += ps.starts;
-        st->rejected += ps.rejected_local_min;
-    }
+    for (int i = 0; i < n; i++)
+        fill(o, r, &sols[i], &hits[i], st);
+    add_stats(st, &ps);
     return n;
 }
 
-const rl_surface_type rl_surf_parametric = {"parametric", parametric_hits};
+#define BOX_SPLIT 16
+
+/* Interval enclosure of p(u, v) over the domain, hull of BOX_SPLIT^2 patches. */
+static bool parametric_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi)
+{
+    const rl_param_geom *g = &o->param;
+    rl_vec3 l = rl_v3(INFINITY, INFINITY, INFINITY), h = rl_v3(-INFINITY, -INFINITY, -INFINITY);
+    double du = (g->umax - g->umin) / BOX_SPLIT, dv = (g->vmax - g->vmin) / BOX_SPLIT;
+    for (int i = 0; i < BOX_SPLIT; i++)
+        for (int j = 0; j < BOX_SPLIT; j++) {
+            rl_interval u = rl_iv(g->umin + i * du, i + 1 == BOX_SPLIT ? g->umax : g->umin + (i + 1) * du);
+            rl_interval v = rl_iv(g->vmin + j * dv, j + 1 == BOX_SPLIT ? g->vmax : g->vmin + (j + 1) * dv);
+            rl_interval c[3];
+            p_eval_iv((void *)o, u, v, c, NULL, NULL);
+            if (rl_iv_is_empty(c[0]) || rl_iv_is_empty(c[1]) || rl_iv_is_empty(c[2]))
+                continue;
+            rl_vec3 pts[2] = {rl_v3(c[0].lo, c[1].lo, c[2].lo), rl_v3(c[0].hi, c[1].hi, c[2].hi)};
+            for (int k = 0; k < 2; k++) {
+                l = rl_v3(fmin(l.x, pts[k].x), fmin(l.y, pts[k].y), fmin(l.z, pts[k].z));
+                h = rl_v3(fmax(h.x, pts[k].x), fmax(h.y, pts[k].y), fmax(h.z, pts[k].z));
+            }
+        }
+    if (!(isfinite(l.x) && isfinite(l.y) && isfinite(l.z) && isfinite(h.x) && isfinite(h.y) && isfinite(h.z)))
+        return false;
+    *lo = l;
+    *hi = h;
+    return true;
+}
+
+/* The largest partial of any component over one (u, v) cell. */
+static double partials_box(const void *ctx, const rl_interval *b)
+{
+    const rl_object *o = ctx;
+    double m = 0;
+    for (int k = 0; k < 3; k++) {
+        rl_interval g[2];
+        rl_interval val = rl_expr_eval_iv(o->param.p[k], b, g);
+        if (rl_iv_is_empty(val))
+            continue;
+        m = fmax(m, fmax(rl_iv_mag(g[0]), rl_iv_mag(g[1])));
+    }
+    return m;
+}
+
+static bool parametric_grad_bound(const rl_object *o, rl_vec3 lo, rl_vec3 hi, double *g)
+{
+    (void)lo, (void)hi;
+    double l[2] = {o->param.umin, o->param.vmin}, h[2] = {o->param.umax, o->param.vmax};
+    return rl_grad_bound_grid(partials_box, o, 2, l, h, 4 * RL_GRAD_SPLIT, g);
+}
+
+const rl_surface_type rl_surf_parametric = {
+    "parametric", RL_FAMILY_PARAM, true, parametric_hits, rl_surface_any_hit, rl_surface_no_residual,
+    parametric_box, rl_surface_no_edges, parametric_grad_bound, parametric_params};

@@ -17,8 +17,17 @@
  *       off the surface along the normal, to the side `dir` goes, by twice
  *       the hit's error bound (not a fixed epsilon): it cannot find its own
  *       surface again at t ~ 0.
- *   rl_trace_resolve_opts(s, obj, opts, &out)   per-object settings over
- *       scene defaults over the caller's: what a solver will actually use
+ *   rl_scene_line_roots(s, ray, opts, hits, max, st)   step 1 over all
+ *       objects: every root, flagged as rl_object_line_hits does, sorted by t
+ *   rl_scene_any_hit(s, ray, opts, tmax, st)   is there a valid hit with
+ *       opts->tmin <= t < tmax (a shadow ray: tmax the light's distance)
+ *   rl_trace_resolve_opts(s, obj, opts, &out)   what a solver will actually
+ *       use: the caller's settings over the object's over the scene's; a
+ *       method applies only to the kinds it solves (a mixed scene takes
+ *       --method newton for its parametric objects and keeps the default
+ *       for the rest), and an unset method is the default (interval)
+ *
+ * Hits, queries and the surface table are in rl_surface.h.
  */
 #ifndef RL_TRACE_H
 #define RL_TRACE_H
@@ -26,59 +35,8 @@
 #include <stdbool.h>
 
 #include "rl_scene.h"
+#include "rl_surface.h"
 #include "rl_vec.h"
-
-enum {
-    RL_HIT_BEHIND = 1,      /* t < tmin */
-    RL_HIT_OUTSIDE = 2,     /* outside the object's bounds (psi < 0) */
-    RL_HIT_TANGENT = 4,     /* double root within error (grazing) */
-    RL_HIT_UNRESOLVED = 8,  /* numeric: a root could not be excluded nor proven */
-    RL_HIT_CERTIFIED = 16   /* numeric: a unique root proven in [t-err, t+err] */
-};
-
-typedef struct rl_hit {
-    int obj;
-    double t;
-    rl_vec3 p;
-    rl_vec3 N;        /* raw normal: grad f (1.61a) or p_u x p_v (1.61b) */
-    rl_vec3 n;        /* N^ */
-    double err_t;     /* bound on |t - t_true| */
-    double err;       /* bound on the hit point's error, scene units */
-    double u, v;      /* parametric coordinates (parametric kind) */
-    double residual;  /* |f| at the hit (numeric kinds), or J */
-    int flags;
-} rl_hit;
-
-typedef struct rl_trace_opts {
-    rl_solve_opts solve;  /* method, dt, eps, starts */
-    double tmin;          /* rays start here (0 for primary rays) */
-    bool first_only;      /* a first-hit query: numeric methods may stop early */
-} rl_trace_opts;
-
-typedef struct rl_trace_stats {
-    long evals, iv_evals, iters, steps, divisions;
-    long starts, rejected;    /* parametric multi-start */
-    long unresolved;
-} rl_trace_stats;
-
-/* The resolved settings a surface's solver runs with. */
-typedef struct rl_solve_cfg {
-    const char *method;
-    double dt, eps;
-    int nu, nv;
-    int stop;           /* RL_STOP_* bits of rl_root.h; 0: both */
-} rl_solve_cfg;
-
-/* One entry per surface kind, one file per kind (surf_*.c). */
-typedef struct rl_surface_type {
-    const char *name;
-    int (*line_hits)(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
-                     rl_hit *hits, int max, rl_trace_stats *st);
-} rl_surface_type;
-
-extern const rl_surface_type *const rl_surface_types[RL_SURF_KIND_COUNT];
-
-#define RL_MAX_HITS 64
 
 int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts *opts, rl_hit *hits,
                         int max, rl_trace_stats *st);
@@ -86,11 +44,10 @@ bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
                         rl_trace_stats *st);
 int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
                       rl_trace_stats *st);
+int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
+                        rl_trace_stats *st);
+bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st);
 rl_ray rl_hit_spawn(const rl_hit *h, rl_vec3 dir);
-void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace_opts *opts, rl_solve_cfg *out);
-
-/* Helpers for surface files. */
-void rl_hit_fill(rl_hit *h, const rl_object *o, rl_ray r, double t, double err_t, rl_vec3 N);
-void rl_hits_sort(rl_hit *h, int n);
+void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace_opts *opts, rl_solve_opts *out);
 
 #endif

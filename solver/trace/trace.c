@@ -1,73 +1,64 @@
 /* The scene-level tracer: per object, step 1 comes from the object's
- * surface type; steps 2 and 3 (t >= tmin, bounds) are applied here so every
- * kind flags its roots the same way. */
+ * surface type, steps 2 and 3 (t >= tmin, bounds) from rl_hits_flag, so
+ * every kind flags its roots the same way. */
 #include "rl_trace.h"
 
-#include <float.h>
+#include <assert.h>
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
-#include "rl_geom.h"
+#include "surface_impl.h"
 
-void rl_hit_fill(rl_hit *h, const rl_object *o, rl_ray r, double t, double err_t, rl_vec3 N)
+static const rl_method *method_for(const rl_method *m, rl_family fam)
 {
-    memset(h, 0, sizeof *h);
-    h->t = t;
-    h->p = rl_v3_at(r.q, r.v, t);
-    h->N = N;
-    h->n = rl_v3_norm(N);
-    h->err_t = err_t;
-    double pm = fabs(h->p.x) + fabs(h->p.y) + fabs(h->p.z);
-    h->err = err_t * rl_v3_len(r.v) + 4 * DBL_EPSILON * pm;
-    (void)o;
+    return rl_method_solves(m, fam) ? m : NULL;
 }
 
-static int cmp_hit(const void *a, const void *b)
+static double first_pos(double a, double b, double c)
 {
-    double ta = ((const rl_hit *)a)->t, tb = ((const rl_hit *)b)->t;
-    return ta < tb ? -1 : ta > tb ? 1 : 0;
+    return a > 0 ? a : b > 0 ? b : c > 0 ? c : 0;
 }
 
-void rl_hits_sort(rl_hit *h, int n)
+static int first_posi(int a, int b, int c)
 {
-    qsort(h, (size_t)n, sizeof *h, cmp_hit);
+    return a > 0 ? a : b > 0 ? b : c > 0 ? c : 0;
 }
 
-void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace_opts *opts, rl_solve_cfg *c)
+void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace_opts *opts, rl_solve_opts *c)
 {
-    const rl_solve_opts *u = opts ? &opts->solve : NULL, *d = s ? &s->defaults : NULL;
+    static const rl_solve_opts none;
+    const rl_solve_opts *u = opts ? &opts->solve : &none, *d = s ? &s->defaults : &none, *ob = &o->solve;
+    rl_family fam = rl_surface_type_of(o->kind)->family;
     memset(c, 0, sizeof *c);
-    /* Command line over object over scene default. */
-    c->method = u && u->method ? u->method : o->method ? o->method : d && d->method ? d->method : NULL;
-    c->dt = u && u->dt > 0 ? u->dt : o->dt > 0 ? o->dt : d && d->dt > 0 ? d->dt : 0;
-    c->eps = u && u->eps > 0 ? u->eps : o->eps > 0 ? o->eps : d && d->eps > 0 ? d->eps : 0;
-    c->nu = u && u->nu > 0 ? u->nu : o->nu > 0 ? o->nu : d && d->nu > 0 ? d->nu : 0;
-    c->nv = u && u->nv > 0 ? u->nv : o->nv > 0 ? o->nv : d && d->nv > 0 ? d->nv : 0;
-    c->stop = u && u->stop ? u->stop : d && d->stop ? d->stop : 0;
+    /* Command line over object over scene default; a method is taken only
+     * by the kinds it solves (the scene parser refuses a mismatch on an
+     * object; the command line and `solver { }` may name one for some kinds
+     * of a mixed scene). */
+    c->method = method_for(u->method, fam);
+    if (!c->method)
+        c->method = method_for(ob->method, fam);
+    if (!c->method)
+        c->method = method_for(d->method, fam);
+    if (!c->method && fam != RL_FAMILY_CLOSED)
+        c->method = rl_method_default();
+    c->dt = first_pos(u->dt, ob->dt, d->dt);
+    c->eps = first_pos(u->eps, ob->eps, d->eps);
+    c->nu = first_posi(u->nu, ob->nu, d->nu);
+    c->nv = first_posi(u->nv, ob->nv, d->nv);
+    c->stop = u->stop ? u->stop : d->stop;
 }
 
 int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts *opts, rl_hit *hits,
                         int max, rl_trace_stats *st)
 {
+    assert(s && k >= 0 && k < s->nobjects && hits && max >= 0);
     const rl_object *o = &s->objects[k];
-    const rl_surface_type *type = rl_surface_types[o->kind];
-    if (!type || !type->line_hits)
-        return 0;
-    rl_solve_cfg cfg;
+    rl_solve_opts cfg;
     rl_trace_resolve_opts(s, o, opts, &cfg);
-    int n = type->line_hits(o, r, &cfg, opts, hits, max, st);
-    double tmin = opts ? opts->tmin : 0;
-    for (int i = 0; i < n; i++) {
+    int n = rl_surface_type_of(o->kind)->line_hits(o, r, &cfg, opts, hits, max, st);
+    rl_hits_flag(o, hits, n, opts ? opts->tmin : 0);
+    for (int i = 0; i < n; i++)
         hits[i].obj = k;
-        if (hits[i].t < tmin)
-            hits[i].flags |= RL_HIT_BEHIND;
-        /* The bound check is exact at the computed point: psi is the user's
-         * statement of where the surface ends, and a root within its error
-         * of the bound is genuinely ambiguous; we do not widen it. */
-        if (!rl_bounds_contains(&o->bounds, hits[i].p, 0))
-            hits[i].flags |= RL_HIT_OUTSIDE;
-    }
     return n;
 }
 
@@ -76,20 +67,29 @@ static bool valid(const rl_hit *h)
     return !(h->flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE));
 }
 
-bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit, rl_trace_stats *st)
+/* The first valid root of object k (its roots come sorted). */
+static bool object_first(const rl_scene *s, int k, rl_ray r, const rl_trace_opts *opts, rl_hit *hit,
+                         rl_trace_stats *st)
 {
     rl_hit buf[RL_MAX_HITS];
+    int n = rl_object_line_hits(s, k, r, opts, buf, RL_MAX_HITS, st);
+    for (int i = 0; i < n; i++)
+        if (valid(&buf[i])) {
+            *hit = buf[i];
+            return true;
+        }
+    return false;
+}
+
+bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit, rl_trace_stats *st)
+{
+    assert(s && hit);
     bool found = false;
     for (int k = 0; k < s->nobjects; k++) {
-        int n = rl_object_line_hits(s, k, r, opts, buf, RL_MAX_HITS, st);
-        for (int i = 0; i < n; i++) {
-            if (!valid(&buf[i]))
-                continue;
-            if (!found || buf[i].t < hit->t) {
-                *hit = buf[i];
-                found = true;
-            }
-            break; /* sorted: the first valid root is this object's hit */
+        rl_hit h;
+        if (object_first(s, k, r, opts, &h, st) && (!found || h.t < hit->t)) {
+            *hit = h;
+            found = true;
         }
     }
     return found;
@@ -98,6 +98,7 @@ bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
 int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
                       rl_trace_stats *st)
 {
+    assert(s && hits && max >= 0);
     rl_hit buf[RL_MAX_HITS];
     int m = 0;
     /* Every hit: a first-hit shortcut would drop the later ones. */
@@ -113,6 +114,31 @@ int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl
     }
     rl_hits_sort(hits, m);
     return m;
+}
+
+int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
+                        rl_trace_stats *st)
+{
+    assert(s && hits && max >= 0);
+    int n = 0;
+    for (int k = 0; k < s->nobjects && n < max; k++)
+        n += rl_object_line_hits(s, k, r, opts, hits + n, max - n, st);
+    rl_hits_sort(hits, n);
+    return n;
+}
+
+bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st)
+{
+    assert(s);
+    double tmin = opts ? opts->tmin : 0;
+    for (int k = 0; k < s->nobjects; k++) {
+        const rl_object *o = &s->objects[k];
+        rl_solve_opts cfg;
+        rl_trace_resolve_opts(s, o, opts, &cfg);
+        if (rl_surface_type_of(o->kind)->any_hit(o, r, &cfg, tmin, tmax, st))
+            return true;
+    }
+    return false;
 }
 
 rl_ray rl_hit_spawn(const rl_hit *h, rl_vec3 dir)

@@ -1,0 +1,80 @@
+/* root_expr.c: an expression along a ray as a root finder's h(t)
+ * (rl_root.h, rl_expr_ray). */
+#include "rl_root.h"
+
+static void point(const rl_expr_ray *c, double t, double v[3])
+{
+    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, t);
+    if (c->is_explicit)
+        v[0] = p.x, v[1] = p.z;
+    else
+        v[0] = p.x, v[1] = p.y, v[2] = p.z;
+}
+
+double rl_expr_ray_h(const rl_expr_ray *c, double t)
+{
+    double v[3];
+    point(c, t, v);
+    double f = rl_expr_eval(c->f, v);
+    return c->is_explicit ? c->r.q.y + c->r.v.y * t - f : f;
+}
+
+static double h_val(void *ctx, double t)
+{
+    return rl_expr_ray_h(ctx, t);
+}
+
+static double h_der(void *ctx, double t, double *dh)
+{
+    const rl_expr_ray *c = ctx;
+    double v[3], g[3];
+    point(c, t, v);
+    double f = rl_expr_eval_grad(c->f, v, g);
+    rl_vec3 V = c->r.v;
+    if (c->is_explicit) {
+        *dh = V.y - (g[0] * V.x + g[1] * V.z);
+        return c->r.q.y + V.y * t - f;
+    }
+    *dh = g[0] * V.x + g[1] * V.y + g[2] * V.z;
+    return f;
+}
+
+static rl_interval lin(double q, double v, rl_interval t)
+{
+    return rl_iv_add(rl_iv_point(q), rl_iv_mul(rl_iv_point(v), t));
+}
+
+static rl_interval dot_iv(const rl_interval *g, const double *w, int n)
+{
+    rl_interval s = rl_iv_mul(g[0], rl_iv_point(w[0]));
+    for (int i = 1; i < n; i++)
+        s = rl_iv_add(s, rl_iv_mul(g[i], rl_iv_point(w[i])));
+    return s;
+}
+
+static rl_interval h_iv(void *ctx, rl_interval t, rl_interval *dh)
+{
+    const rl_expr_ray *c = ctx;
+    rl_vec3 q = c->r.q, V = c->r.v;
+    rl_interval x[3], g[3];
+    if (c->is_explicit) {
+        x[0] = lin(q.x, V.x, t), x[1] = lin(q.z, V.z, t);
+        rl_interval f = rl_expr_eval_iv(c->f, x, dh ? g : NULL);
+        const double w[2] = {V.x, V.z};
+        if (dh)
+            *dh = rl_iv_sub(rl_iv_point(V.y), dot_iv(g, w, 2));
+        return rl_iv_sub(lin(q.y, V.y, t), f);
+    }
+    x[0] = lin(q.x, V.x, t), x[1] = lin(q.y, V.y, t), x[2] = lin(q.z, V.z, t);
+    rl_interval f = rl_expr_eval_iv(c->f, x, dh ? g : NULL);
+    const double w[3] = {V.x, V.y, V.z};
+    if (dh)
+        *dh = dot_iv(g, w, 3);
+    return f;
+}
+
+rl_root_fn rl_expr_ray_fn(const rl_expr_ray *c)
+{
+    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c};
+    return fn;
+}
