@@ -4,10 +4,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "cli.h"
-#include "rl_check.h"
 #include "rl_compare.h"
 
 static const char help[] =
@@ -42,6 +40,7 @@ static const char help[] =
     "  --json FILE        write the results (one scene object) to FILE\n"
     "  --out-dir DIR      write overlay and difference images there; --rel is how\n"
     "                     the report refers to DIR\n"
+    "  --effect NAME      the effect the image passes show (as povgen --effect)\n"
     "  --xfail PASS:METRIC  that check is expected to fail: FAIL shows XFAIL and\n"
     "                     counts as a pass, PASS shows XPASS and counts as a failure\n"
     "  --report DIR       write DIR/results.json, summary.md, index.html from the\n"
@@ -137,29 +136,12 @@ static int report(int argc, char **argv)
     return rc;
 }
 
-#define MAX_IMAGES 8
-
-static bool file_exists(const char *p)
-{
-    struct stat st;
-    return stat(p, &st) == 0;
-}
-
-static int find_image(const char *pass, char **names, int n)
-{
-    for (int i = 0; i < n; i++)
-        if (!strcmp(names[i], pass))
-            return i;
-    return -1;
-}
-
 int rl_cmd_compare(int argc, char **argv)
 {
-    const char *scene = NULL, *pov_dir = NULL, *probe_file = NULL, *json = NULL, *out_dir = NULL, *rel = NULL;
-    char *img_pass[MAX_IMAGES], *img_file[MAX_IMAGES];
-    const char *xfail[32];
-    int nimg = 0, nxfail = 0;
-    bool want_needs = false, want_expects = false;
+    const char *scene = NULL, *json = NULL;
+    rl_cmp_inputs in;
+    memset(&in, 0, sizeof in);
+    bool want_needs = false;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (cli_is_help(a)) {
@@ -173,30 +155,32 @@ int rl_cmd_compare(int argc, char **argv)
         const char *a = argv[i];
         bool has = i + 1 < argc;
         if (!strcmp(a, "--pov-dir") && has)
-            pov_dir = argv[++i];
+            in.pov_dir = argv[++i];
         else if (!strcmp(a, "--probe-file") && has)
-            probe_file = argv[++i];
+            in.probe_file = argv[++i];
         else if (!strcmp(a, "--json") && has)
             json = argv[++i];
         else if (!strcmp(a, "--out-dir") && has)
-            out_dir = argv[++i];
+            in.out_dir = argv[++i];
         else if (!strcmp(a, "--rel") && has)
-            rel = argv[++i];
+            in.rel = argv[++i];
+        else if (!strcmp(a, "--effect") && has)
+            in.effect = argv[++i];
         else if (!strcmp(a, "--expects"))
-            want_expects = true;
+            in.expects = true;
         else if (!strcmp(a, "--needs"))
             want_needs = true;
-        else if (!strcmp(a, "--xfail") && has && nxfail < 32)
-            xfail[nxfail++] = argv[++i];
-        else if (!strcmp(a, "--image") && has && nimg < MAX_IMAGES) {
+        else if (!strcmp(a, "--xfail") && has && in.nxfail < RL_CMP_MAX_XFAIL)
+            in.xfail[in.nxfail++] = argv[++i];
+        else if (!strcmp(a, "--image") && has && in.nimages < RL_CMP_MAX_IMAGES) {
             char *eq = strchr(argv[++i], '=');
             if (!eq || rl_povgen_pass_parse((*eq = 0, argv[i])) < 0) {
                 fprintf(stderr, "raylab compare: --image takes PASS=FILE with PASS one of position, object, "
                                 "shadow, mirror, refraction\n");
                 return CLI_EXIT_USAGE;
             }
-            img_pass[nimg] = argv[i];
-            img_file[nimg++] = eq + 1;
+            in.image_pass[in.nimages] = argv[i];
+            in.image_file[in.nimages++] = eq + 1;
         } else if (a[0] == '-' || scene) {
             fprintf(stderr, "raylab compare: unexpected argument '%s'\n%s", a, help);
             return CLI_EXIT_USAGE;
@@ -224,101 +208,7 @@ int rl_cmd_compare(int argc, char **argv)
         *dot = 0;
     rl_cmp_result r;
     rl_cmp_result_init(&r, name);
-    char path[4096];
-    int rc = CLI_EXIT_OK;
-
-    /* probes */
-    bool explicit_inputs = probe_file || nimg > 0;
-    if (!probe_file && pov_dir && rl_cmp_pass_needed(s, RL_PASS_PROBE)) {
-        snprintf(path, sizeof path, "%s/probe.hits", pov_dir);
-        probe_file = path;
-    }
-    rl_pov_hit *ph = NULL;
-    int nph = 0;
-    if (probe_file) {
-        rl_diag d = {0};
-        if (rl_cmp_read_probes(probe_file, &ph, &nph, &d) != RL_OK) {
-            rl_cmp_add_check(&r, "probes", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : probe_file);
-        } else if (rl_cmp_probes(s, ph, nph, &r) != RL_OK) {
-            rc = CLI_EXIT_USAGE;
-        }
-    }
-    /* the picture of the scene, with the probe hits drawn over it */
-    {
-        int idx = find_image("beauty", img_pass, nimg);
-        char file[4096] = "";
-        if (idx >= 0)
-            snprintf(file, sizeof file, "%s", img_file[idx]);
-        else if (pov_dir && !explicit_inputs && rl_cmp_pass_needed(s, RL_PASS_BEAUTY))
-            snprintf(file, sizeof file, "%s/beauty.png", pov_dir);
-        rl_diag d = {0};
-        if (file[0] && !file_exists(file))
-            rl_cmp_add_check(&r, "beauty", "input", 1, 0, 0, 0, 0, "%s: missing", file);
-        else if (file[0] && rl_cmp_beauty(s, file, ph, nph, out_dir, rel, &r, &d) != RL_OK)
-            rl_cmp_add_check(&r, "beauty", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
-    }
-    free(ph);
-    /* image passes */
-    const rl_pov_pass order[] = {RL_PASS_OBJECT, RL_PASS_POSITION, RL_PASS_SHADOW, RL_PASS_MIRROR, RL_PASS_REFRACTION};
-    char obj_path[4096] = "";
-    for (size_t k = 0; k < sizeof order / sizeof order[0]; k++) {
-        rl_pov_pass p = order[k];
-        const char *pname = rl_povgen_pass_name(p);
-        int idx = find_image(pname, img_pass, nimg);
-        char file[4096];
-        if (idx >= 0)
-            snprintf(file, sizeof file, "%s", img_file[idx]);
-        else if (pov_dir && !explicit_inputs && rl_cmp_pass_needed(s, p))
-            snprintf(file, sizeof file, "%s/%s.png", pov_dir, pname);
-        else
-            continue;
-        if (!file_exists(file)) {
-            rl_cmp_add_check(&r, pname, "input", 1, 0, 0, 0, 0, "%s: missing", file);
-            continue;
-        }
-        if (p == RL_PASS_OBJECT)
-            snprintf(obj_path, sizeof obj_path, "%s", file);
-        rl_diag d = {0};
-        rl_status st = rl_cmp_image_pass(s, p, NULL, file, obj_path[0] ? obj_path : NULL, out_dir, rel, &r, &d);
-        if (st != RL_OK)
-            rl_cmp_add_check(&r, pname, "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : rl_status_str(st));
-    }
-    /* the scene's expect entries, as checks of the report */
-    for (int k = 0; want_expects && k < s->nexpects; k++) {
-        const rl_expect *e = &s->expects[k];
-        rl_check_result cr;
-        rl_check_eval(s, e, &cr);
-        char metric[160];
-        snprintf(metric, sizeof metric, "line %d %s.%s", e->line, e->ray, rl_quantity_name(e->quantity));
-        metric[47] = 0;
-        bool failed = cr.status == RL_CHECK_FAIL || cr.status == RL_CHECK_XFAIL || cr.status == RL_CHECK_ERROR;
-        rl_cmp_check *c = rl_cmp_add_check(&r, "expect", metric, cr.nvalues ? cr.error : NAN, e->tol, e->tol, 0, 0,
-                                           "error %.3g, tol %.3g%s%s%s%s", cr.error, e->tol, e->rel ? " rel" : "",
-                                           cr.message[0] ? "; " : "", cr.message, e->xfail ? " [xfail]" : "");
-        if (c) {
-            c->verdict = failed ? RL_FAIL : RL_PASS;
-            c->xfail = e->xfail != NULL;
-            if (e->xfail)
-                snprintf(c->text + strlen(c->text), sizeof c->text - strlen(c->text), ": %s", e->xfail);
-        }
-    }
-    if (r.nchecks == 0)
-        rl_cmp_add_check(&r, "compare", "inputs", 1, 0, 0, 0, 0,
-                         "nothing to compare: give --pov-dir, --probe-file or --image");
-    for (int i = 0; i < nxfail; i++) {
-        bool found = false;
-        for (int k = 0; k < r.nchecks; k++) {
-            char key[80];
-            snprintf(key, sizeof key, "%s:%s", r.checks[k].pass, r.checks[k].metric);
-            if (!strcmp(key, xfail[i])) {
-                r.checks[k].xfail = true;
-                found = true;
-            }
-        }
-        if (!found)
-            rl_cmp_add_check(&r, "compare", "xfail", 1, 0, 0, 0, 0, "--xfail %s names no check", xfail[i]);
-    }
-    rl_cmp_finish(&r);
+    int rc = rl_cmp_scene(s, &in, &r) == RL_OK ? CLI_EXIT_OK : CLI_EXIT_USAGE;
     rl_cmp_print(stdout, &r);
     if (json) {
         FILE *f = fopen(json, "w");

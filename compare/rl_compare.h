@@ -28,6 +28,7 @@
  *   rl_cmp_accuracy(s, k)               the accuracy povgen writes for k
  * Passes
  *   rl_cmp_pass_needed(s, pass)         true when the scene's checks use it
+ *   rl_cmp_scene(s, inputs, r)         the whole comparison of one scene
  *   rl_cmp_image_pass(s, pass, effect, png, aux, outdir, r, d)   (effect: by
  *                                       name, NULL: the first of the pass's kind)
  *       position / object / shadow / mirror / refraction; aux: the object
@@ -155,6 +156,28 @@ struct rl_hit;
 double rl_cmp_pov_error(const rl_scene *s, int k, rl_ray ray, const struct rl_hit *h);
 
 bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass);
+/* What one scene's comparison reads (raylab compare's flags). */
+#define RL_CMP_MAX_IMAGES 8
+#define RL_CMP_MAX_XFAIL 32
+typedef struct rl_cmp_inputs {
+    const char *pov_dir;        /* DIR/probe.hits, DIR/PASS.png for the passes the scene needs */
+    const char *probe_file;     /* or these, explicitly */
+    int nimages;
+    const char *image_pass[RL_CMP_MAX_IMAGES], *image_file[RL_CMP_MAX_IMAGES];
+    const char *effect;         /* the effect the image passes show (NULL: the first of each kind) */
+    const char *out_dir, *rel;  /* report images, and how the report refers to them */
+    bool expects;               /* the scene's expect entries as checks */
+    int nxfail;
+    const char *xfail[RL_CMP_MAX_XFAIL];   /* PASS:METRIC expected to fail */
+} rl_cmp_inputs;
+
+/* The whole comparison of one scene into r (initialised by the caller):
+ * probes, the picture, the image passes (object first: position reads it),
+ * expects, --xfail, then rl_cmp_finish.  A missing or unreadable input is a
+ * failed `input` check, not an error; RL_OK unless the probes could not be
+ * compared at all. */
+rl_status rl_cmp_scene(const rl_scene *s, const rl_cmp_inputs *in, rl_cmp_result *r);
+
 rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *effect, const char *png, const char *aux_png,
                             const char *outdir, const char *relprefix, rl_cmp_result *r, rl_diag *d);
 
