@@ -78,175 +78,198 @@ static FILE *open_temp(const char *path, char **tmp)
     return f;
 }
 
-int rl_cmd_povgen(int argc, char **argv)
+typedef struct povgen_args {
+    const char *scene_path, *out_path, *rays_path, *hits, *list_path;
+    rl_povgen_opts opts;
+} povgen_args;
+
+/* 0: go on; else the exit code (-1: --help printed). */
+static int parse_args(int argc, char **argv, povgen_args *a)
 {
-    const char *scene_path = NULL, *out_path = NULL, *rays_path = NULL, *hits = NULL, *list_path = NULL;
-    rl_povgen_opts opts = {.pass = RL_PASS_BEAUTY};
+    memset(a, 0, sizeof *a);
+    a->opts.pass = RL_PASS_BEAUTY;
     for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (cli_is_help(a)) {
+        const char *o = argv[i];
+        if (cli_is_help(o)) {
             usage(stdout);
-            return CLI_EXIT_OK;
+            return -1;
         }
-        bool has = i + 1 < argc;
-        if (a[0] == '-' && a[1] && !has) {
-            fprintf(stderr, "raylab povgen: %s needs a value\n", a);
+        if (o[0] == '-' && o[1] && i + 1 >= argc) {
+            fprintf(stderr, "raylab povgen: %s needs a value\n", o);
             return CLI_EXIT_USAGE;
         }
-        if (!strcmp(a, "--pass")) {
+        if (!strcmp(o, "--pass")) {
             int p = rl_povgen_pass_parse(argv[++i]);
             if (p < 0) {
                 fprintf(stderr, "raylab povgen: unknown pass '%s' (beauty, position, object, shadow, mirror, "
                                 "refraction, probe)\n", argv[i]);
                 return CLI_EXIT_USAGE;
             }
-            opts.pass = (rl_pov_pass)p;
-        } else if (!strcmp(a, "-o")) {
-            out_path = argv[++i];
-        } else if (!strcmp(a, "--size")) {
+            a->opts.pass = (rl_pov_pass)p;
+        } else if (!strcmp(o, "-o")) {
+            a->out_path = argv[++i];
+        } else if (!strcmp(o, "--size")) {
             char extra;
-            if (sscanf(argv[++i], "%dx%d%c", &opts.w, &opts.h, &extra) != 2 || opts.w < 1 || opts.h < 1 ||
-                opts.w > 16384 || opts.h > 16384) {
+            rl_povgen_opts *po = &a->opts;
+            if (sscanf(argv[++i], "%dx%d%c", &po->w, &po->h, &extra) != 2 || po->w < 1 || po->h < 1 ||
+                po->w > 16384 || po->h > 16384) {
                 fprintf(stderr, "raylab povgen: --size takes WxH (1 to 16384)\n");
                 return CLI_EXIT_USAGE;
             }
-        } else if (!strcmp(a, "--effect")) {
-            opts.effect = argv[++i];
-        } else if (!strcmp(a, "--rays")) {
-            rays_path = argv[++i];
-        } else if (!strcmp(a, "--hits")) {
-            hits = argv[++i];
-        } else if (!strcmp(a, "--ray-list")) {
-            list_path = argv[++i];
-        } else if (a[0] == '-' && a[1]) {
-            fprintf(stderr, "raylab povgen: unknown option '%s'\n", a);
+        } else if (!strcmp(o, "--effect")) {
+            a->opts.effect = argv[++i];
+        } else if (!strcmp(o, "--rays")) {
+            a->rays_path = argv[++i];
+        } else if (!strcmp(o, "--hits")) {
+            a->hits = argv[++i];
+        } else if (!strcmp(o, "--ray-list")) {
+            a->list_path = argv[++i];
+        } else if (o[0] == '-' && o[1]) {
+            fprintf(stderr, "raylab povgen: unknown option '%s'\n", o);
             usage(stderr);
             return CLI_EXIT_USAGE;
-        } else if (!scene_path) {
-            scene_path = a;
+        } else if (!a->scene_path) {
+            a->scene_path = o;
         } else {
             fprintf(stderr, "raylab povgen: one scene at a time\n");
             return CLI_EXIT_USAGE;
         }
     }
-    if (!scene_path) {
+    if (!a->scene_path) {
         usage(stderr);
         return CLI_EXIT_USAGE;
     }
-    bool probe = opts.pass == RL_PASS_PROBE;
-    if (!probe && (rays_path || hits || list_path)) {
+    if (a->opts.pass != RL_PASS_PROBE && (a->rays_path || a->hits || a->list_path)) {
         fprintf(stderr, "raylab povgen: --rays, --hits and --ray-list belong to the probe pass\n");
         return CLI_EXIT_USAGE;
     }
+    return 0;
+}
 
-    rl_scene *s = NULL;
-    if (!cli_load_scene(scene_path, &s))
-        return CLI_EXIT_USAGE;
+static void print_diag(const char *path, const rl_diag *d, rl_status st)
+{
+    if (d->line > 0)
+        fprintf(stderr, "%s:%d:%d: %s\n", path, d->line, d->col, d->msg);
+    else
+        fprintf(stderr, "%s: %s\n", path, d->set ? d->msg : rl_status_str(st));
+}
 
-    int rc = CLI_EXIT_USAGE;
-    rl_ray *rays = NULL;
-    int nrays = 0;
-    char *list_own = NULL, *hits_own = NULL, *tmp_sdl = NULL, *tmp_list = NULL;
-    FILE *fs = NULL, *fl = NULL;
+/* What a probe pass needs besides its SDL: the rays (--rays, else the
+ * scene's), and the names of the ray list and hits files. */
+typedef struct probe_io {
+    rl_ray *rays;
+    int nrays;
+    char *list_own, *hits_own;
+} probe_io;
+
+static bool probe_inputs(const rl_scene *s, povgen_args *a, probe_io *io)
+{
     rl_diag d = {0};
-
-    if (probe) {
-        if (rays_path) {
-            rl_status st = rl_povgen_read_rays(rays_path, &rays, &nrays, &d);
-            if (st != RL_OK) {
-                if (d.line > 0)
-                    fprintf(stderr, "%s:%d:%d: %s\n", rays_path, d.line, d.col, d.msg);
-                else
-                    fprintf(stderr, "%s: %s\n", rays_path, d.set ? d.msg : rl_status_str(st));
-                goto done;
-            }
-        } else {
-            nrays = s->nrays;
-            rays = malloc((size_t)(nrays ? nrays : 1) * sizeof *rays);
-            if (!rays)
-                goto done;
-            for (int i = 0; i < nrays; i++)
-                rays[i].q = s->rays[i].q, rays[i].v = s->rays[i].v;
+    if (a->rays_path) {
+        rl_status st = rl_povgen_read_rays(a->rays_path, &io->rays, &io->nrays, &d);
+        if (st != RL_OK) {
+            print_diag(a->rays_path, &d, st);
+            return false;
         }
-        if (!list_path)
-            list_path = list_own = out_path ? sibling(out_path, ".rays") : strdup("probe.rays");
-        if (!hits)
-            hits = hits_own = out_path ? sibling(base_name(out_path), ".hits") : strdup("probe.hits");
-        if (!list_path || !hits)
-            goto done;
-        opts.rays_name = base_name(list_path);
-        opts.hits_name = hits;
-        if (!rl_povgen_safe_filename(opts.rays_name) || !rl_povgen_safe_filename(hits)) {
-            fprintf(stderr, "raylab povgen: probe file names must match [A-Za-z0-9._/+-]+ without '..'\n");
-            goto done;
-        }
-    }
-
-    fs = out_path ? open_temp(out_path, &tmp_sdl) : tmpfile();
-    if (!fs) {
-        fprintf(stderr, "raylab povgen: cannot create %s\n", out_path ? out_path : "a temporary file");
-        goto done;
-    }
-    d.file = scene_path;
-    rl_status st = rl_povgen_write(fs, s, &opts, &d);
-    if (st != RL_OK) {
-        if (d.line > 0)
-            fprintf(stderr, "%s:%d:%d: %s\n", scene_path, d.line, d.col, d.msg);
-        else
-            fprintf(stderr, "%s: %s\n", scene_path, d.set ? d.msg : rl_status_str(st));
-        goto done;
-    }
-    if (probe) {
-        fl = open_temp(list_path, &tmp_list);
-        if (!fl || rl_povgen_write_ray_list(fl, rays, nrays) != RL_OK || fclose(fl) != 0) {
-            fl = NULL;
-            fprintf(stderr, "raylab povgen: cannot write %s\n", list_path);
-            goto done;
-        }
-        fl = NULL;
-    }
-    if (tmp_list) {
-        if (rename(tmp_list, list_path) != 0) {
-            fprintf(stderr, "raylab povgen: cannot write %s\n", list_path);
-            goto done;
-        }
-        free(tmp_list);
-        tmp_list = NULL;
-    }
-    if (out_path) {
-        int e = fclose(fs);
-        fs = NULL;
-        if (e != 0 || rename(tmp_sdl, out_path) != 0) {
-            fprintf(stderr, "raylab povgen: cannot write %s\n", out_path);
-            goto done;
-        }
-        free(tmp_sdl);
-        tmp_sdl = NULL;
     } else {
-        rewind(fs);
-        char buf[8192];
-        size_t n;
-        while ((n = fread(buf, 1, sizeof buf, fs)) > 0)
-            if (fwrite(buf, 1, n, stdout) != n)
-                goto done;
-        if (fflush(stdout) != 0)
-            goto done;
+        io->nrays = s->nrays;
+        io->rays = malloc((size_t)(io->nrays ? io->nrays : 1) * sizeof *io->rays);
+        if (!io->rays)
+            return false;
+        for (int i = 0; i < io->nrays; i++)
+            io->rays[i].q = s->rays[i].q, io->rays[i].v = s->rays[i].v;
     }
-    rc = CLI_EXIT_OK;
-done:
-    if (fs)
-        fclose(fs);
-    if (tmp_sdl) {
-        unlink(tmp_sdl);
-        free(tmp_sdl);
+    if (!a->list_path)
+        a->list_path = io->list_own = a->out_path ? sibling(a->out_path, ".rays") : strdup("probe.rays");
+    if (!a->hits)
+        a->hits = io->hits_own = a->out_path ? sibling(base_name(a->out_path), ".hits") : strdup("probe.hits");
+    if (!a->list_path || !a->hits)
+        return false;
+    a->opts.rays_name = base_name(a->list_path);
+    a->opts.hits_name = a->hits;
+    if (!rl_povgen_safe_filename(a->opts.rays_name) || !rl_povgen_safe_filename(a->hits)) {
+        fprintf(stderr, "raylab povgen: probe file names must match [A-Za-z0-9._/+-]+ without '..'\n");
+        return false;
     }
-    if (tmp_list) {
-        unlink(tmp_list);
-        free(tmp_list);
+    return true;
+}
+
+/* The probe's ray list, to a temporary file renamed into place. */
+static bool write_ray_list(const char *path, const probe_io *io)
+{
+    char *tmp = NULL;
+    FILE *fl = open_temp(path, &tmp);
+    bool ok = fl && rl_povgen_write_ray_list(fl, io->rays, io->nrays) == RL_OK;
+    if (fl && fclose(fl) != 0)
+        ok = false;
+    if (ok && rename(tmp, path) != 0)
+        ok = false;
+    if (!ok) {
+        fprintf(stderr, "raylab povgen: cannot write %s\n", path);
+        if (tmp)
+            unlink(tmp);
     }
-    free(list_own);
-    free(hits_own);
-    free(rays);
+    free(tmp);
+    return ok;
+}
+
+static bool copy_out(FILE *fs)
+{
+    rewind(fs);
+    char buf[8192];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, fs)) > 0)
+        if (fwrite(buf, 1, n, stdout) != n)
+            return false;
+    return fflush(stdout) == 0;
+}
+
+/* The SDL goes to a temporary file renamed into place only when complete
+ * (or, without -o, to standard output once written whole). */
+static bool write_sdl(const rl_scene *s, const povgen_args *a, const probe_io *io)
+{
+    char *tmp = NULL;
+    FILE *fs = a->out_path ? open_temp(a->out_path, &tmp) : tmpfile();
+    if (!fs) {
+        fprintf(stderr, "raylab povgen: cannot create %s\n", a->out_path ? a->out_path : "a temporary file");
+        return false;
+    }
+    rl_diag d = {0};
+    d.file = a->scene_path;
+    rl_status st = rl_povgen_write(fs, s, &a->opts, &d);
+    bool ok = st == RL_OK;
+    if (!ok)
+        print_diag(a->scene_path, &d, st);
+    if (ok && a->opts.pass == RL_PASS_PROBE)
+        ok = write_ray_list(a->list_path, io);
+    if (ok && !a->out_path)
+        ok = copy_out(fs);
+    int e = fclose(fs);
+    if (ok && a->out_path && (e != 0 || rename(tmp, a->out_path) != 0)) {
+        fprintf(stderr, "raylab povgen: cannot write %s\n", a->out_path);
+        ok = false;
+    }
+    if (!ok && tmp)
+        unlink(tmp);
+    free(tmp);
+    return ok;
+}
+
+int rl_cmd_povgen(int argc, char **argv)
+{
+    povgen_args a;
+    int rc = parse_args(argc, argv, &a);
+    if (rc)
+        return rc < 0 ? CLI_EXIT_OK : rc;
+    rl_scene *s = NULL;
+    if (!cli_load_scene(a.scene_path, &s))
+        return CLI_EXIT_USAGE;
+    probe_io io = {0};
+    bool ok = a.opts.pass != RL_PASS_PROBE || probe_inputs(s, &a, &io);
+    ok = ok && write_sdl(s, &a, &io);
+    free(io.list_own);
+    free(io.hits_own);
+    free(io.rays);
     rl_scene_free(s);
-    return rc;
+    return ok ? CLI_EXIT_OK : CLI_EXIT_USAGE;
 }
