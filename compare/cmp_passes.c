@@ -44,7 +44,7 @@ static bool is_caster(const rl_object *o)
 static const rl_effect *find_effect(const rl_scene *s, const char *kind)
 {
     for (int i = 0; i < s->neffects; i++)
-        if (!strcmp(s->effects[i].kind, kind))
+        if (!strcmp(rl_effect_kind_name(s->effects[i].kind), kind))
             return &s->effects[i];
     return NULL;
 }

@@ -163,9 +163,10 @@ static const rl_effect *pick_effect(pg_out *o, const rl_povgen_opts *opts, const
     const rl_scene *s = o->s;
     for (int i = 0; i < s->neffects; i++) {
         const rl_effect *e = &s->effects[i];
-        if (opts->effect ? !strcmp(e->name, opts->effect) : !strcmp(e->kind, kind)) {
-            if (strcmp(e->kind, kind)) {
-                pg_fail(o, RL_EINVAL, NULL, "effect %s is a %s, not a %s", e->name, e->kind, kind);
+        const char *ek = rl_effect_kind_name(e->kind);
+        if (opts->effect ? !strcmp(e->name, opts->effect) : !strcmp(ek, kind)) {
+            if (strcmp(ek, kind)) {
+                pg_fail(o, RL_EINVAL, NULL, "effect %s is a %s, not a %s", e->name, ek, kind);
                 return NULL;
             }
             if (e->object < 0 || e->object >= s->nobjects || e->surface < 0 || e->surface >= s->nobjects) {

@@ -154,15 +154,33 @@ typedef struct rl_expect {
 
 /* effect NAME { key value ... }: queries of SPEC section 5 (shadow, mirror,
  * refraction of points and segments).  The parser checks the references;
- * the effects module interprets them. */
+ * the effects module (solver/effects) interprets them. */
+typedef enum rl_effect_kind { RL_EFFECT_SHADOW, RL_EFFECT_MIRROR, RL_EFFECT_REFRACTION } rl_effect_kind;
+
+/* The picture plane the effect is projected onto: the camera's image plane
+ * (through look_at, axes right and up), or a coordinate plane through the
+ * origin (xy: u = x, v = y; yz: u = y, v = z; zx: u = z, v = x). */
+typedef enum rl_picture_kind { RL_PICTURE_VIEW, RL_PICTURE_XY, RL_PICTURE_YZ, RL_PICTURE_ZX } rl_picture_kind;
+
+#define RL_EFFECT_MAX_GAMMA 16
+
 typedef struct rl_effect {
     char name[RL_NAME_MAX];
     int line, col;
-    char kind[16];              /* shadow | mirror | refraction */
+    rl_effect_kind kind;
     int object;                 /* caster */
     int surface;                /* receiver / mirror / refracting body */
     int light;                  /* shadow: light index */
+    bool has_observer;          /* false: the scene camera is the observer */
+    bool observer_far;
+    rl_vec3 observer;           /* near: S; far: the book's S (towards the observer) */
+    int ngamma;                 /* 0: the series {1} */
+    double gamma[RL_EFFECT_MAX_GAMMA];   /* scale a near light (shadow) or a near observer */
+    rl_picture_kind picture;
+    int per_edge;               /* points per edge, ends included; 0: the vertices only */
 } rl_effect;
+
+const char *rl_effect_kind_name(rl_effect_kind k);   /* "shadow", "mirror", "refraction" */
 
 typedef struct rl_scene {
     char *file;                 /* as given to the loader */

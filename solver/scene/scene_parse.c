@@ -339,6 +339,104 @@ static int ref(parser *p, int (*find)(const rl_scene *, const char *), const cha
     return k;
 }
 
+static const char *const effect_kinds[] = {"shadow", "mirror", "refraction"};
+
+const char *rl_effect_kind_name(rl_effect_kind k)
+{
+    return (unsigned)k < sizeof effect_kinds / sizeof effect_kinds[0] ? effect_kinds[k] : "?";
+}
+
+static const char *const effect_keys[] = {"kind", "object", "on", "light", "observer", "gamma", "picture",
+                                          "per_edge", NULL};
+
+static bool effect_key_next(parser *p)
+{
+    token t = lex_peek(p);
+    if (t.kind != TK_WORD)
+        return true;
+    for (int i = 0; effect_keys[i]; i++)
+        if (tok_is(t, effect_keys[i]))
+            return true;
+    return false;
+}
+
+/* gamma G1 G2 ...: the series of SPEC Examples 1.10 and 1.12, up to the
+ * next key or the closing brace. */
+static void effect_gamma(parser *p, rl_effect *e, token at)
+{
+    e->ngamma = 0;
+    while (!effect_key_next(p)) {
+        token g = lex_peek(p);
+        if (e->ngamma == RL_EFFECT_MAX_GAMMA)
+            parse_fail_status(p, RL_ELIMIT, g.line, g.col, "at most %d gamma values", RL_EFFECT_MAX_GAMMA);
+        double v = parse_number(p);
+        if (!(v > 0))
+            parse_fail_status(p, RL_EINVAL, g.line, g.col, "a gamma must be positive");
+        e->gamma[e->ngamma++] = v;
+    }
+    if (e->ngamma == 0)
+        parse_fail(p, at.line, at.col, "gamma needs at least one value");
+}
+
+/* observer point X Y Z | observer far X Y Z (as a light and the camera). */
+static void effect_observer(parser *p, rl_effect *e)
+{
+    token w = expect_word(p, "point or far");
+    if (!tok_is(w, "point") && !tok_is(w, "far"))
+        parse_fail(p, w.line, w.col, "observer is 'point X Y Z' or 'far X Y Z'");
+    e->has_observer = true;
+    e->observer_far = tok_is(w, "far");
+    token at = lex_peek(p);
+    e->observer = parse_vec(p);
+    if (e->observer_far && rl_v3_len2(e->observer) == 0)
+        parse_fail_status(p, RL_EINVAL, at.line, at.col, "a far observer needs a nonzero direction");
+}
+
+static void effect_picture(parser *p, rl_effect *e)
+{
+    static const char *const names[] = {"view", "xy", "yz", "zx"};
+    token w = expect_word(p, "view, xy, yz or zx");
+    for (int i = 0; i < 4; i++)
+        if (tok_is(w, names[i])) {
+            e->picture = (rl_picture_kind)i;
+            return;
+        }
+    parse_fail(p, w.line, w.col, "picture is view, xy, yz or zx");
+}
+
+static void effect_key(parser *p, rl_effect *e, token t, bool *has_kind)
+{
+    if (tok_is(t, "kind")) {
+        token k = expect_word(p, "shadow, mirror or refraction");
+        int i = 0;
+        while (i < 3 && !tok_is(k, effect_kinds[i]))
+            i++;
+        if (i == 3)
+            parse_fail(p, k.line, k.col, "an effect is shadow, mirror or refraction");
+        e->kind = (rl_effect_kind)i, *has_kind = true;
+    } else if (tok_is(t, "object")) {
+        e->object = ref(p, rl_scene_find_object, "object");
+    } else if (tok_is(t, "on")) {
+        e->surface = ref(p, rl_scene_find_object, "object");
+    } else if (tok_is(t, "light")) {
+        e->light = ref(p, rl_scene_find_light, "light");
+    } else if (tok_is(t, "observer")) {
+        effect_observer(p, e);
+    } else if (tok_is(t, "gamma")) {
+        effect_gamma(p, e, t);
+    } else if (tok_is(t, "picture")) {
+        effect_picture(p, e);
+    } else if (tok_is(t, "per_edge")) {
+        token at = lex_peek(p);
+        e->per_edge = parse_int(p);
+        if (e->per_edge < 2 || e->per_edge > 100000)
+            parse_fail_status(p, RL_EINVAL, at.line, at.col, "per_edge is 2 to 100000 points");
+    } else {
+        parse_fail(p, t.line, t.col, "unknown effect key (kind, object, on, light, observer, gamma, picture, "
+                   "per_edge)");
+    }
+}
+
 static void parse_effect(parser *p)
 {
     token nt = lex_next(p);
@@ -346,29 +444,19 @@ static void parse_effect(parser *p)
     tok_name(p, nt, e->name);
     e->line = nt.line, e->col = nt.col;
     e->object = e->surface = e->light = -1;
+    bool has_kind = false;
     expect_kind(p, TK_LBRACE, "'{'");
     for (;;) {
         token t = lex_next(p);
         if (t.kind == TK_RBRACE)
             break;
-        if (tok_is(t, "kind")) {
-            token k = expect_word(p, "shadow, mirror or refraction");
-            if (!tok_is(k, "shadow") && !tok_is(k, "mirror") && !tok_is(k, "refraction"))
-                parse_fail(p, k.line, k.col, "an effect is shadow, mirror or refraction");
-            memcpy(e->kind, k.s, k.len);
-        } else if (tok_is(t, "object")) {
-            e->object = ref(p, rl_scene_find_object, "object");
-        } else if (tok_is(t, "on")) {
-            e->surface = ref(p, rl_scene_find_object, "object");
-        } else if (tok_is(t, "light")) {
-            e->light = ref(p, rl_scene_find_light, "light");
-        } else {
-            parse_fail(p, t.line, t.col, "unknown effect key (kind, object, on, light)");
-        }
+        if (t.kind == TK_EOF)
+            parse_fail(p, t.line, t.col, "effect: block not closed");
+        effect_key(p, e, t, &has_kind);
     }
-    if (!e->kind[0] || e->object < 0 || e->surface < 0)
+    if (!has_kind || e->object < 0 || e->surface < 0)
         parse_fail(p, nt.line, nt.col, "effect '%s' needs kind, object and on", e->name);
-    if (!strcmp(e->kind, "shadow") && e->light < 0)
+    if (e->kind == RL_EFFECT_SHADOW && e->light < 0)
         parse_fail(p, nt.line, nt.col, "shadow effect '%s' needs a light", e->name);
 }
 
