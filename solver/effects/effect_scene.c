@@ -1,0 +1,99 @@
+/* Reading casters and receivers out of rl_object (see effect_scene.h for
+ * why this is the only file that does). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "effect_scene.h"
+
+static bool has_edge(const fx_caster *c, int a, int b)
+{
+    for (int i = 0; i < c->nedges; i++)
+        if ((c->edges[i][0] == a && c->edges[i][1] == b) || (c->edges[i][0] == b && c->edges[i][1] == a))
+            return true;
+    return false;
+}
+
+static void add_edge(fx_caster *c, int a, int b)
+{
+    if (a != b && !has_edge(c, a, b)) {
+        c->edges[c->nedges][0] = a;
+        c->edges[c->nedges++][1] = b;
+    }
+}
+
+rl_status fx_caster_get(const rl_scene *s, int obj, fx_caster *c)
+{
+    const rl_object *o = &s->objects[obj];
+    c->nverts = o->nverts, c->verts = o->verts, c->nedges = 0, c->edges = NULL;
+    if (o->kind != RL_SURF_POLYHEDRON && o->kind != RL_SURF_POLYLINE && o->kind != RL_SURF_POINTS)
+        return RL_EINVAL;
+    size_t cap = o->kind == RL_SURF_POLYHEDRON && o->nfaces > 0
+                     ? (size_t)(o->face_start[o->nfaces - 1] + o->face_len[o->nfaces - 1])
+                     : (size_t)o->nverts;
+    c->edges = malloc(sizeof *c->edges * (cap > 0 ? cap : 1));
+    if (!c->edges)
+        return RL_ENOMEM;
+    if (o->kind == RL_SURF_POLYHEDRON) {
+        for (int f = 0; f < o->nfaces; f++)
+            for (int k = 0; k < o->face_len[f]; k++) {
+                const int *idx = o->face_idx + o->face_start[f];
+                add_edge(c, idx[k], idx[(k + 1) % o->face_len[f]]);
+            }
+    } else if (o->kind == RL_SURF_POLYLINE) {
+        for (int k = 0; k + 1 < o->nverts; k++)
+            add_edge(c, k, k + 1);
+        if (o->closed && o->nverts > 2)
+            add_edge(c, o->nverts - 1, 0);
+    }
+    return RL_OK;
+}
+
+void fx_caster_free(fx_caster *c)
+{
+    free(c->edges);
+    c->edges = NULL;
+}
+
+/* V, W spanning the plane with V x W = N: a polygon's first edge and its
+ * completion, else the parametric form's own vectors, else any basis. */
+static void plane_basis(const rl_object *o, rl_fx_mirror *m)
+{
+    rl_vec3 N = o->N;
+    m->p0 = o->p0;
+    if (o->kind == RL_SURF_PLANE && o->plane_form == RL_PLANE_PARAMETRIC) {
+        m->V = o->pv, m->W = o->pw;
+        return;
+    }
+    rl_vec3 V = o->kind == RL_SURF_POLYGON ? rl_v3_sub(o->verts[1], o->verts[0]) : rl_v3(0, 0, 0);
+    rl_vec3 W = o->kind == RL_SURF_POLYGON ? rl_v3_sub(o->verts[o->nverts - 1], o->verts[0]) : rl_v3(0, 0, 0);
+    if (rl_v3_dot(rl_v3_cross(V, W), N) > 0) {
+        m->V = V, m->W = W;
+        return;
+    }
+    if (rl_v3_len2(rl_v3_cross(V, N)) == 0) {
+        /* the axis least aligned with N, made perpendicular to it */
+        rl_vec3 ax = fabs(N.x) <= fabs(N.y) && fabs(N.x) <= fabs(N.z) ? rl_v3(1, 0, 0)
+                     : fabs(N.y) <= fabs(N.z)                       ? rl_v3(0, 1, 0)
+                                                                    : rl_v3(0, 0, 1);
+        V = rl_v3_cross(N, ax);
+    }
+    m->V = V;
+    m->W = rl_v3_scale(rl_v3_cross(N, V), 1.0 / rl_v3_len2(V));
+}
+
+bool fx_receiver_get(const rl_scene *s, int obj, fx_receiver *r)
+{
+    const rl_object *o = &s->objects[obj];
+    if (o->kind != RL_SURF_PLANE && o->kind != RL_SURF_POLYGON)
+        return false;
+    r->plane.p0 = o->p0, r->plane.N = o->N;
+    plane_basis(o, &r->mirror);
+    r->noutline = o->kind == RL_SURF_POLYGON ? o->nverts : 0;
+    r->outline = o->kind == RL_SURF_POLYGON ? o->verts : NULL;
+    return true;
+}
+
+const char *fx_object_name(const rl_scene *s, int obj)
+{
+    return s->objects[obj].name;
+}
