@@ -30,7 +30,7 @@ object pyramid {
 
 light lamp { point 4 2 1 }
 camera { far 1 1 sqrt(7)  look_at 0 4 0  width 24  size 320 240 }
-effect shadow { kind shadow  object pyramid  on plane  light lamp }
+effect shadow { kind shadow  object pyramid  on plane  light lamp  gamma 1 1.5 100 }
 
 # V_1 = p1 - L = [-1 2 -2], v_1 = -4: t_1 = 5.5, p'_1 = [-2.5 15 -12].
 ray p1 3 4 -1  -1 2 -2

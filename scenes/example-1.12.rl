@@ -5,8 +5,11 @@
 # vertex completes the parallelogram; this scene takes [-1 3 2], opposite
 # [1 0 0].  p4 lies behind the mirror (v_4 = -3) and has no real image.
 #
-# The images themselves (1.148-1.150, Table 1.7) come with the effects
-# module; here the rays from each vertex along the normal give the book's
+# `raylab effect mirror` evaluates the `effect` entry: the mirror points
+# p0_i (1.149), the crossings d14, d24, d34 and the six image segments of
+# Table 1.7, centrally projected from S onto the picture plane xy and
+# clipped by the projected mirror, once per gamma of the book's series
+# (the observer at gamma S).  Here the rays from each vertex along the normal give the book's
 # orientation indicators and mirror points: the ray p_i - N s meets the
 # plane at s = v_i / |N|^2, and the mirror point is p_i - 2 s N.
 material glass_mirror { mirror }
@@ -35,7 +38,7 @@ object pyramid {
 
 light lamp { point 6 8 10 }
 camera { position 1 1 sqrt(8)  look_at 0 1.5 1  fov 100  size 320 240 }
-effect image { kind mirror  object pyramid  on mirror }
+effect image { kind mirror  object pyramid  on mirror  picture xy  gamma 1 2 5 }
 
 # p_i + (-N) s meets the plane at s = v_i / |N|^2 = v_i / 49, so the book's
 # v_i = 4, 9, 19 are 49 s; p4 (v_4 = -3) needs +N.
