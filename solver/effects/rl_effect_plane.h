@@ -22,7 +22,9 @@
  * Mirror {p0, V, W}, N = V x W (1.148-1.150, Table 1.7):
  *   rl_mirror_exact(m, S, q, &img)       the linear system 1.148a (near) or
  *       1.148b (far); RL_ESINGULAR when the observer lies in the mirror plane
- *       (near) or looks along it (far); img untouched then
+ *       (near), looks along it (far), or the line of sight from S to the
+ *       mirror point runs parallel to the mirror (near, lambda = -1); img
+ *       untouched then
  *   rl_mirror_geometric(m, S, q, &img)   the mirror point q0 (1.149) and the
  *       line of sight to it (1.150); same outputs and failure as above
  *   rl_mirror_segment(m, S, a, b, &frag)  Table 1.7 on the mirror points:
