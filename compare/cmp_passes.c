@@ -58,11 +58,11 @@ bool rl_cmp_pass_needed(const rl_scene *s, rl_pov_pass pass)
     case RL_PASS_OBJECT:
         return true;
     case RL_PASS_SHADOW:
-        return s->nlights > 0 && (rl_scene_find_effect(s, "shadow") || nsurf >= 2);
+        return s->nlights > 0 && (rl_scene_find_effect(s, RL_EFFECT_SHADOW) || nsurf >= 2);
     case RL_PASS_MIRROR:
-        return rl_scene_find_effect(s, "mirror") || (nmirror > 0 && ncaster > 0);
+        return rl_scene_find_effect(s, RL_EFFECT_MIRROR) || (nmirror > 0 && ncaster > 0);
     case RL_PASS_REFRACTION:
-        return rl_scene_find_effect(s, "refraction") || (nglass > 0 && ncaster > 0);
+        return rl_scene_find_effect(s, RL_EFFECT_REFRACTION) || (nglass > 0 && ncaster > 0);
     default:
         return false;
     }

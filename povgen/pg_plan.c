@@ -8,21 +8,22 @@
 #include "rl_povgen.h"
 #include "rl_surface.h"
 
-static const char *effect_kind(rl_pov_pass pass)
+/* The effect kind a pass shows, or -1. */
+static int effect_kind(rl_pov_pass pass)
 {
-    return pass == RL_PASS_SHADOW ? "shadow" : pass == RL_PASS_MIRROR ? "mirror"
-           : pass == RL_PASS_REFRACTION ? "refraction" : NULL;
+    return pass == RL_PASS_SHADOW ? RL_EFFECT_SHADOW : pass == RL_PASS_MIRROR ? RL_EFFECT_MIRROR
+           : pass == RL_PASS_REFRACTION ? RL_EFFECT_REFRACTION : -1;
 }
 
 /* The effect the pass shows: by name, else the first of the pass's kind;
  * NULL and no error when the scene has none (the pass goes by materials). */
-static rl_status pick_effect(const rl_scene *s, const rl_povgen_opts *opts, const char *kind, const rl_effect **out,
-                             rl_diag *d)
+static rl_status pick_effect(const rl_scene *s, const rl_povgen_opts *opts, rl_effect_kind kind,
+                             const rl_effect **out, rl_diag *d)
 {
     *out = NULL;
     const rl_effect *e = NULL;
     for (int i = 0; i < s->neffects && !e; i++)
-        if (opts->effect ? !strcmp(s->effects[i].name, opts->effect) : !strcmp(s->effects[i].kind, kind))
+        if (opts->effect ? !strcmp(s->effects[i].name, opts->effect) : s->effects[i].kind == kind)
             e = &s->effects[i];
     if (!e && opts->effect) {
         rl_diag_set(d, 0, 0, "no effect named %s", opts->effect);
@@ -30,8 +31,9 @@ static rl_status pick_effect(const rl_scene *s, const rl_povgen_opts *opts, cons
     }
     if (!e)
         return RL_OK;
-    if (strcmp(e->kind, kind)) {
-        rl_diag_set(d, e->line, e->col, "effect %s is a %s, not a %s", e->name, e->kind, kind);
+    if (e->kind != kind) {
+        rl_diag_set(d, e->line, e->col, "effect %s is a %s, not a %s", e->name, rl_effect_kind_name(e->kind),
+                    rl_effect_kind_name(kind));
         return RL_EINVAL;
     }
     if (e->object < 0 || e->object >= s->nobjects || e->surface < 0 || e->surface >= s->nobjects) {
@@ -74,9 +76,9 @@ rl_status rl_povgen_plan(const rl_scene *s, const rl_povgen_opts *opts, rl_pass_
 {
     memset(p, 0, sizeof *p);
     p->pass = opts->pass;
-    const char *kind = effect_kind(opts->pass);
-    if (kind) {
-        rl_status st = pick_effect(s, opts, kind, &p->effect, d);
+    int kind = effect_kind(opts->pass);
+    if (kind >= 0) {
+        rl_status st = pick_effect(s, opts, (rl_effect_kind)kind, &p->effect, d);
         if (st != RL_OK)
             return st;
     }

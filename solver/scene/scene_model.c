@@ -82,10 +82,10 @@ bool rl_scene_glass(const rl_scene *s, int k)
     return m && m->ior > 0 && m->transmit > 0;
 }
 
-const rl_effect *rl_scene_find_effect(const rl_scene *s, const char *kind)
+const rl_effect *rl_scene_find_effect(const rl_scene *s, rl_effect_kind kind)
 {
     for (int i = 0; i < s->neffects; i++)
-        if (!strcmp(s->effects[i].kind, kind))
+        if (s->effects[i].kind == kind)
             return &s->effects[i];
     return NULL;
 }
