@@ -9,6 +9,7 @@
  * is settled with the surface's own equation and the interval method; see
  * attribute(). */
 #include "cmp_impl.h"
+#include "cmp_arbiter.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -141,6 +142,15 @@ typedef struct ray_eval {
 static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl_pov_hit *pov, rl_cmp_result *r)
 {
     rl_ray ray = scene_ray(s, i);
+    /* 0. The independent arbiter (cmp_arbiter.h) first: a root proven
+     * before the solver's first hit makes the solver wrong, whatever the
+     * interval method below says (that is the solver's own code). */
+    char ev_arb[RL_CMP_TEXT];
+    if (rl_arb_judge(s, ray, RL_POV_MIN_ISECT_DEPTH / rl_v3_len(ray.v), ev->sol_hit ? &ev->hs : NULL, pov, ev_arb,
+                     sizeof ev_arb)) {
+        rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_SOLVER, "a proven root before the solver's hit", "%s", ev_arb);
+        return RL_BLAME_SOLVER;
+    }
     rl_hit hc;
     bool cert_hit = rl_cmp_first_hit(s, ray, "interval", &hc);
     bool cert_sure = !cert_hit || rl_cmp_hit_certain(s, &hc);
