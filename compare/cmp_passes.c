@@ -6,6 +6,7 @@
  * one-pixel band around the silhouettes and outlines; inside the band only
  * the area metrics (IoU, outline distance) see them. */
 #include "cmp_impl.h"
+#include "cmp_band.h"
 
 #include <float.h>
 #include <math.h>
@@ -476,8 +477,7 @@ rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *png
     /* one-pixel band: a different 8-neighbour in either side's picture */
     if ((st = rl_mask_band(ids_sol, w, h, &band, d)) != RL_OK || (st = rl_mask_band(ids_pov, w, h, &band2, d)) != RL_OK)
         goto done;
-    for (size_t i = 0; i < np; i++)
-        band->data[i] |= band2->data[i];
+    rl_cmp_band_merge(band, band2);   /* POV-Ray's band only beside the solver's: cmp_band.h */
     long nband = rl_mask_count(band);
 
     /* per-pixel disagreements off the band */

@@ -185,6 +185,7 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
     /* 2. The solver is right: what did POV-Ray return, by the equations? */
     const char *what;
     bool later_root = false;   /* POV-Ray's point is a later root of the line */
+    bool off_root = false;     /* POV-Ray's point is farther from every root than its accuracy */
     int kobj = cert_hit ? hc.obj : -1;
     rl_hit roots[RL_MAX_HITS];
     int nr = rl_cmp_line_roots(s, ray, roots, RL_MAX_HITS);
@@ -211,6 +212,7 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
                      s->objects[rk].name, f, dist);
         double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, ray, &roots[best]) + roots[best].err : 0;
         bool first = best >= 0 && cert_hit && roots[best].obj == hc.obj && fabs(roots[best].t - hc.t) <= hc.err_t + roots[best].err_t;
+        off_root = bd > tol_k + off;
         if (first && bd > tol_k + off) {
             what = "returned the first hit beyond its accuracy";
             snprintf(ev_pov, sizeof ev_pov,
@@ -263,6 +265,16 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
             snprintf(mech, sizeof mech, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
                      disc, de);
         }
+    }
+    /* An isosurface's point lies within its accuracy of a crossing: the
+     * bisection keeps the first bracket the gradient bound cannot exclude,
+     * and povgen's max_gradient is a proven bound.  A point farther from
+     * every root is no failure mode of it: altered input or a wrong
+     * translation (a parametric's enclosure has no such guarantee). */
+    if (b == RL_BLAME_POVRAY && off_root && s->objects[kobj].kind != RL_SURF_PARAMETRIC) {
+        b = RL_BLAME_INPUT;
+        snprintf(mech, sizeof mech, "an isosurface (proven max_gradient) answers within its accuracy %g of a crossing: "
+                 "altered input or a wrong translation", rl_cmp_accuracy(s, kobj));
     }
     /* The certified first hit lies on an edge of a polygon or mesh face:
      * a ray through the boundary of two faces (or touching a solid at an

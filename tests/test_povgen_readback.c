@@ -182,9 +182,7 @@ static void test_every_scene_every_pass(void **state)
         rl_scene_free(s);
     }
     globfree(&g);
-    char cmd[600];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(system(cmd), 0);
+    assert_int_equal(test_rmtree(dir), 0);
 }
 
 int main(void)

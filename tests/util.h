@@ -5,6 +5,8 @@
  *   test_seed_or(name, dflt)   the same with the program's own default
  *   test_uniform(), test_range(lo, hi), test_log_range(lo, hi)  splitmix64
  *   test_scene(text)    parse a scene from a string, or fail the test
+ *   test_rmtree(dir)    remove a scratch directory and what it holds; the
+ *                       exit status of rm
  */
 #ifndef RL_TEST_UTIL_H
 #define RL_TEST_UTIL_H
@@ -19,5 +21,6 @@ double test_uniform(void);
 double test_range(double lo, double hi);
 double test_log_range(double lo, double hi);
 rl_scene *test_scene(const char *text);
+int test_rmtree(const char *dir);
 
 #endif
