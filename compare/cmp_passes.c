@@ -6,6 +6,7 @@
  * one-pixel band around the silhouettes and outlines; inside the band only
  * the area metrics (IoU, outline distance) see them. */
 #include "cmp_impl.h"
+#include "cmp_band.h"
 
 #include "rl_surface.h"
 
@@ -578,7 +579,8 @@ static rl_status ic_report(img_cmp *c, const char *outdir, const char *rel, rl_c
     return st;
 }
 
-/* one-pixel band: a different 8-neighbour in either side's picture */
+/* one-pixel band: a different 8-neighbour in the solver's picture, and in
+ * POV-Ray's beside it */
 static rl_status ic_band(img_cmp *c, long *nband, rl_diag *d)
 {
     rl_mask *band2 = NULL;
@@ -586,8 +588,7 @@ static rl_status ic_band(img_cmp *c, long *nband, rl_diag *d)
     if (st == RL_OK)
         st = rl_mask_band(c->ids_pov, c->w, c->h, &band2, d);
     if (st == RL_OK)
-        for (size_t i = 0; i < c->np; i++)
-            c->band->data[i] |= band2->data[i];
+        rl_cmp_band_merge(c->band, band2);   /* POV-Ray's band only beside the solver's: cmp_band.h */
     rl_mask_free(band2);
     *nband = st == RL_OK ? rl_mask_count(c->band) : 0;
     return st;

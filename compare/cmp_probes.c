@@ -9,6 +9,7 @@
  * is settled with the surface's own equation and the interval method; see
  * attribute(). */
 #include "cmp_impl.h"
+#include "cmp_arbiter.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -141,6 +142,15 @@ typedef struct ray_eval {
 static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl_pov_hit *pov, rl_cmp_result *r)
 {
     rl_ray ray = scene_ray(s, i);
+    /* 0. The independent arbiter (cmp_arbiter.h) first: a root proven
+     * before the solver's first hit makes the solver wrong, whatever the
+     * interval method below says (that is the solver's own code). */
+    char ev_arb[RL_CMP_TEXT];
+    if (rl_arb_judge(s, ray, RL_POV_MIN_ISECT_DEPTH / rl_v3_len(ray.v), ev->sol_hit ? &ev->hs : NULL, pov, ev_arb,
+                     sizeof ev_arb)) {
+        rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_SOLVER, "a proven root before the solver's hit", "%s", ev_arb);
+        return RL_BLAME_SOLVER;
+    }
     rl_hit hc;
     bool cert_hit = rl_cmp_first_hit(s, ray, rl_method_default(), &hc);
     bool cert_sure = !cert_hit || rl_cmp_hit_certain(s, &hc);
@@ -175,6 +185,7 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
     /* 2. The solver is right: what did POV-Ray return, by the equations? */
     const char *what;
     bool later_root = false;   /* POV-Ray's point is a later root of the line */
+    bool off_root = false;     /* POV-Ray's point is farther from every root than its accuracy */
     int kobj = cert_hit ? hc.obj : -1;
     rl_hit roots[RL_MAX_HITS];
     int nr = rl_cmp_line_roots(s, ray, roots, RL_MAX_HITS);
@@ -201,6 +212,7 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
                      s->objects[rk].name, f, dist);
         double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, ray, &roots[best]) + roots[best].err : 0;
         bool first = best >= 0 && cert_hit && roots[best].obj == hc.obj && fabs(roots[best].t - hc.t) <= hc.err_t + roots[best].err_t;
+        off_root = bd > tol_k + off;
         if (first && bd > tol_k + off) {
             what = "returned the first hit beyond its accuracy";
             snprintf(ev_pov, sizeof ev_pov,
@@ -253,6 +265,16 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
             snprintf(mech, sizeof mech, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
                      disc, de);
         }
+    }
+    /* An isosurface's point lies within its accuracy of a crossing: the
+     * bisection keeps the first bracket the gradient bound cannot exclude,
+     * and povgen's max_gradient is a proven bound.  A point farther from
+     * every root is no failure mode of it: altered input or a wrong
+     * translation (a parametric's enclosure has no such guarantee). */
+    if (b == RL_BLAME_POVRAY && off_root && s->objects[kobj].kind != RL_SURF_PARAMETRIC) {
+        b = RL_BLAME_INPUT;
+        snprintf(mech, sizeof mech, "an isosurface (proven max_gradient) answers within its accuracy %g of a crossing: "
+                 "altered input or a wrong translation", rl_cmp_accuracy(s, kobj));
     }
     /* The certified first hit lies on an edge of a polygon or mesh face:
      * a ray through the boundary of two faces (or touching a solid at an

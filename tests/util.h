@@ -7,6 +7,8 @@
  *   test_scene(text)    parse a scene from a string, or fail the test
  *   test_tmpdir()       a fresh temporary directory, made on the first call
  *                       and removed with its contents at exit
+ *   test_rmtree(dir)    remove a scratch directory and what it holds; the
+ *                       exit status of rm
  */
 #ifndef RL_TEST_UTIL_H
 #define RL_TEST_UTIL_H
@@ -22,5 +24,6 @@ double test_range(double lo, double hi);
 double test_log_range(double lo, double hi);
 rl_scene *test_scene(const char *text);
 const char *test_tmpdir(void);
+int test_rmtree(const char *dir);
 
 #endif

@@ -1,3 +1,4 @@
+/* util_tmp.c: a test's scratch directory (tests/util.h). */
 #include <stdio.h>
 #include <stdlib.h>
 
@@ -9,9 +10,7 @@ static int made;
 /* Removed at exit, so a failing test leaves nothing behind either. */
 static void remove_tmpdir(void)
 {
-    char cmd[sizeof tmpdir + 16];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-    if (system(cmd) != 0)
+    if (test_rmtree(tmpdir) != 0)
         fprintf(stderr, "could not remove %s\n", tmpdir);
 }
 
@@ -26,4 +25,11 @@ const char *test_tmpdir(void)
         atexit(remove_tmpdir);
     }
     return tmpdir;
+}
+
+int test_rmtree(const char *dir)
+{
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd);
 }
