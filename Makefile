@@ -41,8 +41,9 @@ SOLVER_PUB  := $(wildcard solver/*/rl_*.h)
 
 CFLAGS  ?=
 CFLAGS  += -std=c11 -D_POSIX_C_SOURCE=200809L $(OPT) -Wall -Wextra -Werror \
-           $(addprefix -I,$(SOLVER_DIRS)) -Ipovgen -Icompare $(PNG_CFLAGS)
-LDLIBS  := $(PNG_LIBS) -lm
+           $(addprefix -I,$(SOLVER_DIRS)) -Ipovgen -Icompare $(PNG_CFLAGS) -fopenmp
+# OpenMP: raylab render runs over pixel tiles (solver/render/), in every build
+LDLIBS  := $(PNG_LIBS) -lm -fopenmp
 
 SOLVER_SRC := $(wildcard solver/*/*.c)
 TOOLS_SRC  := $(wildcard povgen/*.c compare/*.c)

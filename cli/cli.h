@@ -34,5 +34,6 @@ int rl_cmd_intersect(int argc, char **argv);
 int rl_cmd_check(int argc, char **argv);
 int rl_cmd_povgen(int argc, char **argv);
 int rl_cmd_compare(int argc, char **argv);
+int rl_cmd_render(int argc, char **argv);   /* cmd_render.c */
 
 #endif

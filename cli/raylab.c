@@ -17,6 +17,7 @@ static const command commands[] = {
     {"check", rl_cmd_check, "evaluate the scenes' expect entries"},
     {"povgen", rl_cmd_povgen, "write the scene as POV-Ray SDL, one pass at a time"},
     {"compare", rl_cmd_compare, "compare POV-Ray's outputs with the solver's predictions"},
+    {"render", rl_cmd_render, "draw the scene by backward ray tracing (or one pixel's ray tree)"},
 };
 
 static void usage(FILE *f)

@@ -39,4 +39,7 @@ void pg_camera(pg_out *o, const rl_view *v);
 void pg_light(pg_out *o, const rl_light *l, bool shadows);
 void pg_texture(pg_out *o, int material);     /* texture { } (+ interior) */
 
+/* pg_beauty.c: the beauty pass after its global settings */
+void pg_beauty(pg_out *o, const rl_view *v);
+
 #endif

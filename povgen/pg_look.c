@@ -5,6 +5,8 @@
 
 #include <math.h>
 
+#include "rl_render.h"
+
 void rl_povgen_image_size(const rl_scene *s, int w, int h, int *ow, int *oh)
 {
     if (w <= 0 || h <= 0) {
@@ -104,7 +106,7 @@ void pg_texture(pg_out *o, int m)
 {
     const rl_scene *s = o->s;
     if (m < 0 || m >= s->nmaterials) {
-        pg_printf(o, "  texture { pigment { rgb 0.8 } finish { ambient 0.08 diffuse 0.8 } }\n");
+        pg_printf(o, "  texture { pigment { rgb 0.8 } finish { ambient %g diffuse 0.8 } }\n", RL_RENDER_AMBIENT);
         return;
     }
     const rl_material *mt = &s->materials[m];
@@ -112,9 +114,7 @@ void pg_texture(pg_out *o, int m)
     rl_vec3 c = mt->color;
     pg_printf(o, "  // material %s\n", mt->name);
     pg_printf(o, "  texture {\n    pigment { ");
-    if (glass && mt->transmit >= 1) {
-        pg_printf(o, "rgbf 1");
-    } else if (glass) {
+    if (glass) { /* the body's colour filters what it passes (rl_render.h) */
         pg_printf(o, "rgbf <");
         pg_num(o, clamp01(c.x));
         pg_printf(o, ", ");
@@ -133,14 +133,12 @@ void pg_texture(pg_out *o, int m)
         /* a mirror: reflection only */
         pg_printf(o, "ambient 0 diffuse 0 reflection 1");
     } else {
-        pg_printf(o, "ambient %s diffuse ", glass ? "0" : "0.08");
+        pg_printf(o, "ambient %g diffuse ", glass ? 0.0 : RL_RENDER_AMBIENT);
         pg_num(o, clamp01(mt->diffuse));
         if (mt->reflect > 0) {
             pg_printf(o, " reflection ");
             pg_num(o, clamp01(mt->reflect));
         }
-        if (glass)
-            pg_printf(o, " specular 0.4 roughness 0.01");
     }
     if (mt->emission.x > 0 || mt->emission.y > 0 || mt->emission.z > 0) {
         pg_printf(o, " emission rgb ");

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "rl_render.h"
 #include "rl_trace.h"
 
 static const char *const pass_names[RL_PASS_COUNT] = {
@@ -36,9 +37,6 @@ static void settings(pg_out *o, bool data, int trace_level)
     if (data)
         pg_printf(o, "// data pass: render with -A +FN16 File_Gamma=1.0 (linear, no anti-aliasing)\n"
                      "background { rgb 0 }\n");
-    else /* a checkered sky, so that glass shows what it bends */
-        pg_printf(o, "sky_sphere { pigment { checker color rgb <0.72, 0.77, 0.86> color rgb <0.95, 0.96, 0.98>"
-                     " scale 0.125 } }\n");
 }
 
 static void instance(pg_out *o, int k, const char *texture, const char *flags)
@@ -50,48 +48,8 @@ static void instance(pg_out *o, int k, const char *texture, const char *flags)
 
 static void pass_beauty(pg_out *o, const rl_view *v)
 {
-    const rl_scene *s = o->s;
-    settings(o, false, 10);
-    pg_camera(o, v);
-    for (int i = 0; i < s->nlights; i++)
-        pg_light(o, &s->lights[i], true);
-    if (s->nlights == 0) {
-        rl_light l = {.far = false, .color = rl_v3(1, 1, 1)};
-        l.pos = rl_v3_add(v->location, rl_v3_scale(rl_v3_add(v->up, v->right), 2 * o->radius));
-        pg_comment(o, "no light in the scene: one beside the camera");
-        pg_light(o, &l, true);
-    }
-    pg_declare_objects(o);
-    for (int k = 0; k < s->nobjects && o->st == RL_OK; k++) {
-        const rl_object *obj = &s->objects[k];
-        pg_printf(o, "object { RL_obj_%d\n", k);
-        if (!pg_is_surface(obj) && (obj->material < 0 || obj->material >= s->nmaterials))
-            pg_printf(o, "  texture { pigment { rgb <0.75, 0.12, 0.08> } finish { ambient 0.2 diffuse 0.8 } }\n");
-        else
-            pg_texture(o, obj->material);
-        pg_printf(o, "}\n");
-    }
-    /* the scene's rays, from their start to their first hit (or on for the
-     * scene's size when they miss), thin and yellow */
-    rl_trace_opts topts = {0};
-    for (int i = 0; i < s->nrays && o->st == RL_OK; i++) {
-        rl_ray r = {s->rays[i].q, s->rays[i].v};
-        rl_hit hit;
-        rl_vec3 end = rl_scene_first_hit(s, r, &topts, &hit, NULL)
-                          ? hit.p
-                          : rl_v3_madd(r.q, rl_v3_norm(r.v), 2 * o->radius + rl_v3_len(rl_v3_sub(r.q, o->lo)));
-        /* a ray from the eye is seen end on: it would only cover the view */
-        if (!(rl_v3_len(rl_v3_sub(end, r.q)) > 1e-9 * o->radius) ||
-            rl_v3_len(rl_v3_sub(r.q, v->location)) < 0.01 * o->radius)
-            continue;
-        pg_printf(o, "cylinder { ");
-        pg_vec(o, r.q);
-        pg_printf(o, ", ");
-        pg_vec(o, end);
-        pg_printf(o, ", ");
-        pg_num(o, 0.0015 * o->radius);
-        pg_printf(o, " no_shadow texture { pigment { rgb <1, 0.8, 0.1> } finish { ambient 0.3 emission 0.4 } } }\n");
-    }
+    settings(o, false, RL_RENDER_DEPTH);
+    pg_beauty(o, v);   /* pg_beauty.c: the picture raylab render matches */
 }
 
 /* ---- position ---- */

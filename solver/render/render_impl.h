@@ -1,0 +1,32 @@
+/* render_impl.h: private to solver/render/. */
+#ifndef RL_RENDER_IMPL_H
+#define RL_RENDER_IMPL_H
+
+#include "rl_render.h"
+
+/* How a surface looks, resolved from its material (rl_render.h's model). */
+typedef struct rl_look {
+    rl_vec3 C, E;
+    double D, R, T, ior, A, opacity;
+    bool body;           /* refracts: ior > 0 and T > 0 */
+} rl_look;
+
+/* The one place that reads an object's fields (rl_object is being
+ * reorganised): its material's look. */
+rl_look rl_render_look(const rl_scene *s, int k);
+
+/* Nearest mark hit beyond tmin along r (unit direction). */
+bool rl_render_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, double *t);
+
+/* Direction to light l from p (unit) and the distance a shadow ray runs. */
+void rl_render_light_ray(const rl_render_light *l, rl_vec3 p, rl_vec3 *L, double *dist);
+
+/* First scene hit beyond tmin (r unit). */
+bool rl_render_first_hit(const rl_scene *s, rl_ray r, double tmin, rl_hit *h);
+
+/* POV-Ray's greyscale weights (colour.h) and the largest component. */
+static inline double rl_render_grey(rl_vec3 c) { return 0.297 * c.x + 0.589 * c.y + 0.114 * c.z; }
+static inline double rl_render_max3(rl_vec3 c) { return fmax(c.x, fmax(c.y, c.z)); }
+static inline rl_vec3 rl_render_mul(rl_vec3 a, rl_vec3 b) { return rl_v3(a.x * b.x, a.y * b.y, a.z * b.z); }
+
+#endif

@@ -1,0 +1,246 @@
+/* render_shade.c: the tracing tree of one pixel (SPEC section 4) with the
+ * shading model of rl_render.h, which is POV-Ray 3.7's
+ * Trace::ComputeLightedTexture for one plain layer: the order of the terms
+ * and the weights compared with adc_bailout follow it, so that a ray POV-Ray
+ * does not trace is not traced here either. */
+#include "render_impl.h"
+#include "rl_optics.h"
+
+#define MAX_NEST 8   /* bodies a ray can be inside at once */
+
+typedef struct rctx {
+    const rl_render_scene *rs;
+    const rl_render_opts *o;
+    rl_render_tree *tree;
+    uint64_t sig;
+} rctx;
+
+/* Where a ray is on its path: what POV-Ray's ticket and ray carry. */
+typedef struct path {
+    int depth;              /* rays above this one */
+    double weight;
+    rl_vec3 energy;         /* factor of this ray's colour in the pixel */
+    int inside[MAX_NEST];   /* bodies the ray travels in, innermost last */
+    int ninside;
+    int parent;
+    rl_render_kind kind;
+} path;
+
+static void mix(rctx *c, uint64_t v)
+{
+    uint64_t z = c->sig ^ (v + 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    c->sig = z ^ (z >> 31);
+}
+
+static int add_node(rctx *c, const path *pa, rl_ray r, int obj, double t, rl_render_end end)
+{
+    mix(c, (uint64_t)pa->kind * 1000003u + (uint64_t)(obj + 2) * 131u + (uint64_t)end);
+    rl_render_tree *tr = c->tree;
+    if (!tr || tr->n >= tr->cap)
+        return -1;
+    rl_render_node *nd = &tr->nodes[tr->n];
+    *nd = (rl_render_node){pa->parent, pa->depth, pa->kind, obj, r.q, rl_v3_madd(r.q, r.v, isfinite(t) ? t : 0),
+                           t, pa->energy, pa->weight, end};
+    return tr->n++;
+}
+
+static void set_end(rctx *c, int node, rl_render_end end)
+{
+    if (node >= 0)
+        c->tree->nodes[node].end = end;
+}
+
+bool rl_render_first_hit(const rl_scene *s, rl_ray r, double tmin, rl_hit *h)
+{
+    rl_trace_opts to = {.tmin = tmin, .first_only = true};
+    return rl_scene_first_hit(s, r, &to, h, NULL);
+}
+
+/* The shadow query (one function, so that its opaque part can move to an
+ * any-hit entry of the surface table): the light is hidden by the first
+ * opaque surface on the way; a body lets it through filtered by C T at each
+ * crossing, without bending it (POV-Ray's TracePointLightShadowRay: the
+ * search restarts at each body's surface and skips SHADOW_TOLERANCE). */
+bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, rl_vec3 *filter, int *crossings)
+{
+    *filter = rl_v3(1, 1, 1);
+    *crossings = 0;
+    for (int k = 0; k < 64; k++) {
+        rl_hit h;
+        rl_ray r = {q, L};
+        if (!rl_render_first_hit(s, r, RL_RENDER_SHADOW_TOL, &h) || !(h.t < dist - RL_RENDER_SHADOW_TOL))
+            return true;
+        rl_look lk = rl_render_look(s, h.obj);
+        if (!lk.body)
+            return false;
+        *filter = rl_render_mul(*filter, rl_v3_scale(lk.C, lk.T));
+        (*crossings)++;
+        q = h.p;
+        dist -= h.t;
+    }
+    return false;
+}
+
+bool rl_render_occluded(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist)
+{
+    rl_hit h;
+    rl_ray r = {q, L};
+    return rl_render_first_hit(s, r, RL_RENDER_SHADOW_TOL, &h) && h.t < dist - RL_RENDER_SHADOW_TOL;
+}
+
+/* Ambient, emission and every light's Lambert term (POV-Ray's
+ * ComputeDiffuseLight: lights with n^ o l^ below EPSILON are behind). */
+static rl_vec3 local(rctx *c, const rl_hit *h, rl_vec3 n, const rl_look *lk, const path *pa)
+{
+    rl_vec3 col = rl_v3_scale(rl_render_mul(lk->C, rl_v3_add(rl_v3(lk->A, lk->A, lk->A), lk->E)), lk->opacity);
+    double kd = lk->D * lk->opacity;
+    if (!(kd > 0))
+        return col;
+    for (int i = 0; i < c->rs->nlights; i++) {
+        const rl_render_light *l = &c->rs->lights[i];
+        rl_vec3 L;
+        double dist;
+        rl_render_light_ray(l, h->p, &L, &dist);
+        double cosang = rl_v3_dot(n, L);
+        if (cosang < 1e-10)
+            continue;
+        rl_vec3 fil;
+        int cross;
+        bool lit = rl_render_shadow(c->rs->s, h->p, L, dist, &fil, &cross);
+        rl_vec3 term = rl_render_mul(rl_v3_scale(rl_render_mul(lk->C, l->color), kd * cosang), fil);
+        path sp = *pa;
+        sp.kind = RL_RAY_SHADOW;
+        sp.energy = rl_render_mul(pa->energy, term);
+        rl_ray sr = {h->p, L};
+        add_node(c, &sp, sr, -1, dist, lit ? RL_END_LIGHT : RL_END_BLOCKED);
+        mix(c, (uint64_t)cross);
+        if (lit)
+            col = rl_v3_add(col, term);
+    }
+    return col;
+}
+
+static rl_vec3 trace(rctx *c, rl_ray r, const path *pa);
+
+static path child(const path *pa, int node, rl_render_kind kind, double wf, rl_vec3 ef)
+{
+    path ch = *pa;
+    ch.depth = pa->depth + 1;
+    ch.weight = pa->weight * wf;
+    ch.energy = rl_render_mul(pa->energy, ef);
+    ch.parent = node;
+    ch.kind = kind;
+    return ch;
+}
+
+/* POV-Ray's ComputeRefraction: the relative index from the bodies the ray
+ * is in; ch->inside is updated for the refracted ray.  False when the two
+ * media have the same index (the ray goes straight on). */
+static double relative_ior(const rl_scene *s, path *ch, int obj, double ior)
+{
+    int n = ch->ninside;
+    if (n > 0 && ch->inside[n - 1] == obj) { /* leaving the innermost body */
+        ch->ninside--;
+        return ch->ninside ? ior / rl_render_look(s, ch->inside[ch->ninside - 1]).ior : ior;
+    }
+    for (int i = 0; i < n; i++)
+        if (ch->inside[i] == obj) { /* leaving an overlap */
+            for (int j = i; j + 1 < n; j++)
+                ch->inside[j] = ch->inside[j + 1];
+            ch->ninside--;
+            return 1;
+        }
+    double outer = n ? rl_render_look(s, ch->inside[n - 1]).ior : 1;
+    if (n < MAX_NEST)
+        ch->inside[ch->ninside++] = obj;
+    return outer / ior;
+}
+
+/* Refracted and reflected children; *tir when the refraction turned into a
+ * total internal reflection (which then replaces the reflection). */
+static rl_vec3 children(rctx *c, rl_ray r, const rl_hit *h, rl_vec3 n, const rl_look *lk, const path *pa, int node,
+                        bool *spawned)
+{
+    rl_vec3 col = rl_v3(0, 0, 0), M = rl_reflect(r.v, n);
+    bool tir = false;
+    if (lk->body) {
+        rl_vec3 fil = rl_v3_scale(lk->C, lk->T);
+        if (fmin(1.0, fabs(rl_render_grey(fil))) > c->o->threshold) {
+            path ch = child(pa, node, RL_RAY_REFRACTED, rl_render_max3(fil), fil);
+            double nrel = relative_ior(c->rs->s, &ch, h->obj, lk->ior);
+            rl_vec3 R;
+            if (rl_refract(r.v, n, nrel, &R)) {
+                col = rl_render_mul(fil, trace(c, rl_hit_spawn(h, rl_v3_norm(R)), &ch));
+            } else {
+                tir = true;
+                ch = child(pa, node, RL_RAY_REFLECTED, rl_render_max3(fil), rl_v3(1, 1, 1));
+                col = trace(c, rl_hit_spawn(h, rl_v3_norm(M)), &ch);
+            }
+            *spawned = true;
+        }
+    }
+    if (lk->R > 0 && !tir) {
+        path ch = child(pa, node, RL_RAY_REFLECTED, lk->R, rl_v3(lk->R, lk->R, lk->R));
+        col = rl_v3_madd(col, trace(c, rl_hit_spawn(h, rl_v3_norm(M)), &ch), lk->R);
+        *spawned = true;
+    }
+    return col;
+}
+
+static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
+{
+    rl_vec3 black = rl_v3(0, 0, 0);
+    if (pa->depth >= c->o->depth) {
+        add_node(c, pa, r, -1, 0, RL_END_DEPTH);
+        return black;
+    }
+    if (pa->weight < c->o->threshold) {
+        add_node(c, pa, r, -1, 0, RL_END_ENERGY);
+        return black;
+    }
+    rl_hit h;
+    bool hit = rl_render_first_hit(c->rs->s, r, RL_RENDER_MIN_DEPTH, &h);
+    double tm;
+    if (rl_render_mark_hit(c->rs, r, RL_RENDER_MIN_DEPTH, &tm) && (!hit || tm < h.t)) {
+        add_node(c, pa, r, -1, tm, RL_END_MARK);
+        return rl_v3(RL_RENDER_MARK_COLOR);
+    }
+    if (!hit) {
+        int cell;
+        rl_vec3 sky = rl_render_sky(r.v, &cell);
+        add_node(c, pa, r, -1, INFINITY, RL_END_LEFT);
+        mix(c, (uint64_t)(int64_t)cell);
+        return sky;
+    }
+    int node = add_node(c, pa, r, h.obj, h.t, RL_END_BRANCHED);
+    rl_look lk = rl_render_look(c->rs->s, h.obj);
+    rl_vec3 n = h.n;
+    if (rl_v3_dot(n, r.v) > 0) /* POV-Ray shades with the normal facing the ray */
+        n = rl_v3_scale(n, -1);
+    rl_vec3 col = local(c, &h, n, &lk, pa);
+    bool spawned = false;
+    col = rl_v3_add(col, children(c, r, &h, n, &lk, pa, node, &spawned));
+    if (!spawned)
+        set_end(c, node, RL_END_ABSORBED);
+    if (pa->ninside > 0 && c->o->absorb > 0)
+        col = rl_v3_scale(col, exp(-c->o->absorb * h.t));
+    return col;
+}
+
+rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render_opts *o, rl_render_tree *tree,
+                        uint64_t *sig)
+{
+    rctx c = {rs, o, tree, 0};
+    if (tree)
+        tree->n = 0;
+    rl_ray r;
+    rl_view_ray(&rs->view, i, j, &r);
+    path pa = {.depth = 0, .weight = 1, .energy = rl_v3(1, 1, 1), .parent = -1, .kind = RL_RAY_PRIMARY};
+    rl_vec3 col = trace(&c, r, &pa);
+    if (sig)
+        *sig = c.sig;
+    /* POV-Ray clips each channel to [0, 1] when it writes the file */
+    return rl_v3(fmin(fmax(col.x, 0), 1), fmin(fmax(col.y, 0), 1), fmin(fmax(col.z, 0), 1));
+}
