@@ -256,6 +256,9 @@ int rl_cmd_compare(int argc, char **argv)
             rl_cmp_add_check(&r, "beauty", "input", 1, 0, 0, 0, 0, "%s: missing", file);
         else if (file[0] && rl_cmp_beauty(s, file, ph, nph, out_dir, rel, &r, &d) != RL_OK)
             rl_cmp_add_check(&r, "beauty", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
+        /* raylab render against the same picture (compare/cmp_render.c) */
+        if (file[0] && file_exists(file) && rl_cmp_render(s, file, out_dir, rel, &r, &d) != RL_OK)
+            rl_cmp_add_check(&r, "render", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
     }
     free(ph);
     /* image passes */

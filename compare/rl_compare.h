@@ -94,7 +94,7 @@ typedef struct rl_cmp_result {
     rl_cmp_finding *findings;
     int nfindings, cap_findings;
     rl_verdict verdict;
-    char images[8][160];   /* report pictures, relative to the report dir */
+    char images[16][160];  /* report pictures, relative to the report dir */
     int nimages;
 } rl_cmp_result;
 
@@ -162,6 +162,12 @@ rl_status rl_cmp_image_pass(const rl_scene *s, rl_pov_pass pass, const char *png
  * dots, POV-Ray's (ph, the probe pass, may be NULL) as green rings. */
 rl_status rl_cmp_beauty(const rl_scene *s, const char *png, const rl_pov_hit *ph, int nph, const char *outdir,
                         const char *rel, rl_cmp_result *r, rl_diag *d);
+
+/* POV-Ray's beauty pass (PNG) against `raylab render` of the same size,
+ * off a one-pixel edge band (cmp_render.c); writes render-raylab.png and
+ * render-diff.png to outdir. */
+rl_status rl_cmp_render(const rl_scene *s, const char *png, const char *outdir, const char *rel, rl_cmp_result *r,
+                        rl_diag *d);
 
 rl_status rl_cmp_report_write(const char *dir, rl_cmp_result *rs, int n, const rl_cmp_result *base,
                               int nbase, rl_diag *d);

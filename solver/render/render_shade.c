@@ -208,11 +208,10 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
         return rl_v3(RL_RENDER_MARK_COLOR);
     }
     if (!hit) {
-        int cell;
-        rl_vec3 sky = rl_render_sky(r.v, &cell);
+        /* the sky's checker edges are not edges of the scene: POV-Ray's
+         * directions agree with these to the last bit, even refracted */
         add_node(c, pa, r, -1, INFINITY, RL_END_LEFT);
-        mix(c, (uint64_t)(int64_t)cell);
-        return sky;
+        return rl_render_sky(r.v, NULL);
     }
     int node = add_node(c, pa, r, h.obj, h.t, RL_END_BRANCHED);
     rl_look lk = rl_render_look(c->rs->s, h.obj);

@@ -9,7 +9,7 @@
  *   rl_render_pixel(rs, i, j, o, tree, &sig)  colour of pixel (i, j) through
  *       exactly the camera's ray (rl_view_ray); tree (may be NULL) receives
  *       every ray of the pixel's tree; sig (may be NULL) a hash of the tree's
- *       shape (objects met, lit or shadowed, sky cell) for edge bands
+ *       shape (objects met, lit or shadowed, bodies crossed) for edge bands
  *   rl_render_image(rs, o, rgb, sig)          every pixel, OpenMP over tiles;
  *       the result does not depend on the thread count (each pixel is
  *       computed alone, in the same order of operations)
@@ -141,6 +141,7 @@ rl_render_light rl_render_default_light(const rl_view *v, double radius);
 int rl_render_ray_marks(const rl_scene *s, const rl_view *v, double radius, rl_vec3 lo, rl_render_mark *out,
                         int max);
 
+/* cell (may be NULL): an id of the checker cell */
 rl_vec3 rl_render_sky(rl_vec3 dir, int *cell);
 rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render_opts *o, rl_render_tree *tree,
                         uint64_t *sig);
