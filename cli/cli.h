@@ -35,5 +35,6 @@ int rl_cmd_check(int argc, char **argv);
 int rl_cmd_povgen(int argc, char **argv);
 int rl_cmd_compare(int argc, char **argv);
 int rl_cmd_render(int argc, char **argv);   /* cmd_render.c */
+int rl_cmd_forward(int argc, char **argv);  /* cmd_forward.c */
 
 #endif

@@ -18,6 +18,7 @@ static const command commands[] = {
     {"povgen", rl_cmd_povgen, "write the scene as POV-Ray SDL, one pass at a time"},
     {"compare", rl_cmd_compare, "compare POV-Ray's outputs with the solver's predictions"},
     {"render", rl_cmd_render, "draw the scene by backward ray tracing (or one pixel's ray tree)"},
+    {"forward", rl_cmd_forward, "trace rays from the lights: a light map seen from the camera"},
 };
 
 static void usage(FILE *f)
