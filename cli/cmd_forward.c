@@ -31,13 +31,9 @@ int rl_cmd_forward(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     rl_scene *s;
-    if (!cli_load_scene(a.scene, &s))
-        return CLI_EXIT_USAGE;
     rl_render_scene rs;
-    if (!cli_render_setup(s, &a, &rs)) {
-        rl_scene_free(s);
+    if (!cli_render_open(&a, &s, &rs))
         return CLI_EXIT_USAGE;
-    }
     int w = rs.view.w, h = rs.view.h;
     float *rgb = malloc((size_t)w * (size_t)h * 3 * sizeof *rgb);
     rl_forward_opts fo = {a.rays, a.seed, a.ro.depth, a.ro.threshold, a.threads};

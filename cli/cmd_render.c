@@ -126,7 +126,7 @@ static void image_size(const rl_scene *s, const rargs *a, int *w, int *h)
         *h = 1;
 }
 
-bool cli_render_setup(const rl_scene *s, const rargs *a, rl_render_scene *rs)
+static bool setup(const rl_scene *s, const rargs *a, rl_render_scene *rs)
 {
     int w, h;
     image_size(s, a, &w, &h);
@@ -142,6 +142,17 @@ bool cli_render_setup(const rl_scene *s, const rargs *a, rl_render_scene *rs)
         return false;
     }
     return true;
+}
+
+bool cli_render_open(const rargs *a, rl_scene **s, rl_render_scene *rs)
+{
+    if (!cli_load_scene(a->scene, s))
+        return false;
+    if (setup(*s, a, rs))
+        return true;
+    rl_scene_free(*s);
+    *s = NULL;
+    return false;
 }
 
 typedef struct progress {
@@ -222,13 +233,9 @@ int rl_cmd_render(int argc, char **argv)
         return CLI_EXIT_USAGE;
     }
     rl_scene *s;
-    if (!cli_load_scene(a.scene, &s))
-        return CLI_EXIT_USAGE;
     rl_render_scene rs;
-    if (!cli_render_setup(s, &a, &rs)) {
-        rl_scene_free(s);
+    if (!cli_render_open(&a, &s, &rs))
         return CLI_EXIT_USAGE;
-    }
     rc = a.tree ? cli_render_tree(&rs, a.tree, &a.ro, a.json) : render_image(&rs, &a);
     rl_render_release(&rs);
     rl_scene_free(s);

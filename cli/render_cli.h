@@ -3,8 +3,10 @@
  *
  *   cli_render_parse(argc, argv, &a, help)   options; -1 after --help, 2 on
  *                                            a bad one (message printed)
- *   cli_render_setup(s, a, &rs)              povgen's camera at the chosen
- *                                            size, the extent, rl_render_prepare
+ *   cli_render_open(a, &s, &rs)              load the scene; povgen's camera
+ *                                            at the chosen size, the extent,
+ *                                            rl_render_prepare; false (message
+ *                                            printed, nothing to free) on error
  *   cli_render_write_png(path, rgb, w, h, bits)  linear PNG, atomically
  *   cli_render_tree(rs, "X,Y", o, json)      print one pixel's ray tree
  */
@@ -25,7 +27,7 @@ typedef struct rargs {
 } rargs;
 
 int cli_render_parse(int argc, char **argv, rargs *a, const char *help);
-bool cli_render_setup(const rl_scene *s, const rargs *a, rl_render_scene *rs);
+bool cli_render_open(const rargs *a, rl_scene **s, rl_render_scene *rs);
 int cli_render_write_png(const char *path, const float *rgb, int w, int h, int bits);
 int cli_render_tree(const rl_render_scene *rs, const char *at, const rl_render_opts *o, bool json);
 
