@@ -27,19 +27,27 @@ static void prepare(const rl_scene *s, int w, int h, rl_render_scene *rs)
     assert_int_equal(rl_render_prepare(s, &v, lo, hi, rs), RL_OK);
 }
 
-/* The colour of the centre pixel of a 9 x 9 picture, whose ray runs exactly
- * along the camera's axis; its tree goes to *t (48 nodes). */
-static rl_vec3 centre_pixel(const char *text, rl_render_tree *t)
+/* The centre pixel of a 9 x 9 picture from [0 0 10] towards the origin:
+ * its ray runs exactly along the camera's axis (-z). */
+typedef struct centre_px {
+    rl_vec3 c;
+    rl_render_node nodes[48];
+    rl_render_tree t;
+} centre_px;
+
+static void centre_pixel(const char *objects, centre_px *out)
 {
+    char text[2048];
+    snprintf(text, sizeof text, "%scamera { position 0 0 10  look_at 0 0 0  fov 30  size 9 9 }\n", objects);
     rl_scene *s = test_scene(text);
     rl_render_scene rs;
     prepare(s, 9, 9, &rs);
     rl_render_opts o;
     rl_render_opts_default(&o);
-    rl_vec3 c = rl_render_pixel(&rs, 4, 4, &o, t, NULL);
+    out->t = (rl_render_tree){out->nodes, 0, 48};
+    out->c = rl_render_pixel(&rs, 4, 4, &o, &out->t, NULL);
     rl_render_release(&rs);
     rl_scene_free(s);
-    return c;
 }
 
 static void near_rgb(rl_vec3 c, double r, double g, double b)
@@ -53,13 +61,12 @@ static void near_rgb(rl_vec3 c, double r, double g, double b)
 static void test_diffuse_sphere(void **state)
 {
     (void)state;
-    rl_vec3 c = centre_pixel("material m { color 0.6 0.5 0.4  diffuse 0.7 }\n"
-                             "object ball { sphere center 0 0 0 radius 1  material m }\n"
-                             "light lamp { point 0 4 4 }\n"
-                             "camera { position 0 0 10  look_at 0 0 0  fov 30  size 9 9 }\n",
-                             NULL);
+    centre_px p;
+    centre_pixel("material m { color 0.6 0.5 0.4  diffuse 0.7 }\n"
+                 "object ball { sphere center 0 0 0 radius 1  material m }\n"
+                 "light lamp { point 0 4 4 }\n", &p);
     double k = RL_RENDER_AMBIENT + 0.7 * 0.6;
-    near_rgb(c, 0.6 * k, 0.5 * k, 0.4 * k);
+    near_rgb(p.c, 0.6 * k, 0.5 * k, 0.4 * k);
 }
 
 /* A mirror at z = 0 sends the axis ray back to +z, onto the underside of a
@@ -68,19 +75,17 @@ static void test_diffuse_sphere(void **state)
 static void test_mirror_pixel(void **state)
 {
     (void)state;
-    rl_render_node nodes[48];
-    rl_render_tree t = {nodes, 0, 48};
-    rl_vec3 c = centre_pixel("material glass_mirror { color 0.3 0.3 0.3  mirror }\n"
-                             "material red { color 0.9 0.2 0.1  diffuse 0.5 }\n"
-                             "object m { plane point 0 0 0 normal 0 0 1  box -5 -5 -1  5 5 1  material glass_mirror }\n"
-                             "object ball { sphere center 0 0 20 radius 1  material red }\n"
-                             "light lamp { point 0 3 15 }\n"
-                             "camera { position 0 0 10  look_at 0 0 0  fov 30  size 9 9 }\n",
-                             &t);
+    centre_px p;
+    centre_pixel("material glass_mirror { color 0.3 0.3 0.3  mirror }\n"
+                 "material red { color 0.9 0.2 0.1  diffuse 0.5 }\n"
+                 "object m { plane point 0 0 0 normal 0 0 1  box -5 -5 -1  5 5 1  material glass_mirror }\n"
+                 "object ball { sphere center 0 0 20 radius 1  material red }\n"
+                 "light lamp { point 0 3 15 }\n",
+                 &p);
     double k = RL_RENDER_AMBIENT + 0.5 * 0.8;
-    near_rgb(c, 0.9 * k, 0.2 * k, 0.1 * k);
-    assert_int_equal(t.nodes[1].kind, RL_RAY_REFLECTED);
-    assert_true(fabs(t.nodes[1].t - 19) < 1e-12);
+    near_rgb(p.c, 0.9 * k, 0.2 * k, 0.1 * k);
+    assert_int_equal(p.t.nodes[1].kind, RL_RAY_REFLECTED);
+    assert_true(fabs(p.t.nodes[1].t - 19) < 1e-12);
 }
 
 /* Through the centre of a glass ball at normal incidence (no bending),
@@ -90,25 +95,23 @@ static void test_mirror_pixel(void **state)
 static void test_refracted_pixel(void **state)
 {
     (void)state;
-    rl_render_node nodes[48];
-    rl_render_tree t = {nodes, 0, 48};
-    rl_vec3 c = centre_pixel("material glass { color 0.9 0.8 0.7  ior 1.5 }\n"
-                             "material wall { color 0.5 0.6 0.7 }\n"
-                             "object ball { sphere center 0 0 0 radius 1  material glass }\n"
-                             "object w { plane point 0 0 -5 normal 0 0 1  box -20 -20 -6  20 20 -4  material wall }\n"
-                             "light lamp { point 0 8 -1 }\n"
-                             "camera { position 0 0 10  look_at 0 0 0  fov 30  size 9 9 }\n",
-                             &t);
+    centre_px p;
+    centre_pixel("material glass { color 0.9 0.8 0.7  ior 1.5 }\n"
+                 "material wall { color 0.5 0.6 0.7 }\n"
+                 "object ball { sphere center 0 0 0 radius 1  material glass }\n"
+                 "object w { plane point 0 0 -5 normal 0 0 1  box -20 -20 -6  20 20 -4  material wall }\n"
+                 "light lamp { point 0 8 -1 }\n",
+                 &p);
     double k = RL_RENDER_AMBIENT + 0.8 * 4 / sqrt(80);
-    near_rgb(c, 0.81 * 0.5 * k, 0.64 * 0.6 * k, 0.49 * 0.7 * k);
+    near_rgb(p.c, 0.81 * 0.5 * k, 0.64 * 0.6 * k, 0.49 * 0.7 * k);
     /* primary, refracted in, refracted out, then the wall's shadow ray */
-    assert_true(t.n >= 4);
-    assert_int_equal(t.nodes[1].kind, RL_RAY_REFRACTED);
-    assert_int_equal(t.nodes[2].kind, RL_RAY_REFRACTED);
-    assert_true(fabs(t.nodes[1].t - 2) < 1e-9 && fabs(t.nodes[2].t - 4) < 1e-9);
-    assert_int_equal(t.nodes[2].end, RL_END_ABSORBED);
-    assert_int_equal(t.nodes[3].kind, RL_RAY_SHADOW);
-    assert_int_equal(t.nodes[3].end, RL_END_LIGHT);
+    assert_true(p.t.n >= 4);
+    assert_int_equal(p.t.nodes[1].kind, RL_RAY_REFRACTED);
+    assert_int_equal(p.t.nodes[2].kind, RL_RAY_REFRACTED);
+    assert_true(fabs(p.t.nodes[1].t - 2) < 1e-9 && fabs(p.t.nodes[2].t - 4) < 1e-9);
+    assert_int_equal(p.t.nodes[2].end, RL_END_ABSORBED);
+    assert_int_equal(p.t.nodes[3].kind, RL_RAY_SHADOW);
+    assert_int_equal(p.t.nodes[3].end, RL_END_LIGHT);
 }
 
 /* A wall at z = 0 with an opaque ball between its centre and the light:
@@ -116,18 +119,16 @@ static void test_refracted_pixel(void **state)
 static void test_shadowed_pixel(void **state)
 {
     (void)state;
-    rl_render_node nodes[48];
-    rl_render_tree t = {nodes, 0, 48};
-    rl_vec3 c = centre_pixel("material wall { color 0.5 0.6 0.7 }\n"
-                             "object w { plane point 0 0 0 normal 0 0 1  box -20 -20 -1  20 20 1  material wall }\n"
-                             "object ball { sphere center 0 3 4 radius 0.5 }\n"
-                             "light lamp { point 0 6 8 }\n"
-                             "camera { position 0 0 10  look_at 0 0 0  fov 30  size 9 9 }\n",
-                             &t);
+    centre_px p;
+    centre_pixel("material wall { color 0.5 0.6 0.7 }\n"
+                 "object w { plane point 0 0 0 normal 0 0 1  box -20 -20 -1  20 20 1  material wall }\n"
+                 "object ball { sphere center 0 3 4 radius 0.5 }\n"
+                 "light lamp { point 0 6 8 }\n",
+                 &p);
     double k = RL_RENDER_AMBIENT;
-    near_rgb(c, 0.5 * k, 0.6 * k, 0.7 * k);
-    assert_int_equal(t.nodes[1].kind, RL_RAY_SHADOW);
-    assert_int_equal(t.nodes[1].end, RL_END_BLOCKED);
+    near_rgb(p.c, 0.5 * k, 0.6 * k, 0.7 * k);
+    assert_int_equal(p.t.nodes[1].kind, RL_RAY_SHADOW);
+    assert_int_equal(p.t.nodes[1].end, RL_END_BLOCKED);
 }
 
 static rl_scene *load(const char *path)
