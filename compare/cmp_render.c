@@ -71,10 +71,25 @@ static void measure(rcmp *c)
         }
 }
 
-/* The differing pixel's ray tree as evidence; blame POV-Ray when a
- * numeric surface (drawn at picture accuracy) is on the path, else the
- * input: with exact closed forms on both sides the shading formulas are
- * the same, so a difference is a wrong translation. */
+/* The differing pixel's ray tree as evidence.  The primary hit is checked
+ * with the guaranteed (interval) method: when it is certified and a
+ * numeric surface, which POV-Ray draws at picture accuracy (1e-3: hit and
+ * normal move), is on the path, POV-Ray is blamed; with closed forms only,
+ * both sides run the same formulas, so a difference is a wrong translation
+ * (input); an uncertified hit proves nothing (unknown). */
+static rl_blame judge(const rl_render_scene *rs, const rcmp *c, bool numeric, char *why, size_t n)
+{
+    rl_ray ray;
+    rl_hit h;
+    rl_view_ray(&rs->view, c->wx, c->wy, &ray);
+    bool hit = rl_cmp_first_hit(rs->s, ray, "interval", &h);
+    bool certain = !hit || rl_cmp_hit_certain(rs->s, &h);
+    snprintf(why, n, "%s", !certain ? "solver's hit not certified" : numeric ? "numeric surface at picture accuracy"
+                                                                             : "shading differs on closed forms");
+    return !certain ? RL_BLAME_UNKNOWN : numeric ? RL_BLAME_POVRAY : RL_BLAME_INPUT;
+}
+
+/* The tree of the worst pixel, one node at a time, into the evidence. */
 static void arbitrate(const rl_render_scene *rs, const rcmp *c, rl_cmp_result *r)
 {
     rl_render_opts o;
@@ -95,8 +110,9 @@ static void arbitrate(const rl_render_scene *rs, const rcmp *c, rl_cmp_result *r
         n += snprintf(ev + n, sizeof ev - (size_t)n, " %d:%s %s t=%.4g %s;", nd->depth, rl_render_kind_name(nd->kind),
                       obj, nd->t, rl_render_end_name(nd->end));
     }
-    rl_cmp_add_finding(r, "render", -1, c->wx, c->wy, numeric ? RL_BLAME_POVRAY : RL_BLAME_INPUT,
-                       numeric ? "numeric surface at picture accuracy" : "shading differs on closed forms", "%s", ev);
+    char why[64];
+    rl_blame b = judge(rs, c, numeric, why, sizeof why);
+    rl_cmp_add_finding(r, "render", -1, c->wx, c->wy, b, why, "%s", ev);
 }
 
 static rl_status report_images(const rcmp *c, const char *outdir, const char *rel, rl_cmp_result *r, rl_diag *d)
