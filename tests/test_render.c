@@ -271,6 +271,16 @@ static void test_forward_caustic(void **state)
             lit += rgb[3 * (((int)qy + dy) * 80 + (int)qx + dx)] / 25.0;
     if (!(lit > 0 && peak > 3 * lit))
         fail_msg("caustic %g, lit floor %g", peak, lit);
+    /* the light map is the same bytes with one thread and with two */
+    float *one = malloc(80 * 60 * 3 * sizeof *one), *two = malloc(80 * 60 * 3 * sizeof *two);
+    fo.rays = 40000;
+    fo.threads = 1;
+    assert_int_equal(rl_render_forward(&rs, &fo, one, &st), RL_OK);
+    fo.threads = 2;
+    assert_int_equal(rl_render_forward(&rs, &fo, two, &st), RL_OK);
+    assert_memory_equal(one, two, 80 * 60 * 3 * sizeof *one);
+    free(one);
+    free(two);
     free(rgb);
     rl_render_release(&rs);
     rl_scene_free(s);
