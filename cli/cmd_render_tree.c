@@ -55,6 +55,8 @@ int cli_render_tree(const rl_render_scene *rs, const char *at, const rl_render_o
     for (int k = 0; k < t.n; k++)
         if (t.nodes[k].parent < 0)
             print_sub(rs->s, &t, k, json);
+    if (t.n == t.cap)
+        fprintf(stderr, "raylab render: the tree has more than %d rays; the rest are not shown\n", t.cap);
     free(t.nodes);
     return CLI_EXIT_OK;
 }
