@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rl_compare.h"
 #include "rl_povgen.h"
 #include "rl_render.h"
 #include "util.h"
@@ -286,6 +287,77 @@ static void test_forward_caustic(void **state)
     rl_scene_free(s);
 }
 
+/* Partial transmission, partial reflection, emission, a coloured far light
+ * and a near one: every term of the model at once. */
+static const char mixed_scene[] =
+    "material half { color 0.9 0.5 0.3  ior 1.4  transmit 0.5  reflect 0.3  diffuse 0.6 }\n"
+    "material shiny { color 0.2 0.6 0.3  reflect 0.4 }\n"
+    "material wall { color 0.5 0.6 0.7  emission 0.1 0.2 0.05 }\n"
+    "object ball { sphere center 0 0 0 radius 1  material half }\n"
+    "object b2 { sphere center 1.8 0.2 -1 radius 0.7  material shiny }\n"
+    "object w { plane point 0 -1 0 normal 0 1 0  box -20 -2 -20  20 0 20  material wall }\n"
+    "light lamp { point 3 8 4 }\n"
+    "light sun { far -1 -2 -0.5 color 0.4 0.3 0.2 }\n"
+    "camera { position 1 2 8  look_at 0 0 0  fov 40  size 80 60 }\n";
+
+static double check_value(const rl_cmp_result *r, const char *metric)
+{
+    for (int k = 0; k < r->nchecks; k++)
+        if (!strcmp(r->checks[k].pass, "render") && !strcmp(r->checks[k].metric, metric))
+            return r->checks[k].value;
+    fail_msg("no render check %s", metric);
+    return NAN;
+}
+
+/* POV-Ray renders the beauty pass (sed: a change to its SDL, or none);
+ * rl_cmp_render compares raylab's picture with it. */
+static void pov_against_render(const rl_scene *s, const char *sed, rl_cmp_result *r)
+{
+    char dir[] = "/tmp/raylab-test-render-XXXXXX", path[256], cmd[1024];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/b.pov", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    rl_povgen_opts po = {.pass = RL_PASS_BEAUTY};
+    assert_int_equal(rl_povgen_write(f, s, &po, NULL), RL_OK);
+    fclose(f);
+    snprintf(cmd, sizeof cmd,
+             "cd %s && sed -i '%s' b.pov && HOME=%s povray -D -GA -A +FN16 File_Gamma=1.0 +W80 +H60 +Ib.pov +Ob.png "
+             ">b.log 2>&1",
+             dir, sed, dir);
+    assert_int_equal(system(cmd), 0);
+    snprintf(path, sizeof path, "%s/b.png", dir);
+    rl_cmp_result_init(r, "mixed");
+    rl_diag d = {0};
+    assert_int_equal(rl_cmp_render(s, path, NULL, NULL, r, &d), RL_OK);
+    rl_cmp_finish(r);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* POV-Ray's beauty pass and raylab render agree to the quantum off the edge
+ * band; the same comparison FAILs when the SDL's ambient term is changed. */
+static void test_povray_agrees(void **state)
+{
+    (void)state;
+    if (system("povray --version >/dev/null 2>&1") != 0) {
+        printf("  skipped: povray not on PATH\n");
+        skip();
+    }
+    rl_scene *s = test_scene(mixed_scene);
+    rl_cmp_result r;
+    pov_against_render(s, "s/^//", &r);
+    double mean = check_value(&r, "mean abs diff"), off = check_value(&r, "% px > 0.016");
+    if (!(mean < 1.0 / 65535 && off == 0 && r.verdict == RL_PASS))
+        fail_msg("mean %g, %g %% off, verdict %d", mean, off, r.verdict);
+    rl_cmp_result_free(&r);
+    pov_against_render(s, "s/ambient 0.08/ambient 0.2/", &r);
+    assert_true(check_value(&r, "% px > 0.016") > 1);
+    assert_int_equal(r.verdict, RL_FAIL);
+    rl_cmp_result_free(&r);
+    rl_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -293,6 +365,7 @@ int main(void)
         cmocka_unit_test(test_refracted_pixel),   cmocka_unit_test(test_shadowed_pixel),
         cmocka_unit_test(test_tree_example_1_9),  cmocka_unit_test(test_threads_identical),
         cmocka_unit_test(test_energy_never_increases), cmocka_unit_test(test_forward_caustic),
+        cmocka_unit_test(test_povray_agrees),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -170,6 +170,8 @@ static rl_vec3 children(rctx *c, rl_ray r, const rl_hit *h, rl_vec3 n, const rl_
         if (fmin(1.0, fabs(rl_render_grey(fil))) > c->o->threshold) {
             path ch = child(pa, node, RL_RAY_REFRACTED, rl_render_max3(fil), fil);
             double nrel = relative_ior(c->rs->s, &ch, h->obj, lk->ior);
+            if (fabs(nrel - 1) < 1e-10) /* POV-Ray continues the ray: no new level */
+                ch.depth = pa->depth;
             rl_vec3 R;
             if (rl_refract(r.v, n, nrel, &R)) {
                 col = rl_render_mul(fil, trace(c, rl_hit_spawn(h, rl_v3_norm(R)), &ch));
