@@ -59,6 +59,9 @@ static rl_status probes_and_picture(const rl_scene *s, const rl_cmp_inputs *in, 
             rl_cmp_add_check(r, "beauty", "input", 1, 0, 0, 0, 0, "%s: missing", file);
         else if (rl_cmp_beauty(s, file, ph, nph, in->out_dir, in->rel, r, &d) != RL_OK)
             rl_cmp_add_check(r, "beauty", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
+        /* raylab render against the same picture (compare/cmp_render.c) */
+        if (file_exists(file) && rl_cmp_render(s, file, in->out_dir, in->rel, r, &d) != RL_OK)
+            rl_cmp_add_check(r, "render", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
     }
     free(ph);
     return st;
