@@ -1,0 +1,21 @@
+/* curved_impl.h: the multi-start Newton search behind rl_effect_curved.h
+ * (private).  A problem is a residual F(u, v, w) = 0 in three unknowns,
+ * the third (lambda or t) started by a rule at each surface point. */
+#ifndef RL_CURVED_IMPL_H
+#define RL_CURVED_IMPL_H
+
+#include "rl_effect_curved.h"
+
+typedef struct fx_problem {
+    /* F at x = [u v w] with p(u, v) and N = p_u x p_v; false where F is
+     * undefined (off the surface's definition, total internal reflection). */
+    bool (*residual)(const void *data, const double x[3], rl_vec3 p, rl_vec3 N, double F[3]);
+    /* the third unknown's start at surface point p */
+    double (*start)(const void *data, rl_vec3 p, rl_vec3 N);
+    const void *data;
+    rl_vec3 q;                  /* the source point, for the residual's scale */
+} fx_problem;
+
+int fx_solve_all(const rl_fx_surface *s, const fx_problem *pb, const rl_fx_copts *o, rl_fx_csol *out, int max);
+
+#endif
