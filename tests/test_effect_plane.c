@@ -253,37 +253,49 @@ static const double t15_z[4] = {10, 20, -3, 4};   /* columns of Table 1.5 */
 /* The book's table (rows a, columns b): N none, S segment, R ray. */
 static const char t15_kind[4][5] = {"NNRR", "NNRR", "RRNS", "RRSS"};
 
-/* Every sample of ab that has a real shadow lands on the fragment, and the
- * samples reach the fragment's ends (a segment's both ends, a ray's start
+/* Where sample shadow q' falls along fragment f: its parameter s, or NAN
+ * when q' is off the fragment. */
+static double on_fragment(const rl_fragment *f, rl_vec3 p)
+{
+    rl_vec3 D = f->kind == RL_FRAG_RAY ? f->b : rl_v3_sub(f->b, f->a);
+    double len2 = rl_v3_len2(D), s = len2 > 0 ? rl_v3_dot(rl_v3_sub(p, f->a), D) / len2 : 0;
+    double smax = f->kind == RL_FRAG_RAY ? INFINITY : 1;
+    bool on = dist(rl_v3_madd(f->a, D, s), p) <= 1e-9 * (1 + rl_v3_len(p)) && s >= -1e-9 && s <= smax + 1e-9;
+    return on ? s : NAN;
+}
+
+/* Every sample of ab whose shadow is real (want_real) or imaginary (behind
+ * the plane or beyond the light) lands on one of the nf fragments, and the
+ * samples reach each fragment's ends (a segment's both ends, a ray's start
  * and arbitrarily far along it). */
-static void check_against_samples(rl_vec3 a, rl_vec3 b, const rl_fragment *f, const char *what)
+static void check_against_samples(rl_vec3 a, rl_vec3 b, const rl_fragment *f, int nf, bool want_real,
+                                  const char *what)
 {
     const int n = 200001;
-    double far = 0, near_a = INFINITY, near_b = INFINITY;
-    rl_vec3 D = f->kind == RL_FRAG_RAY ? f->b : rl_v3_sub(f->b, f->a);
+    double far[2] = {0, 0}, near_a[2] = {INFINITY, INFINITY}, near_b[2] = {INFINITY, INFINITY};
     for (int k = 1; k < n - 1; k++) {
         rl_fx_shadow sh;
         rl_vec3 q = rl_v3_madd(a, rl_v3_sub(b, a), (double)k / (n - 1));
-        if (!rl_tq_real(rl_shadow_point(&t15_plane, t15_light, q, &sh)))
+        rl_tq_class c = rl_shadow_point(&t15_plane, t15_light, q, &sh);
+        if (c == RL_TQ_PARALLEL || rl_tq_real(c) != want_real)
             continue;
-        if (f->kind == RL_FRAG_NONE)
-            fail_msg("%s: sample %d has a real shadow, the table none", what, k);
-        double s = rl_v3_dot(rl_v3_sub(sh.p, f->a), D) / rl_v3_len2(D);
-        rl_vec3 foot = rl_v3_madd(f->a, D, s);
-        double smax = f->kind == RL_FRAG_RAY ? INFINITY : 1;
-        if (!(dist(foot, sh.p) <= 1e-9 * (1 + rl_v3_len(sh.p)) && s >= -1e-9 && s <= smax + 1e-9))
-            fail_msg("%s: sample %d off the fragment (s = %g)", what, k, s);
-        far = fmax(far, s);
-        near_a = fmin(near_a, dist(sh.p, f->a));
-        near_b = fmin(near_b, dist(sh.p, f->b));
+        int hit = -1;
+        for (int i = 0; i < nf && hit < 0; i++) {
+            double s = on_fragment(&f[i], sh.p);
+            if (s == s) {
+                hit = i;
+                far[i] = fmax(far[i], s);
+                near_a[i] = fmin(near_a[i], dist(sh.p, f[i].a));
+                near_b[i] = fmin(near_b[i], dist(sh.p, f[i].b));
+            }
+        }
+        if (hit < 0)
+            fail_msg("%s: sample %d (%s) is on no fragment of %d", what, k, want_real ? "real" : "imaginary", nf);
     }
-    if (f->kind == RL_FRAG_NONE)
-        return;
-    assert_true(near_a < 1e-3);
-    if (f->kind == RL_FRAG_SEGMENT)
-        assert_true(near_b < 1e-3);
-    else
-        assert_true(far > 1e3);
+    for (int i = 0; i < nf; i++) {
+        if (!(near_a[i] < 1e-3 && (f[i].kind == RL_FRAG_RAY ? far[i] > 1e3 : near_b[i] < 1e-3)))
+            fail_msg("%s: fragment %d (%s) not reached by the samples", what, i, want_real ? "real" : "imaginary");
+    }
 }
 
 static void test_table_1_5(void **state)
@@ -308,7 +320,10 @@ static void test_table_1_5(void **state)
                 fail_msg("%s: kind %d, table %c", what, (int)k, t15_kind[r][c]);
             assert_true(isfinite(f.a.x) && isfinite(f.b.x));
             counts[k]++;
-            check_against_samples(a, b, &f, what);
+            check_against_samples(a, b, &f, k != RL_FRAG_NONE, true, what);
+            rl_fragment im[2];
+            int ni = rl_shadow_segment_imag(&t15_plane, t15_light, a, b, im);
+            check_against_samples(a, b, im, ni, false, what);
         }
     /* "Five cases give no shadow, three a segment, eight a half-infinite ray." */
     assert_int_equal(counts[RL_FRAG_NONE], 5);
