@@ -5,8 +5,10 @@
 #
 # The shadow of a point q is the hit of the ray q + V_q t, V_q = q - L, on
 # the plane (1.144): each vertex's shadow ray below reproduces the book's
-# t_i and p'_i.  The segment table (1.5) and the clipped outline come with
-# the effects module; the `effect` entry states the query for it.
+# t_i and p'_i.  `raylab effect shadow` evaluates the `effect` entry: the
+# four p'_i, the segment shadows of Table 1.5 (three segments, three rays
+# from p'_i along p'_i - p'_3), once per gamma of the book's series (the
+# light moved to gamma L: the shadow shrinks towards the object's size).
 material wall { color 0.9 0.9 0.85 }
 material stone { color 0.8 0.5 0.3 }
 
