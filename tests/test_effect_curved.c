@@ -224,6 +224,61 @@ static void test_refraction_plane_and_ellipsoid(void **state)
     }
 }
 
+/* ---- along an edge: where the image count changes ---- */
+
+/* The mirror 1.12 as a parametric plane: the edge p1 p4 loses its real
+ * image where it crosses the mirror plane, at s = v_1 / (v_1 - v_4) = 4/7. */
+static void test_edge_break_at_plane_crossing(void **state)
+{
+    (void)state;
+    plane_ctx pc = {{0, 0, 2}, {1, 0, -2}, {0, 3, -2}};
+    rl_fx_surface s = {plane_eval, &pc, -20, 20, -20, 20, 0, 0};
+    rl_fx_query qr = {RL_FX_CMIRROR, &s, {false, {1, 1, 2.8284271247461903}}, 1, {4, 4, 0, 0}};
+    rl_fx_break br[4];
+    int n = rl_fx_edge_breaks(&qr, rl_v3(2, 2, -2), rl_v3(1, 0, -1), 21, 0, br, 4);
+    assert_int_equal(n, 1);
+    assert_true(br[0].before == 1 && br[0].after == 0);
+    assert_true(br[0].s1 - br[0].s0 <= 1e-9 && br[0].s0 <= 4.0 / 7 + 1e-12 && br[0].s1 >= 4.0 / 7 - 1e-12);
+    assert_int_equal(rl_fx_edge_breaks(&qr, rl_v3(2, 2, -2), rl_v3(1, 3, 1), 21, 0, br, 4), 0);
+}
+
+/* A shadow on the ellipsoid under a far light along -y ends where the
+ * light rays graze it: x = a = 2 on the edge from [0 5 0] to [3 5 0]. */
+static void test_edge_break_shadow_tangent(void **state)
+{
+    (void)state;
+    ell_ctx e = {2, 3, 2};
+    rl_fx_surface s = ellipsoid(&e);
+    rl_fx_query qr = {RL_FX_CSHADOW, &s, {true, {0, 1, 0}}, 1, {0, 0, 0, 0}};
+    rl_fx_break br[4];
+    int n = rl_fx_edge_breaks(&qr, rl_v3(0, 5, 0.5), rl_v3(3, 5, 0.5), 16, 0, br, 4);
+    assert_int_equal(n, 1);
+    assert_true(br[0].before == 1 && br[0].after == 0);
+    /* the grazing point: (x/2)^2 + (0.5/2)^2 = 1 */
+    double s_true = 2 * sqrt(1 - 0.0625) / 3;
+    assert_true(br[0].s1 - br[0].s0 <= 1e-9 && br[0].s0 <= s_true && br[0].s1 >= s_true);
+}
+
+/* Example 1.13's edge p1 p2: no image near p1, one further on. */
+static void test_edge_break_refraction_1_13(void **state)
+{
+    (void)state;
+    ell_ctx e = {2, 3, 2};
+    rl_fx_surface s = ellipsoid(&e);
+    rl_fx_query qr = {RL_FX_CREFRACT, &s, {false, {4, 4, 16}}, 1.6, {24, 24, 0, 0}};
+    rl_fx_break br[8];
+    rl_vec3 p1 = {-1, 2, -1}, p2 = {1, 2, 1};
+    int n = rl_fx_edge_breaks(&qr, p1, p2, 50, 0, br, 8);
+    assert_true(n >= 1);
+    assert_true(br[0].before == 0 && br[0].after >= 1 && br[0].s1 - br[0].s0 <= 1e-9);
+    /* either side of the bracket, the counts it claims */
+    rl_fx_csol sol[RL_FX_MAX_CSOL];
+    int k = rl_fx_query_point(&qr, rl_v3_madd(p1, rl_v3_sub(p2, p1), br[0].s0), sol, RL_FX_MAX_CSOL), real = 0;
+    for (int i = 0; i < k; i++)
+        real += sol[i].real;
+    assert_int_equal(real, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -231,6 +286,9 @@ int main(void)
         cmocka_unit_test(test_mirror_ellipsoid),
         cmocka_unit_test(test_shadow_ellipsoid),
         cmocka_unit_test(test_refraction_plane_and_ellipsoid),
+        cmocka_unit_test(test_edge_break_at_plane_crossing),
+        cmocka_unit_test(test_edge_break_shadow_tangent),
+        cmocka_unit_test(test_edge_break_refraction_1_13),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -22,8 +22,10 @@ static double wrap(double x, double lo, double period)
     return period > 0 ? lo + fmod(fmod(x - lo, period) + period, period) : x;
 }
 
-/* |F| / scale at x, with the point and normal; false where undefined. */
-static bool eval(const run *r, const double x[3], double F[3], rl_fx_csol *sol)
+/* F at x and sol with its point, normal and |F| / scale; *fn (may be
+ * NULL) gets the unscaled |F|, which the line search compares: a scaled
+ * residual would reward running off to large |p|.  False where undefined. */
+static bool eval(const run *r, const double x[3], double F[3], rl_fx_csol *sol, double *fn)
 {
     rl_vec3 p, pu, pv;
     if (!r->s->eval(r->s->ctx, x[0], x[1], &p, &pu, &pv))
@@ -34,6 +36,8 @@ static bool eval(const run *r, const double x[3], double F[3], rl_fx_csol *sol)
     double f = sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]);
     if (!isfinite(f))
         return false;
+    if (fn)
+        *fn = f;
     sol->u = x[0], sol->v = x[1], sol->lambda = x[2];
     sol->p = p, sol->N = N;
     sol->residual = f / (1 + rl_v3_len(p) + rl_v3_len(r->pb->q));
@@ -51,7 +55,7 @@ static bool jacobian(const run *r, const double x[3], double J[9])
         rl_fx_csol tmp;
         memcpy(xp, x, sizeof xp), memcpy(xm, x, sizeof xm);
         xp[j] += h[j], xm[j] -= h[j];
-        if (!eval(r, xp, Fp, &tmp) || !eval(r, xm, Fm, &tmp))
+        if (!eval(r, xp, Fp, &tmp, NULL) || !eval(r, xm, Fm, &tmp, NULL))
             return false;
         for (int i = 0; i < 3; i++)
             J[3 * i + j] = (Fp[i] - Fm[i]) / (2 * h[j]);
@@ -67,20 +71,21 @@ static bool in_domain(const rl_fx_surface *s, const double x[3])
 }
 
 /* One damped Newton step: halve it until the residual falls. */
-static bool step(const run *r, double x[3], const double F[3], rl_fx_csol *sol)
+static bool step(const run *r, double x[3], double F[3], rl_fx_csol *sol, double *fn)
 {
     double J[9], dx[3], b[3] = {-F[0], -F[1], -F[2]};
     if (!jacobian(r, x, J) || rl_solve3(J, b, dx, NULL) != RL_OK)
         return false;
-    double f0 = sol->residual;
     for (double a = 1; a > 1e-3; a /= 2) {
         double y[3] = {x[0] + a * dx[0], x[1] + a * dx[1], x[2] + a * dx[2]}, G[3];
         y[0] = wrap(y[0], r->s->umin, r->s->uperiod);
         y[1] = wrap(y[1], r->s->vmin, r->s->vperiod);
         rl_fx_csol t;
-        if (eval(r, y, G, &t) && t.residual < f0) {
+        double g;
+        if (eval(r, y, G, &t, &g) && g < *fn) {
             memcpy(x, y, sizeof y);
-            *sol = t;
+            memcpy(F, G, sizeof G);
+            *sol = t, *fn = g;
             return true;
         }
     }
@@ -89,14 +94,12 @@ static bool step(const run *r, double x[3], const double F[3], rl_fx_csol *sol)
 
 static bool newton(const run *r, double x[3], rl_fx_csol *sol)
 {
-    double F[3];
-    if (!eval(r, x, F, sol))
+    double F[3], fn;
+    if (!eval(r, x, F, sol, &fn))
         return false;
-    for (int it = 0; it < r->max_iter && sol->residual > r->tol; it++) {
-        if (!step(r, x, F, sol))
+    for (int it = 0; it < r->max_iter && sol->residual > r->tol; it++)
+        if (!step(r, x, F, sol, &fn))
             return false;
-        eval(r, x, F, sol);
-    }
     return sol->residual <= r->tol && in_domain(r->s, x);
 }
 

@@ -18,7 +18,20 @@
  *       line q + V_q t meets the surface, lambda = t, sorted by t; the shadow
  *       is the first with t > 0 (section 2)
  *
- * Each returns how many solutions it found (real and imaginary: real =
+ * Along an edge (SPEC 5's quality algorithm: the object as points, refined
+ * where a fragment breaks):
+ *   rl_fx_query_point(qr, q, out, max)   the query's effect at one point
+ *       (one of the three above, chosen by qr->kind)
+ *   rl_fx_edge_breaks(qr, a, b, npts, stol, out, max)  the edge ab as npts
+ *       points s = j / (npts - 1); wherever the number of real images
+ *       changes between neighbours, bisection on s locates the change to
+ *       stol (<= 0: 1e-9); out gets the bracket [s0, s1] and the counts on
+ *       either side, in increasing s.  One change is located per sampling
+ *       interval (more points find more).  A shadow counts 0 or 1 (the first
+ *       hit casts it).  Returns the count, -1 when more than max or a
+ *       point's solutions overflow RL_FX_MAX_CSOL.
+ *
+ * Each of the three point functions returns how many solutions it found (real and imaginary: real =
  * lambda >= 0), or -1 when there were more than max.  Every solution has a
  * residual below opts->tol relative to the problem's size (default 1e-12);
  * duplicates (the same point and lambda from several starts) are merged.
@@ -55,11 +68,33 @@ typedef struct rl_fx_csol {
     bool real;                  /* lambda >= 0 */
 } rl_fx_csol;
 
+#define RL_FX_MAX_CSOL 64
+
+typedef enum rl_fx_ckind { RL_FX_CMIRROR, RL_FX_CREFRACT, RL_FX_CSHADOW } rl_fx_ckind;
+
+typedef struct rl_fx_query {
+    rl_fx_ckind kind;
+    const rl_fx_surface *surf;
+    rl_fx_source src;           /* observer (mirror, refraction) or light (shadow) */
+    double n;                   /* refraction: n1 / n2 */
+    rl_fx_copts opts;
+} rl_fx_query;
+
+/* A change of the real image count along an edge, inside [s0, s1]. */
+typedef struct rl_fx_break {
+    double s0, s1;
+    int before, after;          /* real images at s0 and at s1 */
+} rl_fx_break;
+
 int rl_fx_mirror_curved(const rl_fx_surface *s, rl_fx_source obs, rl_vec3 q, const rl_fx_copts *o,
                         rl_fx_csol *out, int max);
 int rl_fx_refract_curved(const rl_fx_surface *s, double n, rl_fx_source obs, rl_vec3 q, const rl_fx_copts *o,
                          rl_fx_csol *out, int max);
 int rl_fx_shadow_curved(const rl_fx_surface *s, rl_fx_source light, rl_vec3 q, const rl_fx_copts *o,
                         rl_fx_csol *out, int max);
+
+int rl_fx_query_point(const rl_fx_query *qr, rl_vec3 q, rl_fx_csol *out, int max);
+int rl_fx_edge_breaks(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, int npts, double stol, rl_fx_break *out,
+                      int max);
 
 #endif
