@@ -146,6 +146,17 @@ static void test_svg_files(void **state)
     assert_int_equal(run(args), 0);
     assert_true(exists("m-image-1.svg") && exists("m-image-2.svg") && exists("m-image-3.svg"));
     assert_false(exists("m.svg"));
+    char path[700], svg[1 << 15];
+    snprintf(path, sizeof path, "%s/m-image-1.svg", dir);
+    FILE *f = fopen(path, "r");
+    size_t n = fread(svg, 1, sizeof svg - 1, f);
+    svg[n] = 0;
+    fclose(f);
+    /* the mirror outline, the object's edges, clipped image and dashed imaginary parts */
+    assert_non_null(strstr(svg, "<polygon"));
+    assert_non_null(strstr(svg, "stroke=\"#808080\""));
+    assert_non_null(strstr(svg, "stroke-dasharray"));
+    assert_non_null(strstr(svg, "</svg>\n"));
     /* an unwritable place: exit 2, nothing on stdout */
     snprintf(args, sizeof args, "effect mirror scenes/example-1.12.rl --svg %s/no/such/dir/m.svg", dir);
     assert_int_equal(run(args), 2);

@@ -242,6 +242,49 @@ static void test_example_1_12_gamma(void **state)
     }
 }
 
+/* Does the line of sight from near observer S through x meet the mirror
+ * polygon?  In 3D, without the picture plane. */
+static bool seen_in_mirror(rl_vec3 S, rl_vec3 x, const rl_vec3 *poly, int n)
+{
+    rl_vec3 N = rl_v3_cross(e112_m.V, e112_m.W), D = rl_v3_sub(x, S);
+    double t = rl_v3_dot(rl_v3_sub(e112_m.p0, S), N) / rl_v3_dot(D, N);
+    return rl_polygon_contains(poly, n, N, rl_v3_madd(S, D, t));
+}
+
+/* The image segments clipped by the projected mirror (the scene's
+ * parallelogram): inside each piece the line of sight meets the mirror,
+ * just outside its ends (within the segment) it does not. */
+static void test_example_1_12_clip_by_mirror(void **state)
+{
+    (void)state;
+    const rl_vec3 poly[4] = {{1, 0, 0}, {0, 3, 0}, {-1, 3, 2}, {0, 0, 2}};
+    rl_fx_picture xy = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    rl_fx_source S = {false, {1, 1, sqrt(8)}};
+    static const int edges[6][2] = {{0, 1}, {0, 2}, {1, 2}, {0, 3}, {1, 3}, {2, 3}};
+    int total = 0;
+    for (int k = 0; k < 6; k++) {
+        rl_fragment img;
+        rl_piece pc[4];
+        assert_int_equal(rl_mirror_segment(&e112_m, S, e112_p[edges[k][0]], e112_p[edges[k][1]], &img),
+                         RL_FRAG_SEGMENT);
+        int n = rl_mirror_clip(poly, 4, S, &xy, &img, pc, 4);
+        assert_true(n >= 0);
+        for (int i = 0; i < n; i++) {
+            /* picture points lie on their lines of sight, so the 3D test
+             * applies to them directly */
+            rl_vec3 a = pc[i].a, b = pc[i].b, u = rl_v3_scale(rl_v3_sub(b, a), 1e-6 / rl_v3_len(rl_v3_sub(b, a)));
+            assert_true(seen_in_mirror(S.pos, rl_v3_scale(rl_v3_add(a, b), 0.5), poly, 4));
+            if (pc[i].s0 > 0)
+                assert_false(seen_in_mirror(S.pos, rl_v3_sub(a, u), poly, 4));
+            if (pc[i].s1 < 1)
+                assert_false(seen_in_mirror(S.pos, rl_v3_add(b, u), poly, 4));
+        }
+        total += n;
+    }
+    /* p0_1 d14's image lies outside the mirror's view; the rest is seen */
+    assert_true(total >= 4 && total <= 5);
+}
+
 /* ---- Table 1.5: all 16 cases ---- */
 
 /* Plane z = 0, light [0 0 10]: t_q = z / (10 - z), so a point's class is
@@ -725,6 +768,7 @@ int main(void)
         cmocka_unit_test(test_example_1_12_points),
         cmocka_unit_test(test_example_1_12_segments),
         cmocka_unit_test(test_example_1_12_gamma),
+        cmocka_unit_test(test_example_1_12_clip_by_mirror),
         cmocka_unit_test(test_table_1_5),
         cmocka_unit_test(test_shadow_edge_cases),
         cmocka_unit_test(test_mirror_exact_vs_geometric),
