@@ -1,0 +1,100 @@
+/* rl_effect_curved.h: optical effects of a point on a curved surface, found
+ * numerically (SPEC 5, 5.1 to 5.3), against a small callback interface of
+ * the surface, not against the scene's surface kinds (not wired into them
+ * yet).
+ *
+ * The surface: p(u, v) with its partials over a box domain, optionally
+ * periodic in u and/or v (parameters are wrapped as 1.139 says).  Normal
+ * N = p_u x p_v (1.61b).
+ *
+ *   rl_fx_mirror_curved(surf, S, q, opts, out, max)   every (u, v, lambda)
+ *       with p(u,v) - q = M - 2 (M o N^) N^, M = lambda S_p (1.146b, 1.147)
+ *   rl_fx_refract_curved(surf, n, S, q, opts, out, max)   every solution of
+ *       n^2 (p - q) = R + (sgn(R o N^) sqrt(n^2 |R|^2 - |R x N^|^2) - R o N^) N^,
+ *       R = lambda S_p (1.151b, 1.152), n = n1 / n2 (object side over the
+ *       observer's); the square root exists exactly where there is no
+ *       total internal reflection (1.153), so none is reported
+ *   rl_fx_shadow_curved(surf, L, q, opts, out, max)   every point where the
+ *       line q + V_q t meets the surface, lambda = t, sorted by t; the shadow
+ *       is the first with t > 0 (section 2)
+ *
+ * Along an edge (SPEC 5's quality algorithm: the object as points, refined
+ * where a fragment breaks):
+ *   rl_fx_query_point(qr, q, out, max)   the query's effect at one point
+ *       (one of the three above, chosen by qr->kind)
+ *   rl_fx_edge_breaks(qr, a, b, npts, stol, out, max)  the edge ab as npts
+ *       points s = j / (npts - 1); wherever the number of real images
+ *       changes between neighbours, bisection on s locates the change to
+ *       stol (<= 0: 1e-9); out gets the bracket [s0, s1] and the counts on
+ *       either side, in increasing s.  One change is located per sampling
+ *       interval (more points find more).  A shadow counts 0 or 1 (the first
+ *       hit casts it).  Returns the count, -1 when more than max or a
+ *       point's solutions overflow RL_FX_MAX_CSOL.
+ *
+ * Each of the three point functions returns how many solutions it found (real and imaginary: real =
+ * lambda >= 0), or -1 when there were more than max.  Every solution has a
+ * residual below opts->tol relative to the problem's size (default 1e-12);
+ * duplicates (the same point and lambda from several starts) are merged.
+ * The search is Newton's method on the 3 unknowns from an nu x nv grid of
+ * starts over the domain (default 16 x 16), lambda started by least squares;
+ * it is local, so a solution whose basin holds no start can be missed:
+ * completeness is not certified here.
+ */
+#ifndef RL_EFFECT_CURVED_H
+#define RL_EFFECT_CURVED_H
+
+#include <stdbool.h>
+
+#include "rl_effect_plane.h"
+
+typedef struct rl_fx_surface {
+    /* p(u, v) and its partials; false where the surface is undefined */
+    bool (*eval)(void *ctx, double u, double v, rl_vec3 *p, rl_vec3 *pu, rl_vec3 *pv);
+    void *ctx;
+    double umin, umax, vmin, vmax;
+    double uperiod, vperiod;    /* 0: not periodic */
+} rl_fx_surface;
+
+typedef struct rl_fx_copts {
+    int nu, nv;                 /* start grid; 0: 16 */
+    int max_iter;               /* Newton steps per start; 0: 60 */
+    double tol;                 /* relative residual; 0: 1e-12 */
+} rl_fx_copts;
+
+typedef struct rl_fx_csol {
+    double u, v, lambda;
+    rl_vec3 p, N;               /* the surface point and its normal p_u x p_v */
+    double residual;            /* |F| / scale */
+    bool real;                  /* lambda >= 0 */
+} rl_fx_csol;
+
+#define RL_FX_MAX_CSOL 64
+
+typedef enum rl_fx_ckind { RL_FX_CMIRROR, RL_FX_CREFRACT, RL_FX_CSHADOW } rl_fx_ckind;
+
+typedef struct rl_fx_query {
+    rl_fx_ckind kind;
+    const rl_fx_surface *surf;
+    rl_fx_source src;           /* observer (mirror, refraction) or light (shadow) */
+    double n;                   /* refraction: n1 / n2 */
+    rl_fx_copts opts;
+} rl_fx_query;
+
+/* A change of the real image count along an edge, inside [s0, s1]. */
+typedef struct rl_fx_break {
+    double s0, s1;
+    int before, after;          /* real images at s0 and at s1 */
+} rl_fx_break;
+
+int rl_fx_mirror_curved(const rl_fx_surface *s, rl_fx_source obs, rl_vec3 q, const rl_fx_copts *o,
+                        rl_fx_csol *out, int max);
+int rl_fx_refract_curved(const rl_fx_surface *s, double n, rl_fx_source obs, rl_vec3 q, const rl_fx_copts *o,
+                         rl_fx_csol *out, int max);
+int rl_fx_shadow_curved(const rl_fx_surface *s, rl_fx_source light, rl_vec3 q, const rl_fx_copts *o,
+                        rl_fx_csol *out, int max);
+
+int rl_fx_query_point(const rl_fx_query *qr, rl_vec3 q, rl_fx_csol *out, int max);
+int rl_fx_edge_breaks(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, int npts, double stol, rl_fx_break *out,
+                      int max);
+
+#endif
