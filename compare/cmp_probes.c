@@ -139,155 +139,205 @@ typedef struct ray_eval {
 
 /* Settle a disagreement on ray i (docs/validate.md, attribution rules).
  * Returns the blame, and appends the finding with its evidence. */
-static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl_pov_hit *pov, rl_cmp_result *r)
-{
-    rl_ray ray = scene_ray(s, i);
-    /* 0. The independent arbiter (cmp_arbiter.h) first: a root proven
-     * before the solver's first hit makes the solver wrong, whatever the
-     * interval method below says (that is the solver's own code). */
-    char ev_arb[RL_CMP_TEXT];
-    if (rl_arb_judge(s, ray, RL_POV_MIN_ISECT_DEPTH / rl_v3_len(ray.v), ev->sol_hit ? &ev->hs : NULL, pov, ev_arb,
-                     sizeof ev_arb)) {
-        rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_SOLVER, "a proven root before the solver's hit", "%s", ev_arb);
-        return RL_BLAME_SOLVER;
-    }
-    rl_hit hc;
-    bool cert_hit = rl_cmp_first_hit(s, ray, rl_method_default(), &hc);
-    bool cert_sure = !cert_hit || rl_cmp_hit_certain(s, &hc);
+/* One probe disagreement being settled. */
+typedef struct probe_case {
+    const rl_scene *s;
+    int i;
+    rl_ray ray;
+    const ray_eval *ev;
+    const rl_pov_hit *pov;
+    rl_hit hc;              /* the interval method's first hit */
+    bool cert_hit;
     char ev_sol[160], ev_cert[200], ev_pov[1024];
-    const rl_hit *hs = &ev->hs;
+    const char *what;
+    bool later_root;        /* POV-Ray's point is a later root of the line */
+    bool off_root;          /* POV-Ray's point is farther from every root than its accuracy */
+    int kobj;               /* the object the blame is about */
+} probe_case;
+
+/* Steps 0 and 1: is the solver's answer right?  The independent arbiter
+ * (cmp_arbiter.h) first: a root proven before the solver's first hit makes
+ * the solver wrong, whatever the interval method says (that is the
+ * solver's own code).  Returns true when the blame is settled in *b. */
+static bool judge_solver(probe_case *c, rl_cmp_result *r, rl_blame *b)
+{
+    const rl_scene *s = c->s;
+    const ray_eval *ev = c->ev;
+    char ev_arb[RL_CMP_TEXT];
+    if (rl_arb_judge(s, c->ray, RL_POV_MIN_ISECT_DEPTH / rl_v3_len(c->ray.v), ev->sol_hit ? &ev->hs : NULL, c->pov,
+                     ev_arb, sizeof ev_arb)) {
+        rl_cmp_add_finding(r, "probes", c->i, -1, -1, RL_BLAME_SOLVER, "a proven root before the solver's hit", "%s",
+                           ev_arb);
+        *b = RL_BLAME_SOLVER;
+        return true;
+    }
+    c->cert_hit = rl_cmp_first_hit(s, c->ray, rl_method_default(), &c->hc);
+    bool cert_sure = !c->cert_hit || rl_cmp_hit_certain(s, &c->hc);
+    const rl_hit *hs = &ev->hs, *hc = &c->hc;
     if (ev->sol_hit)
-        snprintf(ev_sol, sizeof ev_sol, "solver: %s at t=%.9g [%.9g %.9g %.9g] (err %.2g)",
+        snprintf(c->ev_sol, sizeof c->ev_sol, "solver: %s at t=%.9g [%.9g %.9g %.9g] (err %.2g)",
                  s->objects[hs->obj].name, hs->t, hs->p.x, hs->p.y, hs->p.z, hs->err);
     else
-        snprintf(ev_sol, sizeof ev_sol, "solver: miss");
-    if (cert_hit)
-        snprintf(ev_cert, sizeof ev_cert, "interval method: %s at t=%.9g (err %.2g, %s)", s->objects[hc.obj].name,
-                 hc.t, hc.err_t, rl_cmp_hit_certain(s, &hc) ? "certified" : "NOT certified");
+        snprintf(c->ev_sol, sizeof c->ev_sol, "solver: miss");
+    if (c->cert_hit)
+        snprintf(c->ev_cert, sizeof c->ev_cert, "interval method: %s at t=%.9g (err %.2g, %s)",
+                 s->objects[hc->obj].name, hc->t, hc->err_t, rl_cmp_hit_certain(s, hc) ? "certified" : "NOT certified");
     else
-        snprintf(ev_cert, sizeof ev_cert, "interval method: no root in the bounds (certified miss)");
-
-    /* 1. Is the solver's answer the guaranteed one? */
-    bool solver_right = cert_sure && ev->sol_hit == cert_hit &&
-                        (!cert_hit || (hs->obj == hc.obj && fabs(hs->t - hc.t) * rl_v3_len(ray.v) <=
-                                                                 hs->err + hc.err + ev->tol));
+        snprintf(c->ev_cert, sizeof c->ev_cert, "interval method: no root in the bounds (certified miss)");
+    bool solver_right = cert_sure && ev->sol_hit == c->cert_hit &&
+                        (!c->cert_hit || (hs->obj == hc->obj && fabs(hs->t - hc->t) * rl_v3_len(c->ray.v) <=
+                                                                     hs->err + hc->err + ev->tol));
     if (!cert_sure) {
-        rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_UNKNOWN, "no certified answer",
-                           "%s; %s; POV-Ray: %s", ev_sol, ev_cert, pov->hit ? "hit" : "miss");
-        return RL_BLAME_UNKNOWN;
+        rl_cmp_add_finding(r, "probes", c->i, -1, -1, RL_BLAME_UNKNOWN, "no certified answer", "%s; %s; POV-Ray: %s",
+                           c->ev_sol, c->ev_cert, c->pov->hit ? "hit" : "miss");
+        *b = RL_BLAME_UNKNOWN;
+        return true;
     }
     if (!solver_right) {
-        rl_cmp_add_finding(r, "probes", i, -1, -1, RL_BLAME_SOLVER, "the solver's first hit is not the certified one",
-                           "%s; %s", ev_sol, ev_cert);
-        return RL_BLAME_SOLVER;
+        rl_cmp_add_finding(r, "probes", c->i, -1, -1, RL_BLAME_SOLVER,
+                           "the solver's first hit is not the certified one", "%s; %s", c->ev_sol, c->ev_cert);
+        *b = RL_BLAME_SOLVER;
+        return true;
     }
+    return false;
+}
 
-    /* 2. The solver is right: what did POV-Ray return, by the equations? */
-    const char *what;
-    bool later_root = false;   /* POV-Ray's point is a later root of the line */
-    bool off_root = false;     /* POV-Ray's point is farther from every root than its accuracy */
-    int kobj = cert_hit ? hc.obj : -1;
-    rl_hit roots[RL_MAX_HITS];
-    int nr = rl_cmp_line_roots(s, ray, roots, RL_MAX_HITS);
-    if (!pov->hit) {
-        what = "missed a certified hit";
-        snprintf(ev_pov, sizeof ev_pov, "POV-Ray: miss; %s", ev_cert);
+/* The root of the line nearest to parameter tp, or -1. */
+static int nearest_root(const rl_hit *roots, int nr, double tp, double vlen, double *dist)
+{
+    int best = -1;
+    *dist = INFINITY;
+    for (int k = 0; k < nr; k++) {
+        double dd = fabs(roots[k].t - tp) * vlen;
+        if (dd < *dist) {
+            *dist = dd;
+            best = k;
+        }
+    }
+    return best;
+}
+
+/* Step 2, the solver being right: what did POV-Ray's hit return, by the
+ * surface's equations? */
+static void describe_pov_hit(probe_case *c, const rl_hit *roots, int nr)
+{
+    const rl_scene *s = c->s;
+    const rl_pov_hit *pov = c->pov;
+    const rl_hit *hc = &c->hc;
+    double off, tp = ray_param(c->ray, pov->p, &off), bd;
+    int best = nearest_root(roots, nr, tp, rl_v3_len(c->ray.v), &bd);
+    char res[160] = "";
+    int rk = best >= 0 ? roots[best].obj : c->kobj;
+    double f, dist;
+    if (rk >= 0 && rl_cmp_residual(&s->objects[rk], pov->p, &f, &dist))
+        snprintf(res, sizeof res, "; f(POV point) on %s = %.3g, distance to the surface %.3g", s->objects[rk].name,
+                 f, dist);
+    double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, c->ray, &roots[best]) + roots[best].err : 0;
+    bool first = best >= 0 && c->cert_hit && roots[best].obj == hc->obj &&
+                 fabs(roots[best].t - hc->t) <= hc->err_t + roots[best].err_t;
+    c->off_root = bd > tol_k + off;
+    if (first && c->off_root) {
+        c->what = "returned the first hit beyond its accuracy";
+        snprintf(c->ev_pov, sizeof c->ev_pov,
+                 "POV-Ray: t=%.9g [%.9g %.9g %.9g]%s; the certified first root t=%.9g is %.3g away "
+                 "(allowed %.2g by its accuracy)",
+                 tp, pov->p.x, pov->p.y, pov->p.z, res, hc->t, bd, tol_k);
+    } else if (best < 0 || c->off_root) {
+        c->what = "returned a point on no solution";
+        snprintf(c->ev_pov, sizeof c->ev_pov,
+                 "POV-Ray: t=%.9g [%.9g %.9g %.9g], off the ray by %.2g%s; nearest root on the line "
+                 "t=%.9g is %.3g away (allowed %.2g); %s",
+                 tp, pov->p.x, pov->p.y, pov->p.z, off, res, best >= 0 ? roots[best].t : NAN, bd, tol_k, c->ev_cert);
+    } else if (roots[best].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND)) {
+        c->what = "returned a root outside the bounds";
+        snprintf(c->ev_pov, sizeof c->ev_pov, "POV-Ray: t=%.9g, the root t=%.9g of %s is %s%s; %s", tp, roots[best].t,
+                 s->objects[roots[best].obj].name,
+                 roots[best].flags & RL_HIT_BEHIND ? "behind the ray's start" : "outside its bounds", res, c->ev_cert);
     } else {
-        double off, tp = ray_param(ray, pov->p, &off);
-        /* nearest root on the line, and which object POV-Ray's point lies on */
-        int best = -1;
-        double bd = INFINITY;
-        for (int k = 0; k < nr; k++) {
-            double dd = fabs(roots[k].t - tp) * rl_v3_len(ray.v);
-            if (dd < bd) {
-                bd = dd;
-                best = k;
-            }
-        }
-        char res[160] = "";
-        int rk = best >= 0 ? roots[best].obj : kobj;
-        double f, dist;
-        if (rk >= 0 && rl_cmp_residual(&s->objects[rk], pov->p, &f, &dist))
-            snprintf(res, sizeof res, "; f(POV point) on %s = %.3g, distance to the surface %.3g",
-                     s->objects[rk].name, f, dist);
-        double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, ray, &roots[best]) + roots[best].err : 0;
-        bool first = best >= 0 && cert_hit && roots[best].obj == hc.obj && fabs(roots[best].t - hc.t) <= hc.err_t + roots[best].err_t;
-        off_root = bd > tol_k + off;
-        if (first && bd > tol_k + off) {
-            what = "returned the first hit beyond its accuracy";
-            snprintf(ev_pov, sizeof ev_pov,
-                     "POV-Ray: t=%.9g [%.9g %.9g %.9g]%s; the certified first root t=%.9g is %.3g away "
-                     "(allowed %.2g by its accuracy)",
-                     tp, pov->p.x, pov->p.y, pov->p.z, res, hc.t, bd, tol_k);
-        } else if (best < 0 || bd > tol_k + off) {
-            what = "returned a point on no solution";
-            snprintf(ev_pov, sizeof ev_pov,
-                     "POV-Ray: t=%.9g [%.9g %.9g %.9g], off the ray by %.2g%s; nearest root on the line "
-                     "t=%.9g is %.3g away (allowed %.2g); %s",
-                     tp, pov->p.x, pov->p.y, pov->p.z, off, res, best >= 0 ? roots[best].t : NAN, bd, tol_k, ev_cert);
-        } else if (roots[best].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND)) {
-            what = "returned a root outside the bounds";
-            snprintf(ev_pov, sizeof ev_pov, "POV-Ray: t=%.9g, the root t=%.9g of %s is %s%s; %s", tp,
-                     roots[best].t, s->objects[roots[best].obj].name,
-                     roots[best].flags & RL_HIT_BEHIND ? "behind the ray's start" : "outside its bounds", res,
-                     ev_cert);
-        } else {
-            later_root = cert_hit && tp > hc.t;
-            what = later_root ? "skipped the first hit" : "returned another root";
-            int rank = 0;
-            for (int k = 0; k <= best; k++)
-                rank += !(roots[k].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND));
-            snprintf(ev_pov, sizeof ev_pov, "POV-Ray: t=%.9g = valid root #%d on %s%s; %s (the certified root POV-Ray skipped)",
-                     tp, rank, s->objects[roots[best].obj].name, res, ev_cert);
-        }
-        if (kobj < 0)
-            kobj = rk;
+        c->later_root = c->cert_hit && tp > hc->t;
+        c->what = c->later_root ? "skipped the first hit" : "returned another root";
+        int rank = 0;
+        for (int k = 0; k <= best; k++)
+            rank += !(roots[k].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND));
+        snprintf(c->ev_pov, sizeof c->ev_pov,
+                 "POV-Ray: t=%.9g = valid root #%d on %s%s; %s (the certified root POV-Ray skipped)", tp, rank,
+                 s->objects[roots[best].obj].name, res, c->ev_cert);
     }
+    if (c->kobj < 0)
+        c->kobj = rk;
+}
 
-    /* 3. Does a known POV-Ray failure explain it?  Numeric objects (its
-     * isosurface and parametric are not guaranteed), or a quadric tangent
-     * within the rounding of POV-Ray's discriminant.  Otherwise POV-Ray's
-     * closed forms cannot be this far off: the input is doctored or the
-     * scene was translated wrongly. */
+/* Step 3: does a known POV-Ray failure explain it?  Numeric objects (its
+ * isosurface and parametric are not guaranteed), or a quadric tangent
+ * within the rounding of POV-Ray's discriminant.  Otherwise POV-Ray's
+ * closed forms cannot be this far off: the input is doctored or the scene
+ * was translated wrongly. */
+static rl_blame povray_failure(const probe_case *c, char *mech, size_t n)
+{
+    const rl_scene *s = c->s;
+    int k = c->kobj;
     rl_blame b = RL_BLAME_INPUT;
-    char mech[200] = "no POV-Ray failure mode explains it for this kind (closed form): altered input or a wrong translation";
-    if (kobj >= 0 && rl_cmp_is_numeric(&s->objects[kobj])) {
+    snprintf(mech, n, "no POV-Ray failure mode explains it for this kind (closed form): altered input or a wrong "
+                      "translation");
+    if (k >= 0 && rl_cmp_is_numeric(&s->objects[k])) {
         b = RL_BLAME_POVRAY;
-        snprintf(mech, sizeof mech, "POV-Ray %s (accuracy %g) is not guaranteed to find the first root",
-                 s->objects[kobj].kind == RL_SURF_PARAMETRIC ? "parametric" : "isosurface",
-                 rl_cmp_accuracy(s, kobj));
-    } else if (kobj >= 0 && s->objects[kobj].kind == RL_SURF_QUADRIC) {
+        snprintf(mech, n, "POV-Ray %s (accuracy %g) is not guaranteed to find the first root",
+                 s->objects[k].kind == RL_SURF_PARAMETRIC ? "parametric" : "isosurface", rl_cmp_accuracy(s, k));
+    } else if (k >= 0 && s->objects[k].kind == RL_SURF_QUADRIC) {
         double disc, de;
         /* Tangent to the first object: POV-Ray's d <= 0 test drops that
          * root, and the ray goes on to miss, or to the next surface. */
-        if (rl_cmp_quadric_tangent(s, kobj, ray, &disc, &de) && (!pov->hit || later_root)) {
+        if (rl_cmp_quadric_tangent(s, k, c->ray, &disc, &de) && (!c->pov->hit || c->later_root)) {
             b = RL_BLAME_POVRAY;
-            snprintf(mech, sizeof mech, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
+            snprintf(mech, n, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
                      disc, de);
         }
     }
     /* An isosurface's point lies within its accuracy of a crossing: the
      * bisection keeps the first bracket the gradient bound cannot exclude,
      * and povgen's max_gradient is a proven bound.  A point farther from
-     * every root is no failure mode of it: altered input or a wrong
-     * translation (a parametric's enclosure has no such guarantee). */
-    if (b == RL_BLAME_POVRAY && off_root && s->objects[kobj].kind != RL_SURF_PARAMETRIC) {
+     * every root is no failure mode of it (a parametric's enclosure has no
+     * such guarantee). */
+    if (b == RL_BLAME_POVRAY && c->off_root && s->objects[k].kind != RL_SURF_PARAMETRIC) {
         b = RL_BLAME_INPUT;
-        snprintf(mech, sizeof mech, "an isosurface (proven max_gradient) answers within its accuracy %g of a crossing: "
-                 "altered input or a wrong translation", rl_cmp_accuracy(s, kobj));
+        snprintf(mech, n, "an isosurface (proven max_gradient) answers within its accuracy %g of a crossing: "
+                          "altered input or a wrong translation", rl_cmp_accuracy(s, k));
     }
     /* The certified first hit lies on an edge of a polygon or mesh face:
      * a ray through the boundary of two faces (or touching a solid at an
      * edge) is a hit by the book's definition, and POV-Ray's triangle and
      * polygon tests may drop such boundary points. */
     double edge;
-    if (b == RL_BLAME_INPUT && cert_hit && (!pov->hit || later_root) &&
-        rl_cmp_on_edge(&s->objects[hc.obj], hc.p, 4 * hc.err + 1e-12 * (1 + rl_v3_len(hc.p)), &edge)) {
+    const rl_hit *hc = &c->hc;
+    if (b == RL_BLAME_INPUT && c->cert_hit && (!c->pov->hit || c->later_root) &&
+        rl_cmp_on_edge(&s->objects[hc->obj], hc->p, 4 * hc->err + 1e-12 * (1 + rl_v3_len(hc->p)), &edge)) {
         b = RL_BLAME_POVRAY;
-        snprintf(mech, sizeof mech, "the first hit lies on a face's edge (%.2g from it): a boundary point POV-Ray's "
-                 "triangle test can drop", edge);
+        snprintf(mech, n, "the first hit lies on a face's edge (%.2g from it): a boundary point POV-Ray's triangle "
+                          "test can drop", edge);
     }
-    rl_cmp_add_finding(r, "probes", i, -1, -1, b, what, "%s; %s; %s", ev_pov, ev_sol, mech);
+    return b;
+}
+
+static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl_pov_hit *pov, rl_cmp_result *r)
+{
+    probe_case c;
+    memset(&c, 0, sizeof c);
+    c.s = s, c.i = i, c.ray = scene_ray(s, i), c.ev = ev, c.pov = pov;
+    rl_blame b;
+    if (judge_solver(&c, r, &b))
+        return b;
+    c.kobj = c.cert_hit ? c.hc.obj : -1;
+    rl_hit roots[RL_MAX_HITS];
+    int nr = rl_cmp_line_roots(s, c.ray, roots, RL_MAX_HITS);
+    if (!pov->hit) {
+        c.what = "missed a certified hit";
+        snprintf(c.ev_pov, sizeof c.ev_pov, "POV-Ray: miss; %s", c.ev_cert);
+    } else {
+        describe_pov_hit(&c, roots, nr);
+    }
+    char mech[200];
+    b = povray_failure(&c, mech, sizeof mech);
+    rl_cmp_add_finding(r, "probes", i, -1, -1, b, c.what, "%s; %s; %s", c.ev_pov, c.ev_sol, mech);
     return b;
 }
 
