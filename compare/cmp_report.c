@@ -87,14 +87,8 @@ static void fmt_value(char *buf, size_t n, double v)
         snprintf(buf, n, "%.4g", v);
 }
 
-static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bool have_base)
+static void html_head(FILE *f, const rl_cmp_result *rs, int n, bool have_base, rl_verdict all)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return RL_EIO;
-    rl_verdict all = RL_PASS;
-    for (int i = 0; i < n; i++)
-        all = rl_verdict_worst(all, rs[i].verdict);
     fprintf(f, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
                "<title>raylab validation: %s</title>\n<style>\n"
                "body{font-family:sans-serif;margin:1.5em;color:#222;max-width:1150px}\n"
@@ -125,78 +119,102 @@ static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bo
                 label_class(v), v, np, nw, nf, nx, npov, nreg ? " class=\"reg\"" : "", nreg);
     }
     fputs("</table>\n", f);
+}
+
+static void html_images(FILE *f, const rl_cmp_result *r)
+{
+    if (r->nimages == 0)
+        fputs("<p class=\"text\">No rendered pictures: this scene has no camera.</p>\n", f);
+    for (int k = 0; k < r->nimages; k++) {
+        const char *cap = strrchr(r->images[k], '/');
+        cap = cap ? cap + 1 : r->images[k];
+        const char *what = strstr(cap, "-overlay") ? "the solver's prediction (red) over POV-Ray's picture"
+                           : strstr(cap, "-diff") ? "difference: red solver only, green POV-Ray only, grey both"
+                           : strstr(cap, "-probes") ? "first hits of the probe rays over POV-Ray's picture: "
+                                                      "the solver's red dots, POV-Ray's green rings"
+                                                    : "POV-Ray's render";
+        fputs("<figure><img src=\"", f);
+        html_esc(f, r->images[k]);
+        fputs("\" alt=\"", f);
+        html_esc(f, cap);
+        fputs("\"><figcaption>", f);
+        html_esc(f, cap);
+        fprintf(f, ": %s</figcaption></figure>\n", what);
+    }
+}
+
+static void html_checks(FILE *f, const rl_cmp_result *r, bool have_base)
+{
+    fputs("<table><tr><th>pass</th><th>metric</th><th>verdict</th><th>value</th>", f);
+    if (have_base)
+        fputs("<th>baseline</th>", f);
+    fputs("<th>thresholds and evidence</th></tr>\n", f);
+    for (int k = 0; k < r->nchecks; k++) {
+        const rl_cmp_check *c = &r->checks[k];
+        const char *lab = rl_cmp_check_label(c);
+        char val[32], bv[48];
+        fmt_value(val, sizeof val, c->value);
+        fputs("<tr><td>", f);
+        html_esc(f, c->pass);
+        fputs("</td><td>", f);
+        html_esc(f, c->metric);
+        fprintf(f, "</td><td class=\"%s\">%s</td><td>%s</td>", label_class(lab), lab, val);
+        if (have_base && c->has_base) {
+            fmt_value(bv, sizeof bv, c->base_value);
+            fprintf(f, "<td%s>%s %s%s</td>", c->regression ? " class=\"reg\"" : "", bv,
+                    rl_verdict_str(c->base_verdict), c->regression ? " REGRESSION" : "");
+        } else if (have_base) {
+            fputs("<td>new</td>", f);
+        }
+        fputs("<td class=\"text\">", f);
+        html_esc(f, c->text);
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n", f);
+}
+
+static void html_findings(FILE *f, const rl_cmp_result *r)
+{
+    if (!r->nfindings)
+        return;
+    fputs("<h3>Disagreements and who is wrong</h3><ul>\n", f);
+    for (int k = 0; k < r->nfindings; k++) {
+        const rl_cmp_finding *fd = &r->findings[k];
+        fputs("<li class=\"text\"><b>", f);
+        html_esc(f, fd->pass);
+        if (fd->ray >= 0)
+            fprintf(f, " ray %d", fd->ray + 1);
+        if (fd->px >= 0)
+            fprintf(f, " pixel (%d, %d)", fd->px, fd->py);
+        fprintf(f, "</b>: <span class=\"%s\">%s</span> ",
+                fd->blame == RL_BLAME_POVRAY ? "warn" : fd->blame == RL_BLAME_NONE ? "pass" : "fail",
+                fd->blame == RL_BLAME_NONE ? "note" : rl_cmp_blame_str(fd->blame));
+        html_esc(f, fd->what);
+        fputs(". ", f);
+        html_esc(f, fd->evidence);
+        fputs("</li>\n", f);
+    }
+    fputs("</ul>\n", f);
+}
+
+static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bool have_base)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return RL_EIO;
+    rl_verdict all = RL_PASS;
+    for (int i = 0; i < n; i++)
+        all = rl_verdict_worst(all, rs[i].verdict);
+    html_head(f, rs, n, have_base, all);
     for (int i = 0; i < n; i++) {
         const rl_cmp_result *r = &rs[i];
         const char *v = rl_verdict_str(r->verdict);
         fprintf(f, "<section id=\"s%d\"><h2>", i);
         html_esc(f, r->scene);
         fprintf(f, ": <span class=\"%s\">%s</span></h2>\n", label_class(v), v);
-        if (r->nimages == 0)
-            fputs("<p class=\"text\">No rendered pictures: this scene has no camera.</p>\n", f);
-        for (int k = 0; k < r->nimages; k++) {
-            const char *cap = strrchr(r->images[k], '/');
-            cap = cap ? cap + 1 : r->images[k];
-            const char *what = strstr(cap, "-overlay") ? "the solver's prediction (red) over POV-Ray's picture"
-                               : strstr(cap, "-diff") ? "difference: red solver only, green POV-Ray only, grey both"
-                               : strstr(cap, "-probes") ? "first hits of the probe rays over POV-Ray's picture: "
-                                                          "the solver's red dots, POV-Ray's green rings"
-                                                        : "POV-Ray's render";
-            fputs("<figure><img src=\"", f);
-            html_esc(f, r->images[k]);
-            fputs("\" alt=\"", f);
-            html_esc(f, cap);
-            fputs("\"><figcaption>", f);
-            html_esc(f, cap);
-            fprintf(f, ": %s</figcaption></figure>\n", what);
-        }
-        fputs("<table><tr><th>pass</th><th>metric</th><th>verdict</th><th>value</th>", f);
-        if (have_base)
-            fputs("<th>baseline</th>", f);
-        fputs("<th>thresholds and evidence</th></tr>\n", f);
-        for (int k = 0; k < r->nchecks; k++) {
-            const rl_cmp_check *c = &r->checks[k];
-            const char *lab = rl_cmp_check_label(c);
-            char val[32], bv[48];
-            fmt_value(val, sizeof val, c->value);
-            fputs("<tr><td>", f);
-            html_esc(f, c->pass);
-            fputs("</td><td>", f);
-            html_esc(f, c->metric);
-            fprintf(f, "</td><td class=\"%s\">%s</td><td>%s</td>", label_class(lab), lab, val);
-            if (have_base) {
-                if (c->has_base) {
-                    fmt_value(bv, sizeof bv, c->base_value);
-                    fprintf(f, "<td%s>%s %s%s</td>", c->regression ? " class=\"reg\"" : "", bv,
-                            rl_verdict_str(c->base_verdict), c->regression ? " REGRESSION" : "");
-                } else {
-                    fputs("<td>new</td>", f);
-                }
-            }
-            fputs("<td class=\"text\">", f);
-            html_esc(f, c->text);
-            fputs("</td></tr>\n", f);
-        }
-        fputs("</table>\n", f);
-        if (r->nfindings) {
-            fputs("<h3>Disagreements and who is wrong</h3><ul>\n", f);
-            for (int k = 0; k < r->nfindings; k++) {
-                const rl_cmp_finding *fd = &r->findings[k];
-                fputs("<li class=\"text\"><b>", f);
-                html_esc(f, fd->pass);
-                if (fd->ray >= 0)
-                    fprintf(f, " ray %d", fd->ray + 1);
-                if (fd->px >= 0)
-                    fprintf(f, " pixel (%d, %d)", fd->px, fd->py);
-                fprintf(f, "</b>: <span class=\"%s\">%s</span> ",
-                        fd->blame == RL_BLAME_POVRAY ? "warn" : fd->blame == RL_BLAME_NONE ? "pass" : "fail",
-                        fd->blame == RL_BLAME_NONE ? "note" : rl_cmp_blame_str(fd->blame));
-                html_esc(f, fd->what);
-                fputs(". ", f);
-                html_esc(f, fd->evidence);
-                fputs("</li>\n", f);
-            }
-            fputs("</ul>\n", f);
-        }
+        html_images(f, r);
+        html_checks(f, r, have_base);
+        html_findings(f, r);
         fprintf(f, "<p>Verdict: <span class=\"%s\">%s</span></p></section>\n", label_class(v), v);
     }
     fputs("</body></html>\n", f);
