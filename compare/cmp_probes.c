@@ -9,6 +9,7 @@
  * is settled with the surface's own equation and the interval method; see
  * attribute(). */
 #include "cmp_impl.h"
+#include "rl_lines.h"
 #include "cmp_arbiter.h"
 
 #include <ctype.h>
@@ -47,47 +48,36 @@ bool rl_cmp_parse_probe_line(const char *line, rl_pov_hit *ph)
     return true;
 }
 
+typedef struct probe_list {
+    const char *path;
+    rl_pov_hit *ph;
+    int n, cap;
+} probe_list;
+
+static rl_status probe_line(void *ctx, const char *line, int lineno, rl_diag *d)
+{
+    probe_list *l = ctx;
+    if (!rl_grow((void **)&l->ph, &l->cap, l->n + 1, sizeof *l->ph))
+        return RL_ENOMEM;
+    if (!rl_cmp_parse_probe_line(line, &l->ph[l->n])) {
+        rl_diag_set(d, lineno, 1, "%s:%d: expected `x y z nx ny nz` or `miss`", l->path, lineno);
+        return RL_ESYNTAX;
+    }
+    l->n++;
+    return RL_OK;
+}
+
 rl_status rl_cmp_read_probes(const char *path, rl_pov_hit **out, int *nout, rl_diag *d)
 {
-    *out = NULL;
-    *nout = 0;
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        rl_diag_set(d, 0, 0, "%s: cannot open", path);
-        return RL_EIO;
-    }
-    rl_pov_hit *ph = NULL;
-    int n = 0, cap = 0, lineno = 0;
-    char *line = NULL;
-    size_t lcap = 0;
-    rl_status st = RL_OK;
-    while (getline(&line, &lcap, f) > 0) {
-        lineno++;
-        if (n == cap) {
-            cap = cap ? 2 * cap : 64;
-            rl_pov_hit *q = realloc(ph, (size_t)cap * sizeof *q);
-            if (!q) {
-                st = RL_ENOMEM;
-                break;
-            }
-            ph = q;
-        }
-        if (!rl_cmp_parse_probe_line(line, &ph[n])) {
-            rl_diag_set(d, lineno, 1, "%s:%d: expected `x y z nx ny nz` or `miss`", path, lineno);
-            st = RL_ESYNTAX;
-            break;
-        }
-        n++;
-    }
-    free(line);
-    fclose(f);
+    probe_list l = {path, NULL, 0, 0};
+    rl_status st = rl_read_lines(path, probe_line, &l, d);
     if (st != RL_OK) {
-        free(ph);
-        return st;
+        free(l.ph);
+        l.ph = NULL, l.n = 0;
     }
-    *out = ph;
-    *nout = n;
-    return RL_OK;
+    *out = l.ph;
+    *nout = l.n;
+    return st;
 }
 
 static rl_ray scene_ray(const rl_scene *s, int i)

@@ -4,6 +4,7 @@
  * reader (rl_cmp_read_json) needs no general JSON parser: it reads back
  * exactly what rl_cmp_write_json writes, and rejects anything else. */
 #include "rl_compare.h"
+#include "rl_lines.h"
 
 #include <float.h>
 #include <math.h>
@@ -38,25 +39,11 @@ void rl_cmp_result_free(rl_cmp_result *r)
     r->nchecks = r->nfindings = r->cap_checks = r->cap_findings = 0;
 }
 
-static bool grow(void **p, int *cap, int need, size_t size)
-{
-    if (need <= *cap)
-        return true;
-    int nc = *cap ? *cap * 2 : 16;
-    while (nc < need)
-        nc *= 2;
-    void *q = realloc(*p, (size_t)nc * size);
-    if (!q)
-        return false;
-    *p = q;
-    *cap = nc;
-    return true;
-}
 
 rl_cmp_check *rl_cmp_add_check(rl_cmp_result *r, const char *pass, const char *metric, double value,
                                double warn, double fail, int hib, double noise, const char *fmt, ...)
 {
-    if (!grow((void **)&r->checks, &r->cap_checks, r->nchecks + 1, sizeof *r->checks))
+    if (!rl_grow((void **)&r->checks, &r->cap_checks, r->nchecks + 1, sizeof *r->checks))
         return NULL;
     rl_cmp_check *c = &r->checks[r->nchecks++];
     memset(c, 0, sizeof *c);
@@ -81,7 +68,7 @@ rl_cmp_check *rl_cmp_add_check(rl_cmp_result *r, const char *pass, const char *m
 rl_cmp_finding *rl_cmp_add_finding(rl_cmp_result *r, const char *pass, int ray, int px, int py,
                                    rl_blame blame, const char *what, const char *fmt, ...)
 {
-    if (!grow((void **)&r->findings, &r->cap_findings, r->nfindings + 1, sizeof *r->findings))
+    if (!rl_grow((void **)&r->findings, &r->cap_findings, r->nfindings + 1, sizeof *r->findings))
         return NULL;
     rl_cmp_finding *f = &r->findings[r->nfindings++];
     memset(f, 0, sizeof *f);
@@ -317,96 +304,104 @@ static rl_verdict verdict_parse(const char *s)
     return !strcmp(s, "PASS") ? RL_PASS : !strcmp(s, "WARN") ? RL_WARN : RL_FAIL;
 }
 
+typedef struct json_reader {
+    const char *path;
+    rl_cmp_result *rs;
+    int n, cap;
+} json_reader;
+
+static rl_status json_check(json_reader *j, rl_cmp_result *r, const char *line, int lineno, rl_diag *d)
+{
+    char pass[16], metric[48], buf[RL_CMP_TEXT];
+    double value, warn, fail, hib, noise;
+    if (!json_get_str(line, "pass", pass, sizeof pass) || !json_get_str(line, "metric", metric, sizeof metric) ||
+        !json_get_num(line, "value", &value) || !json_get_num(line, "warn", &warn) ||
+        !json_get_num(line, "fail", &fail) || !json_get_num(line, "higher_is_better", &hib) ||
+        !json_get_num(line, "noise", &noise) || !json_get_str(line, "verdict", buf, sizeof buf)) {
+        rl_diag_set(d, lineno, 0, "%s:%d: not a check line of a raylab results file", j->path, lineno);
+        return RL_ESYNTAX;
+    }
+    rl_cmp_check *c = rl_cmp_add_check(r, pass, metric, value, warn, fail, (int)hib, noise, NULL);
+    if (!c)
+        return RL_ENOMEM;
+    c->verdict = verdict_parse(buf);
+    c->xfail = strstr(line, "\"xfail\": true") != NULL;
+    json_get_str(line, "text", c->text, sizeof c->text);
+    return RL_OK;
+}
+
+static rl_status json_finding(rl_cmp_result *r, const char *line)
+{
+    char pass[16], what[64], buf[RL_CMP_TEXT];
+    double ray = -1, px = -1, py = -1;
+    json_get_str(line, "pass", pass, sizeof pass);
+    json_get_str(line, "what", what, sizeof what);
+    json_get_num(line, "ray", &ray);
+    json_get_num(line, "px", &px);
+    json_get_num(line, "py", &py);
+    json_get_str(line, "blame", buf, sizeof buf);
+    rl_cmp_finding *fd = rl_cmp_add_finding(r, pass, (int)ray, (int)px, (int)py, blame_parse(buf), what, NULL);
+    if (!fd)
+        return RL_ENOMEM;
+    json_get_str(line, "evidence", fd->evidence, sizeof fd->evidence);
+    return RL_OK;
+}
+
+static void json_images(rl_cmp_result *r, const char *line)
+{
+    const char *p = strstr(line, "\"images\": [") + 11;
+    while ((p = strchr(p, '"'))) {
+        const char *e = strchr(p + 1, '"');
+        if (!e)
+            break;
+        char img[160];
+        snprintf(img, sizeof img, "%.*s", (int)(e - p - 1), p + 1);
+        rl_cmp_add_image(r, img);
+        p = e + 1;
+    }
+}
+
+/* One line of a results file as rl_cmp_write_json writes it: a scene opens
+ * with {"scene": ...}, its checks, findings and images follow. */
+static rl_status json_line(void *ctx, const char *line, int lineno, rl_diag *d)
+{
+    json_reader *j = ctx;
+    if (strstr(line, "{\"scene\": ")) {
+        char buf[RL_CMP_TEXT];
+        if (!rl_grow((void **)&j->rs, &j->cap, j->n + 1, sizeof *j->rs))
+            return RL_ENOMEM;
+        json_get_str(line, "scene", buf, sizeof buf);
+        rl_cmp_result_init(&j->rs[j->n], buf);
+        if (json_get_str(line, "verdict", buf, sizeof buf))
+            j->rs[j->n].verdict = verdict_parse(buf);
+        j->n++;
+        return RL_OK;
+    }
+    if (j->n == 0)
+        return RL_OK;
+    rl_cmp_result *r = &j->rs[j->n - 1];
+    if (strstr(line, "\"metric\": "))
+        return json_check(j, r, line, lineno, d);
+    if (strstr(line, "\"blame\": "))
+        return json_finding(r, line);
+    if (strstr(line, "\"images\": ["))
+        json_images(r, line);
+    return RL_OK;
+}
+
 rl_status rl_cmp_read_json(const char *path, rl_cmp_result **out, int *nout, rl_diag *d)
 {
-    *out = NULL;
-    *nout = 0;
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        rl_diag_set(d, 0, 0, "%s: cannot open", path);
-        return RL_EIO;
-    }
-    rl_cmp_result *rs = NULL;
-    int n = 0, cap = 0, lineno = 0;
-    char *line = NULL;
-    size_t lcap = 0;
-    rl_status st = RL_OK;
-    while (getline(&line, &lcap, f) > 0) {
-        lineno++;
-        char buf[RL_CMP_TEXT];
-        if (strstr(line, "{\"scene\": ")) {
-            if (!grow((void **)&rs, &cap, n + 1, sizeof *rs)) {
-                st = RL_ENOMEM;
-                break;
-            }
-            json_get_str(line, "scene", buf, sizeof buf);
-            rl_cmp_result_init(&rs[n], buf);
-            if (json_get_str(line, "verdict", buf, sizeof buf))
-                rs[n].verdict = verdict_parse(buf);
-            n++;
-            continue;
-        }
-        if (n == 0)
-            continue;
-        rl_cmp_result *r = &rs[n - 1];
-        if (strstr(line, "\"metric\": ")) {
-            char pass[16], metric[48];
-            double value, warn, fail, hib, noise;
-            if (!json_get_str(line, "pass", pass, sizeof pass) || !json_get_str(line, "metric", metric, sizeof metric) ||
-                !json_get_num(line, "value", &value) || !json_get_num(line, "warn", &warn) ||
-                !json_get_num(line, "fail", &fail) || !json_get_num(line, "higher_is_better", &hib) ||
-                !json_get_num(line, "noise", &noise) || !json_get_str(line, "verdict", buf, sizeof buf)) {
-                rl_diag_set(d, lineno, 0, "%s:%d: not a check line of a raylab results file", path, lineno);
-                st = RL_ESYNTAX;
-                break;
-            }
-            rl_cmp_check *c = rl_cmp_add_check(r, pass, metric, value, warn, fail, (int)hib, noise, NULL);
-            if (!c) {
-                st = RL_ENOMEM;
-                break;
-            }
-            c->verdict = verdict_parse(buf);
-            c->xfail = strstr(line, "\"xfail\": true") != NULL;
-            json_get_str(line, "text", c->text, sizeof c->text);
-        } else if (strstr(line, "\"blame\": ")) {
-            char pass[16], what[64];
-            double ray = -1, px = -1, py = -1;
-            json_get_str(line, "pass", pass, sizeof pass);
-            json_get_str(line, "what", what, sizeof what);
-            json_get_num(line, "ray", &ray);
-            json_get_num(line, "px", &px);
-            json_get_num(line, "py", &py);
-            json_get_str(line, "blame", buf, sizeof buf);
-            rl_cmp_finding *fd = rl_cmp_add_finding(r, pass, (int)ray, (int)px, (int)py, blame_parse(buf), what, NULL);
-            if (!fd) {
-                st = RL_ENOMEM;
-                break;
-            }
-            json_get_str(line, "evidence", fd->evidence, sizeof fd->evidence);
-        } else if (strstr(line, "\"images\": [")) {
-            const char *p = strstr(line, "\"images\": [") + 11;
-            while ((p = strchr(p, '"'))) {
-                const char *e = strchr(p + 1, '"');
-                if (!e)
-                    break;
-                char img[160];
-                snprintf(img, sizeof img, "%.*s", (int)(e - p - 1), p + 1);
-                rl_cmp_add_image(r, img);
-                p = e + 1;
-            }
-        }
-    }
-    free(line);
-    fclose(f);
+    json_reader j = {path, NULL, 0, 0};
+    rl_status st = rl_read_lines(path, json_line, &j, d);
     if (st != RL_OK) {
-        for (int i = 0; i < n; i++)
-            rl_cmp_result_free(&rs[i]);
-        free(rs);
-        return st;
+        for (int i = 0; i < j.n; i++)
+            rl_cmp_result_free(&j.rs[i]);
+        free(j.rs);
+        j.rs = NULL, j.n = 0;
     }
-    *out = rs;
-    *nout = n;
-    return RL_OK;
+    *out = j.rs;
+    *nout = j.n;
+    return st;
 }
 
 /* ---- statistics ---- */

@@ -2,6 +2,7 @@
  * reader, and the probe's ray lists.  povgen writes the encodings, compare
  * and the tests decode them: both sides live here. */
 #include "pg_impl.h"
+#include "rl_lines.h"
 #include "rl_rayio.h"
 
 #include <errno.h>
@@ -55,54 +56,40 @@ int rl_povgen_object_decode(const unsigned short rgb[3])
     return id - 1;
 }
 
+typedef struct ray_list {
+    rl_ray *r;
+    int n, cap;
+} ray_list;
+
+static rl_status ray_line(void *ctx, const char *line, int lineno, rl_diag *d)
+{
+    ray_list *l = ctx;
+    rl_ray ray;
+    int col;
+    const char *why;
+    int k = rl_ray_parse_line(line, &ray, &col, &why);
+    if (k == 0)
+        return RL_OK;
+    if (k < 0) {
+        rl_diag_set(d, lineno, col, "%s", why);
+        return k == -2 ? RL_EINVAL : RL_ESYNTAX;
+    }
+    if (!rl_grow((void **)&l->r, &l->cap, l->n + 1, sizeof *l->r))
+        return RL_ENOMEM;
+    l->r[l->n++] = ray;
+    return RL_OK;
+}
+
 rl_status rl_povgen_read_rays(const char *path, rl_ray **rays, int *n, rl_diag *diag)
 {
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        rl_diag_set(diag, 0, 0, "cannot open %s: %s", path, strerror(errno));
-        return RL_EIO;
-    }
-    rl_ray *r = NULL;
-    int cnt = 0, cap = 0, line = 0;
-    char *buf = NULL;
-    size_t bcap = 0;
-    rl_status st = RL_OK;
-    while (getline(&buf, &bcap, f) > 0) {
-        line++;
-        rl_ray ray;
-        int col;
-        const char *why;
-        int k = rl_ray_parse_line(buf, &ray, &col, &why);
-        if (k == 0)
-            continue;
-        if (k < 0) {
-            rl_diag_set(diag, line, col, "%s", why);
-            st = k == -2 ? RL_EINVAL : RL_ESYNTAX;
-            break;
-        }
-        if (cnt == cap) {
-            cap = cap ? 2 * cap : 64;
-            rl_ray *nr = realloc(r, (size_t)cap * sizeof *nr);
-            if (!nr) {
-                st = RL_ENOMEM;
-                break;
-            }
-            r = nr;
-        }
-        r[cnt++] = ray;
-    }
-    free(buf);
-    if (st == RL_OK && ferror(f)) {
-        rl_diag_set(diag, line, 0, "read error");
-        st = RL_EIO;
-    }
-    fclose(f);
+    ray_list l = {NULL, 0, 0};
+    rl_status st = rl_read_lines(path, ray_line, &l, diag);
     if (st != RL_OK) {
-        free(r);
+        free(l.r);
         return st;
     }
-    *rays = r;
-    *n = cnt;
+    *rays = l.r;
+    *n = l.n;
     return RL_OK;
 }
 
