@@ -197,14 +197,20 @@ static void html_findings(FILE *f, const rl_cmp_result *r)
     fputs("</ul>\n", f);
 }
 
+static rl_verdict worst_of(const rl_cmp_result *rs, int n)
+{
+    rl_verdict all = RL_PASS;
+    for (int i = 0; i < n; i++)
+        all = rl_verdict_worst(all, rs[i].verdict);
+    return all;
+}
+
 static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bool have_base)
 {
     FILE *f = fopen(path, "w");
     if (!f)
         return RL_EIO;
-    rl_verdict all = RL_PASS;
-    for (int i = 0; i < n; i++)
-        all = rl_verdict_worst(all, rs[i].verdict);
+    rl_verdict all = worst_of(rs, n);
     html_head(f, rs, n, have_base, all);
     for (int i = 0; i < n; i++) {
         const rl_cmp_result *r = &rs[i];
@@ -226,9 +232,7 @@ static rl_status write_md(const char *path, const rl_cmp_result *rs, int n)
     FILE *f = fopen(path, "w");
     if (!f)
         return RL_EIO;
-    rl_verdict all = RL_PASS;
-    for (int i = 0; i < n; i++)
-        all = rl_verdict_worst(all, rs[i].verdict);
+    rl_verdict all = worst_of(rs, n);
     fprintf(f, "# raylab validation: %s\n\n| scene | verdict | pass | warn | fail | xfail | POV-Ray defects | "
                "regressions |\n|---|---|---|---|---|---|---|---|\n",
             rl_verdict_str(all));

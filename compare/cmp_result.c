@@ -6,6 +6,17 @@
 #include "rl_compare.h"
 #include "rl_lines.h"
 
+/* printf-format the variadic arguments into a char array (fmt NULL: leave it) */
+#define FORMAT_INTO(dst, fmt)                           \
+    do {                                                \
+        if (fmt) {                                      \
+            va_list ap_;                                \
+            va_start(ap_, fmt);                         \
+            vsnprintf(dst, sizeof dst, fmt, ap_);       \
+            va_end(ap_);                                \
+        }                                               \
+    } while (0)
+
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
@@ -56,12 +67,7 @@ rl_cmp_check *rl_cmp_add_check(rl_cmp_result *r, const char *pass, const char *m
     c->noise = noise;
     rl_limit lim = {metric, hib, warn, fail};
     c->verdict = rl_verdict_value(&lim, value);
-    if (fmt) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(c->text, sizeof c->text, fmt, ap);
-        va_end(ap);
-    }
+    FORMAT_INTO(c->text, fmt);
     return c;
 }
 
@@ -78,12 +84,7 @@ rl_cmp_finding *rl_cmp_add_finding(rl_cmp_result *r, const char *pass, int ray, 
     f->py = py;
     f->blame = blame;
     snprintf(f->what, sizeof f->what, "%s", what);
-    if (fmt) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(f->evidence, sizeof f->evidence, fmt, ap);
-        va_end(ap);
-    }
+    FORMAT_INTO(f->evidence, fmt);
     return f;
 }
 

@@ -57,14 +57,12 @@ static void decl_parametric(pg_out *o, int k, const rl_object *obj)
         pg_expr(o, obj, g->p[c], param_vars);
         pg_printf(o, " }\n");
     }
-    pg_printf(o, "  <");
-    pg_num(o, g->umin);
-    pg_printf(o, ", ");
-    pg_num(o, g->vmin);
-    pg_printf(o, ">, <");
-    pg_num(o, g->umax);
-    pg_printf(o, ", ");
-    pg_num(o, g->vmax);
+    /* the domain as POV-Ray's <u1, v1>, <u2, v2> */
+    double dom[4] = {g->umin, g->vmin, g->umax, g->vmax};
+    for (int i = 0; i < 4; i++) {
+        pg_printf(o, "%s", i == 0 ? "  <" : i == 2 ? ">, <" : ", ");
+        pg_num(o, dom[i]);
+    }
     pg_printf(o, ">\n");
     numeric_tail(o, obj, &n);
 }

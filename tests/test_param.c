@@ -19,6 +19,7 @@
 #include <cmocka.h>
 
 #include "param_impl.h"
+#include "rl_method.h"
 #include "rl_param.h"
 
 #define PI 3.14159265358979323846
@@ -390,9 +391,9 @@ static void test_grid_and_args(void **state)
     for (int m = 0; rl_param_methods[m]; m++) {
         assert_true(rl_param_methods[m]->solve(&fn, book_q, book_V, 0, 10, &bad, s, 4, NULL) < 0);
         assert_true(rl_param_methods[m]->solve(&fn, book_q, book_V, 2, 1, NULL, s, 4, NULL) < 0);
-        assert_ptr_equal(rl_param_method_find(rl_param_methods[m]->name), rl_param_methods[m]);
+        assert_ptr_equal(rl_method_find(rl_param_methods[m]->name)->param, rl_param_methods[m]);
     }
-    assert_null(rl_param_method_find("no such method"));
+    assert_null(rl_method_find("no such method"));
 }
 
 /* The default grid follows the derivative bounds: a nearly flat patch needs the

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "rl_expr.h"
+#include "rl_method.h"
 #include "rl_root.h"
 #include "rl_vec.h"
 #include "util.h"
@@ -302,7 +303,7 @@ static void test_sphere_all_methods(void **st)
     rl_expr *f = parse("(x - cx)^2 + (y - cy)^2 + (z - cz)^2 - R^2", XYZ, 3, sphere_lookup, &s);
     for (int mi = 0; rl_root_methods[mi]; mi++) {
         const rl_root_method *m = rl_root_methods[mi];
-        assert_ptr_equal(rl_root_method_find(m->name), m);
+        assert_ptr_equal(rl_method_find(m->name)->root, m);
         for (size_t i = 0; i < sizeof SPHERE_RAYS / sizeof *SPHERE_RAYS; i++) {
             const ray_case *rc = &SPHERE_RAYS[i];
             ray_fn r = {f, false, rc->q, rc->V};
@@ -335,7 +336,7 @@ static void test_sphere_all_methods(void **st)
             }
         }
     }
-    assert_null(rl_root_method_find("newton-raphson"));
+    assert_null(rl_method_find("newton-raphson"));
     rl_expr_free(f);
 }
 

@@ -9,6 +9,7 @@
 #include <float.h>
 #include <math.h>
 
+#include "geom_impl.h"
 #include "rl_quadric.h"
 
 #define U (DBL_EPSILON / 2)
@@ -66,14 +67,7 @@ int rl_quadratic_solve(double a, double b, double c, double ea, double eb, doubl
     }
     double sd = sqrt(d);
     double q = -(b + copysign(sd, b));
-    double r1 = q / a, r2 = c / q;
-    if (r1 > r2) {
-        double tmp = r1;
-        r1 = r2;
-        r2 = tmp;
-    }
-    t[0] = r1;
-    t[1] = r2;
+    rl_store_sorted(t, q / a, c / q);
     for (int i = 0; i < 2; i++)
         err[i] = (ec + 2 * eb * fabs(t[i]) + ea * t[i] * t[i]) / (2 * sd) + 4 * U * fabs(t[i]);
     return 2;

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "geom_impl.h"
 #include "rl_quadric.h"
 
 #define U (DBL_EPSILON / 2)
@@ -360,14 +361,7 @@ int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], 
     }
     dd sd = dd_sqrt(d);
     dd q = dd_neg(b.hi >= 0 ? dd_add(b, sd) : dd_add(b, dd_neg(sd)));
-    double r1 = dd_div(q, a).hi, r2 = dd_div(c, q).hi;
-    if (r1 > r2) {
-        double tmp = r1;
-        r1 = r2;
-        r2 = tmp;
-    }
-    t[0] = r1;
-    t[1] = r2;
+    rl_store_sorted(t, dd_div(q, a).hi, dd_div(c, q).hi);
     /* First order in the coefficient errors, plus the rounding to double. */
     for (int i = 0; i < 2; i++)
         err[i] = (ec + 2 * eb * fabs(t[i]) + ea * t[i] * t[i]) / (2 * sd.hi) + U * fabs(t[i]);

@@ -22,14 +22,6 @@ const rl_param_method *const rl_param_methods[] = {
     NULL,
 };
 
-const rl_param_method *rl_param_method_find(const char *name)
-{
-    for (int i = 0; name && rl_param_methods[i]; i++)
-        if (strcmp(rl_param_methods[i]->name, name) == 0)
-            return rl_param_methods[i];
-    return NULL;
-}
-
 rl_param_opts rl_param_opts_resolve(const rl_param_opts *o, int default_iter)
 {
     rl_param_opts r = {.eps = 1e-6};

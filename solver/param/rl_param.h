@@ -112,7 +112,4 @@ extern const rl_param_method rl_param_gradient;
 extern const rl_param_method rl_param_interval;
 extern const rl_param_method *const rl_param_methods[]; /* NULL-terminated */
 
-/* The method of that name, or NULL. */
-const rl_param_method *rl_param_method_find(const char *name);
-
 #endif

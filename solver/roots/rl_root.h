@@ -81,9 +81,7 @@ typedef struct rl_root_method {
 extern const rl_root_method rl_root_march;
 extern const rl_root_method rl_root_bisect;
 extern const rl_root_method rl_root_interval;
-extern const rl_root_method *const rl_root_methods[]; /* NULL-terminated */
-
-const rl_root_method *rl_root_method_find(const char *name);
+extern const rl_root_method *const rl_root_methods[]; /* NULL-terminated; by name: rl_method.h */
 
 /* h(t) of an expression along a ray, the function every root finder of an
  * implicit or explicit surface is given: implicit h = f(q + V t), explicit

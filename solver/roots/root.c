@@ -19,14 +19,6 @@
 
 const rl_root_method *const rl_root_methods[] = {&rl_root_march, &rl_root_bisect, &rl_root_interval, NULL};
 
-const rl_root_method *rl_root_method_find(const char *name)
-{
-    for (int i = 0; name && rl_root_methods[i]; i++)
-        if (strcmp(rl_root_methods[i]->name, name) == 0)
-            return rl_root_methods[i];
-    return NULL;
-}
-
 rl_root_opts rl_root_opts_resolve(const rl_root_opts *opts, double t0, double t1)
 {
     rl_root_opts o = {0};

@@ -62,6 +62,10 @@ rl_vec3 parse_vec(parser *p);
 const rl_method *parse_method(parser *p);              /* a method name, into rl_methods */
 rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars);
 void *xrealloc(parser *p, void *ptr, size_t n, size_t size);
+/* The next token of a { } block into *t: false at the closing brace.  At
+ * the end of the file the parse fails with "WHAT 'NAME': block not closed"
+ * (NULL name: "WHAT: ...") at line:col, or where the file ends (line 0). */
+bool block_key(parser *p, token *t, int line, int col, const char *what, const char *name);
 
 /* One option of a `solver { }` block or an expect's `with` list; false if
  * `t` is not an option word.  media may be NULL (no n1, n2 there). */

@@ -287,3 +287,18 @@ const rl_method *parse_method(parser *p)
     char names[128];
     parse_fail(p, t.line, t.col, "unknown method (%s)", rl_method_names(names, sizeof names));
 }
+
+bool block_key(parser *p, token *t, int line, int col, const char *what, const char *name)
+{
+    *t = lex_next(p);
+    if (t->kind == TK_RBRACE)
+        return false;
+    if (t->kind == TK_EOF) {
+        if (line <= 0)
+            line = t->line, col = t->col;
+        if (name)
+            parse_fail(p, line, col, "%s '%s': block not closed", what, name);
+        parse_fail(p, line, col, "%s: block not closed", what);
+    }
+    return true;
+}

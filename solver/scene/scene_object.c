@@ -563,12 +563,8 @@ void parse_object(parser *p, rl_object *o)
     o->material = -1;
     p->spec = sp;
     expect_kind(p, TK_LBRACE, "'{'");
-    for (;;) {
-        token t = lex_next(p);
-        if (t.kind == TK_RBRACE)
-            break;
-        if (t.kind == TK_EOF)
-            parse_fail(p, o->line, o->col, "object '%s': block not closed", o->name);
+    token t;
+    while (block_key(p, &t, o->line, o->col, "object", o->name)) {
         if (t.kind != TK_WORD)
             parse_fail(p, t.line, t.col, "expected a key");
         parse_key(p, sp, t);

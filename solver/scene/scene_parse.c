@@ -77,13 +77,10 @@ static void parse_const(parser *p)
 static void parse_solver(parser *p)
 {
     expect_kind(p, TK_LBRACE, "'{'");
-    for (;;) {
-        token t = lex_next(p);
-        if (t.kind == TK_RBRACE)
-            return;
+    token t;
+    while (block_key(p, &t, 0, 0, "solver", NULL))
         if (!parse_solve_option(p, t, &p->scene->defaults, &p->scene->media))
             parse_fail(p, t.line, t.col, "unknown solver key (method, dt, eps, starts, n1, n2)");
-    }
 }
 
 static double unit_number(parser *p, const char *what)
@@ -95,21 +92,28 @@ static double unit_number(parser *p, const char *what)
     return v;
 }
 
-static void parse_material(parser *p)
+/* NAME of a named block, an identifier not defined before as a `what`. */
+static void block_name(parser *p, char name[RL_NAME_MAX], int (*find)(const rl_scene *, const char *),
+                       const char *what, token *at)
 {
     token nt = lex_next(p);
-    char name[RL_NAME_MAX];
     tok_name(p, nt, name);
-    dup_check(p, nt, name, rl_scene_find_material(p->scene, name), "material");
+    dup_check(p, nt, name, find(p->scene, name), what);
+    if (at)
+        *at = nt;
+}
+
+static void parse_material(parser *p)
+{
+    char name[RL_NAME_MAX];
+    block_name(p, name, rl_scene_find_material, "material", NULL);
     rl_material *m = GROW(p, p->scene->materials, p->scene->nmaterials);
     memcpy(m->name, name, sizeof name);
     m->color = rl_v3(0.8, 0.8, 0.8);
     m->diffuse = 0.8;
     expect_kind(p, TK_LBRACE, "'{'");
-    for (;;) {
-        token t = lex_next(p);
-        if (t.kind == TK_RBRACE)
-            return;
+    token t;
+    while (block_key(p, &t, 0, 0, "material", name)) {
         if (tok_is(t, "color"))
             m->color = parse_vec(p);
         else if (tok_is(t, "diffuse"))
@@ -136,19 +140,16 @@ static void parse_material(parser *p)
 
 static void parse_light(parser *p)
 {
-    token nt = lex_next(p);
     char name[RL_NAME_MAX];
-    tok_name(p, nt, name);
-    dup_check(p, nt, name, rl_scene_find_light(p->scene, name), "light");
+    token nt;
+    block_name(p, name, rl_scene_find_light, "light", &nt);
     rl_light *l = GROW(p, p->scene->lights, p->scene->nlights);
     memcpy(l->name, name, sizeof name);
     l->color = rl_v3(1, 1, 1);
     bool placed = false;
     expect_kind(p, TK_LBRACE, "'{'");
-    for (;;) {
-        token t = lex_next(p);
-        if (t.kind == TK_RBRACE)
-            break;
+    token t;
+    while (block_key(p, &t, 0, 0, "light", name)) {
         if (tok_is(t, "point")) {
             l->pos = parse_vec(p), l->far = false, placed = true;
         } else if (tok_is(t, "far")) {
@@ -182,10 +183,8 @@ static void parse_camera(parser *p, token at)
     bool placed = false, far = false;
     rl_vec3 S = {0, 0, 0};
     expect_kind(p, TK_LBRACE, "'{'");
-    for (;;) {
-        token t = lex_next(p);
-        if (t.kind == TK_RBRACE)
-            break;
+    token t;
+    while (block_key(p, &t, 0, 0, "camera", NULL)) {
         if (tok_is(t, "position")) {
             c->pos = parse_vec(p), placed = true, far = false;
         } else if (tok_is(t, "far")) {
@@ -447,14 +446,9 @@ static void parse_effect(parser *p)
     e->object = e->surface = e->light = -1;
     bool has_kind = false;
     expect_kind(p, TK_LBRACE, "'{'");
-    for (;;) {
-        token t = lex_next(p);
-        if (t.kind == TK_RBRACE)
-            break;
-        if (t.kind == TK_EOF)
-            parse_fail(p, t.line, t.col, "effect: block not closed");
+    token t;
+    while (block_key(p, &t, 0, 0, "effect", NULL))
         effect_key(p, e, t, &has_kind);
-    }
     if (!has_kind || e->object < 0 || e->surface < 0)
         parse_fail(p, nt.line, nt.col, "effect '%s' needs kind, object and on", e->name);
     if (e->kind == RL_EFFECT_SHADOW && e->light < 0)
@@ -474,10 +468,9 @@ static void parse_statement(parser *p, token t)
     else if (tok_is(t, "camera"))
         parse_camera(p, t);
     else if (tok_is(t, "object")) {
-        token nt = lex_next(p);
+        token nt;
         char name[RL_NAME_MAX];
-        tok_name(p, nt, name);
-        dup_check(p, nt, name, rl_scene_find_object(p->scene, name), "object");
+        block_name(p, name, rl_scene_find_object, "object", &nt);
         rl_object *o = GROW(p, p->scene->objects, p->scene->nobjects);
         memcpy(o->name, name, sizeof name);
         o->line = nt.line, o->col = nt.col;
