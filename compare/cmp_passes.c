@@ -255,6 +255,9 @@ static int predict_refraction(tracer *tr, const pass_sets *ps, rl_ray ray, int *
     const rl_scene *s = tr->s;
     rl_hit h;
     *obj = -1;
+    /* the object met directly, outside the body, shows white too (it cannot be no_image: docs/povgen.md) */
+    if (subset_hit(tr, ray, ps->scene, &h) && ps->target[h.obj])
+        return *obj = h.obj, 1;
     if (!subset_hit(tr, ray, ps->visible, &h))
         return 0;
     *obj = h.obj;
