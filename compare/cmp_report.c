@@ -21,7 +21,7 @@ static const rl_cmp_check *base_find(const rl_cmp_result *base, int nbase, const
 }
 
 /* A regression: the verdict got worse, or the value moved the wrong way by
- * more than the check's noise. */
+ * more than the check's noise, or a count of proven POV-Ray defects fell. */
 static void apply_baseline(rl_cmp_result *rs, int n, const rl_cmp_result *base, int nbase)
 {
     for (int i = 0; i < n; i++)
@@ -36,6 +36,9 @@ static void apply_baseline(rl_cmp_result *rs, int n, const rl_cmp_result *base, 
             double worse = c->higher_is_better ? b->value - c->value : c->value - b->value;
             bool flipped = rl_cmp_check_effective(c) > c->base_verdict;
             c->regression = flipped || (isfinite(worse) && worse > c->noise) || (isnan(c->value) && !isnan(b->value));
+            /* fewer proven POV-Ray defects is news too: the solver may have
+             * started to share one (issue 13), unless POV-Ray changed */
+            c->regression |= !strcmp(c->metric, "POV-Ray defects") && c->value < b->value;
         }
 }
 

@@ -157,6 +157,31 @@ static void test_normal_angle(void **state)
     rl_scene_free(s);
 }
 
+/* A drop in the count of proven POV-Ray defects against the baseline is
+ * reported (a solver that starts to share POV-Ray's defect is news); a
+ * rise is a WARN already, not a regression of this kind. */
+static void test_fewer_defects_reported(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rl-test-limits-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    rl_cmp_result base, now;
+    rl_cmp_result_init(&base, "s");
+    rl_cmp_add_check(&base, "probes", "POV-Ray defects", 2, 0, INFINITY, 0, 0, "2 rays");
+    rl_cmp_finish(&base);
+    rl_cmp_result_init(&now, "s");
+    rl_cmp_add_check(&now, "probes", "POV-Ray defects", 1, 0, INFINITY, 0, 0, "1 ray");
+    rl_cmp_finish(&now);
+    assert_int_equal(rl_cmp_report_write(dir, &now, 1, &base, 1, NULL), RL_OK);
+    assert_true(now.checks[0].regression);
+    now.checks[0].value = 2;
+    assert_int_equal(rl_cmp_report_write(dir, &now, 1, &base, 1, NULL), RL_OK);
+    assert_false(now.checks[0].regression);
+    rl_cmp_result_free(&base);
+    rl_cmp_result_free(&now);
+    assert_int_equal(test_rmtree(dir), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -164,6 +189,7 @@ int main(void)
         cmocka_unit_test(test_probe_distance_isosurface),
         cmocka_unit_test(test_probe_miss),
         cmocka_unit_test(test_normal_angle),
+        cmocka_unit_test(test_fewer_defects_reported),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
