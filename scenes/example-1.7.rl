@@ -52,3 +52,9 @@ expect book.t method march dt 1.84 eps 1e-6 stop delta = 10.250 tol 1e-3
 expect book.t method march dt 1.92 eps 1e-6 stop delta = 7.6782 tol 1e-4
 # The default method's first hit is the first root.
 expect book.t = 4.553155 tol 5e-7
+# The first root to 15 digits (issue 13), computed outside raylab: mpmath
+# at 50 digits, 200 plain bisections of h on the book's bracket [4.5, 4.6]
+# (h(4.5) > 0 > h(4.6)); t1 = 4.5531554277578146112..., q' = q + t1 V.
+expect book.t = 4.55315542775781461 tol 1e-14
+expect book.root[1] = 4.55315542775781461 tol 1e-14
+expect book.hit = 0.89368914448437078 0.54468445722421854 -0.91063108555156292 tol 1e-14

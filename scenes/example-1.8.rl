@@ -96,3 +96,12 @@ expect book.root_u[6] method newton starts 3 3 eps 1e-6 = 1.322*pi tol 5e-4*pi
 expect book.rejected method newton starts 3 3 eps 1e-6 = 1 tol 0
 # The same hit from the book's method.
 expect book.t method newton starts 3 3 eps 1e-6 = 1.744 tol 5e-4
+# The bounded hit to 15 digits (issue 13), computed outside raylab: mpmath
+# at 50 digits, Newton on q + V t - p(u, v) = 0 from the book's
+# (1.744, 0.459 pi, 1.25 pi) with a 1e-25 difference Jacobian, residual
+# 2.7e-51: t = 1.7435874067806671665, u = 0.45907803705186259152 pi,
+# v = 1.25 pi (to 50 digits: the ray lies in the plane z = -x, v = 5 pi / 4).
+expect book.t = 1.74358740678066717 tol 1e-14
+expect book.hit = -1.0256503728773313 0.87179370339033358 1.0256503728773313 tol 1e-14
+expect book.u = 1.44223618862655442 tol 1e-14
+expect book.v = 3.92699081698724155 tol 1e-14
