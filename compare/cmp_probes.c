@@ -137,6 +137,130 @@ typedef struct ray_eval {
     double tol;       /* hit-point tolerance */
 } ray_eval;
 
+/* What POV-Ray returned, read by the equations (attribution rule 3):
+ * missed, beyond its accuracy, on no solution, outside the bounds, a later
+ * root.  hc is the certified first hit when cert_hit. */
+typedef struct pov_reading {
+    const char *what;
+    bool later_root;   /* POV-Ray's point is a later root of the line */
+    bool off_root;     /* POV-Ray's point is farther from every root than its accuracy */
+    int kobj;          /* the object it concerns, -1 unknown */
+} pov_reading;
+
+static void read_pov(const rl_scene *s, rl_ray ray, const rl_pov_hit *pov, const rl_hit *hc, bool cert_hit,
+                     const char *ev_cert, pov_reading *pr, char *ev_pov, size_t nev)
+{
+    pr->later_root = pr->off_root = false;
+    pr->kobj = cert_hit ? hc->obj : -1;
+    rl_hit roots[RL_MAX_HITS];
+    int nr = rl_cmp_line_roots(s, ray, roots, RL_MAX_HITS);
+    if (!pov->hit) {
+        pr->what = "missed a certified hit";
+        snprintf(ev_pov, nev, "POV-Ray: miss; %s", ev_cert);
+    } else {
+        double off, tp = ray_param(ray, pov->p, &off);
+        /* nearest root on the line, and which object POV-Ray's point lies on */
+        int best = -1;
+        double bd = INFINITY;
+        for (int k = 0; k < nr; k++) {
+            double dd = fabs(roots[k].t - tp) * rl_v3_len(ray.v);
+            if (dd < bd) {
+                bd = dd;
+                best = k;
+            }
+        }
+        char res[160] = "";
+        int rk = best >= 0 ? roots[best].obj : pr->kobj;
+        double f, dist;
+        if (rk >= 0 && rl_cmp_residual(&s->objects[rk], pov->p, &f, &dist))
+            snprintf(res, sizeof res, "; f(POV point) on %s = %.3g, distance to the surface %.3g",
+                     s->objects[rk].name, f, dist);
+        double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, ray, &roots[best]) + roots[best].err : 0;
+        bool first = best >= 0 && cert_hit && roots[best].obj == hc->obj && fabs(roots[best].t - hc->t) <= hc->err_t + roots[best].err_t;
+        pr->off_root = bd > tol_k + off;
+        if (first && bd > tol_k + off) {
+            pr->what = "returned the first hit beyond its accuracy";
+            snprintf(ev_pov, nev,
+                     "POV-Ray: t=%.9g [%.9g %.9g %.9g]%s; the certified first root t=%.9g is %.3g away "
+                     "(allowed %.2g by its accuracy)",
+                     tp, pov->p.x, pov->p.y, pov->p.z, res, hc->t, bd, tol_k);
+        } else if (best < 0 || bd > tol_k + off) {
+            pr->what = "returned a point on no solution";
+            snprintf(ev_pov, nev,
+                     "POV-Ray: t=%.9g [%.9g %.9g %.9g], off the ray by %.2g%s; nearest root on the line "
+                     "t=%.9g is %.3g away (allowed %.2g); %s",
+                     tp, pov->p.x, pov->p.y, pov->p.z, off, res, best >= 0 ? roots[best].t : NAN, bd, tol_k, ev_cert);
+        } else if (roots[best].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND)) {
+            pr->what = "returned a root outside the bounds";
+            snprintf(ev_pov, nev, "POV-Ray: t=%.9g, the root t=%.9g of %s is %s%s; %s", tp,
+                     roots[best].t, s->objects[roots[best].obj].name,
+                     roots[best].flags & RL_HIT_BEHIND ? "behind the ray's start" : "outside its bounds", res,
+                     ev_cert);
+        } else {
+            pr->later_root = cert_hit && tp > hc->t;
+            pr->what = pr->later_root ? "skipped the first hit" : "returned another root";
+            int rank = 0;
+            for (int k = 0; k <= best; k++)
+                rank += !(roots[k].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND));
+            snprintf(ev_pov, nev, "POV-Ray: t=%.9g = valid root #%d on %s%s; %s (the certified root POV-Ray skipped)",
+                     tp, rank, s->objects[roots[best].obj].name, res, ev_cert);
+        }
+        if (pr->kobj < 0)
+            pr->kobj = rk;
+    }
+}
+
+/* The blame for what POV-Ray returned (attribution rule 4); mech says why. */
+static rl_blame explain(const rl_scene *s, rl_ray ray, const rl_pov_hit *pov, const pov_reading *pr, const rl_hit *hc,
+                        bool cert_hit, char *mech, size_t nmech)
+{
+    /* 3. Does a known POV-Ray failure explain it?  Numeric objects (its
+     * isosurface and parametric are not guaranteed), or a quadric tangent
+     * within the rounding of POV-Ray's discriminant.  Otherwise POV-Ray's
+     * closed forms cannot be this far off: the input is doctored or the
+     * scene was translated wrongly. */
+    int kobj = pr->kobj;
+    rl_blame b = RL_BLAME_INPUT;
+    snprintf(mech, nmech, "no POV-Ray failure mode explains it for this kind (closed form): altered input or a wrong translation");
+    if (kobj >= 0 && rl_cmp_is_numeric(&s->objects[kobj])) {
+        b = RL_BLAME_POVRAY;
+        snprintf(mech, nmech, "POV-Ray %s (accuracy %g) is not guaranteed to find the first root",
+                 s->objects[kobj].kind == RL_SURF_PARAMETRIC ? "parametric" : "isosurface",
+                 rl_cmp_accuracy(s, kobj));
+    } else if (kobj >= 0 && s->objects[kobj].kind == RL_SURF_QUADRIC) {
+        double disc, de;
+        /* Tangent to the first object: POV-Ray's d <= 0 test drops that
+         * root, and the ray goes on to miss, or to the next surface. */
+        if (rl_cmp_quadric_tangent(s, kobj, ray, &disc, &de) && (!pov->hit || pr->later_root)) {
+            b = RL_BLAME_POVRAY;
+            snprintf(mech, nmech, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
+                     disc, de);
+        }
+    }
+    /* An isosurface's point lies within its accuracy of a crossing: the
+     * bisection keeps the first bracket the gradient bound cannot exclude,
+     * and povgen's max_gradient is a proven bound.  A point farther from
+     * every root is no failure mode of it: altered input or a wrong
+     * translation (a parametric's enclosure has no such guarantee). */
+    if (b == RL_BLAME_POVRAY && pr->off_root && s->objects[kobj].kind != RL_SURF_PARAMETRIC) {
+        b = RL_BLAME_INPUT;
+        snprintf(mech, nmech, "an isosurface (proven max_gradient) answers within its accuracy %g of a crossing: "
+                 "altered input or a wrong translation", rl_cmp_accuracy(s, kobj));
+    }
+    /* The certified first hit lies on an edge of a polygon or mesh face:
+     * a ray through the boundary of two faces (or touching a solid at an
+     * edge) is a hit by the book's definition, and POV-Ray's triangle and
+     * polygon tests may drop such boundary points. */
+    double edge;
+    if (b == RL_BLAME_INPUT && cert_hit && (!pov->hit || pr->later_root) &&
+        rl_cmp_on_edge(&s->objects[hc->obj], hc->p, 4 * hc->err + 1e-12 * (1 + rl_v3_len(hc->p)), &edge)) {
+        b = RL_BLAME_POVRAY;
+        snprintf(mech, nmech, "the first hit lies on a face's edge (%.2g from it): a boundary point POV-Ray's "
+                 "triangle test can drop", edge);
+    }
+    return b;
+}
+
 /* Settle a disagreement on ray i (docs/validate.md, attribution rules).
  * Returns the blame, and appends the finding with its evidence. */
 static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl_pov_hit *pov, rl_cmp_result *r)
@@ -183,111 +307,12 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
     }
 
     /* 2. The solver is right: what did POV-Ray return, by the equations? */
-    const char *what;
-    bool later_root = false;   /* POV-Ray's point is a later root of the line */
-    bool off_root = false;     /* POV-Ray's point is farther from every root than its accuracy */
-    int kobj = cert_hit ? hc.obj : -1;
-    rl_hit roots[RL_MAX_HITS];
-    int nr = rl_cmp_line_roots(s, ray, roots, RL_MAX_HITS);
-    if (!pov->hit) {
-        what = "missed a certified hit";
-        snprintf(ev_pov, sizeof ev_pov, "POV-Ray: miss; %s", ev_cert);
-    } else {
-        double off, tp = ray_param(ray, pov->p, &off);
-        /* nearest root on the line, and which object POV-Ray's point lies on */
-        int best = -1;
-        double bd = INFINITY;
-        for (int k = 0; k < nr; k++) {
-            double dd = fabs(roots[k].t - tp) * rl_v3_len(ray.v);
-            if (dd < bd) {
-                bd = dd;
-                best = k;
-            }
-        }
-        char res[160] = "";
-        int rk = best >= 0 ? roots[best].obj : kobj;
-        double f, dist;
-        if (rk >= 0 && rl_cmp_residual(&s->objects[rk], pov->p, &f, &dist))
-            snprintf(res, sizeof res, "; f(POV point) on %s = %.3g, distance to the surface %.3g",
-                     s->objects[rk].name, f, dist);
-        double tol_k = best >= 0 ? rl_cmp_pov_error(s, roots[best].obj, ray, &roots[best]) + roots[best].err : 0;
-        bool first = best >= 0 && cert_hit && roots[best].obj == hc.obj && fabs(roots[best].t - hc.t) <= hc.err_t + roots[best].err_t;
-        off_root = bd > tol_k + off;
-        if (first && bd > tol_k + off) {
-            what = "returned the first hit beyond its accuracy";
-            snprintf(ev_pov, sizeof ev_pov,
-                     "POV-Ray: t=%.9g [%.9g %.9g %.9g]%s; the certified first root t=%.9g is %.3g away "
-                     "(allowed %.2g by its accuracy)",
-                     tp, pov->p.x, pov->p.y, pov->p.z, res, hc.t, bd, tol_k);
-        } else if (best < 0 || bd > tol_k + off) {
-            what = "returned a point on no solution";
-            snprintf(ev_pov, sizeof ev_pov,
-                     "POV-Ray: t=%.9g [%.9g %.9g %.9g], off the ray by %.2g%s; nearest root on the line "
-                     "t=%.9g is %.3g away (allowed %.2g); %s",
-                     tp, pov->p.x, pov->p.y, pov->p.z, off, res, best >= 0 ? roots[best].t : NAN, bd, tol_k, ev_cert);
-        } else if (roots[best].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND)) {
-            what = "returned a root outside the bounds";
-            snprintf(ev_pov, sizeof ev_pov, "POV-Ray: t=%.9g, the root t=%.9g of %s is %s%s; %s", tp,
-                     roots[best].t, s->objects[roots[best].obj].name,
-                     roots[best].flags & RL_HIT_BEHIND ? "behind the ray's start" : "outside its bounds", res,
-                     ev_cert);
-        } else {
-            later_root = cert_hit && tp > hc.t;
-            what = later_root ? "skipped the first hit" : "returned another root";
-            int rank = 0;
-            for (int k = 0; k <= best; k++)
-                rank += !(roots[k].flags & (RL_HIT_OUTSIDE | RL_HIT_BEHIND));
-            snprintf(ev_pov, sizeof ev_pov, "POV-Ray: t=%.9g = valid root #%d on %s%s; %s (the certified root POV-Ray skipped)",
-                     tp, rank, s->objects[roots[best].obj].name, res, ev_cert);
-        }
-        if (kobj < 0)
-            kobj = rk;
-    }
-
-    /* 3. Does a known POV-Ray failure explain it?  Numeric objects (its
-     * isosurface and parametric are not guaranteed), or a quadric tangent
-     * within the rounding of POV-Ray's discriminant.  Otherwise POV-Ray's
-     * closed forms cannot be this far off: the input is doctored or the
-     * scene was translated wrongly. */
-    rl_blame b = RL_BLAME_INPUT;
-    char mech[200] = "no POV-Ray failure mode explains it for this kind (closed form): altered input or a wrong translation";
-    if (kobj >= 0 && rl_cmp_is_numeric(&s->objects[kobj])) {
-        b = RL_BLAME_POVRAY;
-        snprintf(mech, sizeof mech, "POV-Ray %s (accuracy %g) is not guaranteed to find the first root",
-                 s->objects[kobj].kind == RL_SURF_PARAMETRIC ? "parametric" : "isosurface",
-                 rl_cmp_accuracy(s, kobj));
-    } else if (kobj >= 0 && s->objects[kobj].kind == RL_SURF_QUADRIC) {
-        double disc, de;
-        /* Tangent to the first object: POV-Ray's d <= 0 test drops that
-         * root, and the ray goes on to miss, or to the next surface. */
-        if (rl_cmp_quadric_tangent(s, kobj, ray, &disc, &de) && (!pov->hit || later_root)) {
-            b = RL_BLAME_POVRAY;
-            snprintf(mech, sizeof mech, "tangent ray: discriminant %.3g within its rounding %.3g, POV-Ray's d <= 0 is a miss",
-                     disc, de);
-        }
-    }
-    /* An isosurface's point lies within its accuracy of a crossing: the
-     * bisection keeps the first bracket the gradient bound cannot exclude,
-     * and povgen's max_gradient is a proven bound.  A point farther from
-     * every root is no failure mode of it: altered input or a wrong
-     * translation (a parametric's enclosure has no such guarantee). */
-    if (b == RL_BLAME_POVRAY && off_root && s->objects[kobj].kind != RL_SURF_PARAMETRIC) {
-        b = RL_BLAME_INPUT;
-        snprintf(mech, sizeof mech, "an isosurface (proven max_gradient) answers within its accuracy %g of a crossing: "
-                 "altered input or a wrong translation", rl_cmp_accuracy(s, kobj));
-    }
-    /* The certified first hit lies on an edge of a polygon or mesh face:
-     * a ray through the boundary of two faces (or touching a solid at an
-     * edge) is a hit by the book's definition, and POV-Ray's triangle and
-     * polygon tests may drop such boundary points. */
-    double edge;
-    if (b == RL_BLAME_INPUT && cert_hit && (!pov->hit || later_root) &&
-        rl_cmp_on_edge(&s->objects[hc.obj], hc.p, 4 * hc.err + 1e-12 * (1 + rl_v3_len(hc.p)), &edge)) {
-        b = RL_BLAME_POVRAY;
-        snprintf(mech, sizeof mech, "the first hit lies on a face's edge (%.2g from it): a boundary point POV-Ray's "
-                 "triangle test can drop", edge);
-    }
-    rl_cmp_add_finding(r, "probes", i, -1, -1, b, what, "%s; %s; %s", ev_pov, ev_sol, mech);
+    pov_reading pr;
+    read_pov(s, ray, pov, &hc, cert_hit, ev_cert, &pr, ev_pov, sizeof ev_pov);
+    /* 3. Does a known POV-Ray failure explain it? */
+    char mech[200];
+    rl_blame b = explain(s, ray, pov, &pr, &hc, cert_hit, mech, sizeof mech);
+    rl_cmp_add_finding(r, "probes", i, -1, -1, b, pr.what, "%s; %s; %s", ev_pov, ev_sol, mech);
     return b;
 }
 
