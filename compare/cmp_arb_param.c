@@ -12,7 +12,8 @@
  * F is linear to about 1e-14 for the smooth bundled surfaces.  This is a
  * sampled argument, not an interval proof: said so in docs/validate.md.
  * The box must lie inside the domain (a periodic parameter is wrapped
- * first) and the point inside the bounds. */
+ * first; one whose domain is a whole period has no edge) and the point
+ * inside the bounds. */
 #include "cmp_arbiter.h"
 
 #include <float.h>
@@ -107,6 +108,8 @@ static bool degree_box(const rl_object *o, rl_ray r, const long double xs[3], lo
  * must lie in [lo, hi]. */
 static bool in_domain(long double *x, long double h, double lo, double hi, double period)
 {
+    if (period > 0 && hi - lo >= period)
+        return true; /* the domain is the whole period: the box may straddle the seam */
     if (period > 0)
         *x = lo + fmodl(fmodl(*x - lo, period) + period, period);
     return *x - h >= lo && *x + h <= hi;

@@ -83,6 +83,12 @@ bool rl_arb_scan(const rl_scene *s, rl_ray r, double t0, double t1, rl_arb_root 
     return found;
 }
 
+bool rl_arb_prove_hit(const rl_scene *s, rl_ray r, const rl_hit *h, rl_arb_root *root)
+{
+    double w = fmax(h->err_t, 1e-6 * (1 + fabs(h->t)));
+    return rl_arb_prove(s, h->obj, r, h->t - w, h->t + w, root);
+}
+
 /* POV-Ray's point proven a root of some object before the solver's hit. */
 static bool pov_root_first(const rl_scene *s, rl_ray r, double tmin, double t_sol, const rl_pov_hit *pov,
                            rl_arb_root *root)

@@ -23,6 +23,9 @@
  *       (quadric, plane), else a fine march (2^14 steps) that counts sign
  *       changes, each bracket narrowed by trisection (not root_interval.c's
  *       halving) and then proven by rl_arb_prove.  True when one is proven.
+ *   rl_arb_prove_hit(s, ray, h, &root)   the solver's own hit h proven by
+ *       rl_arb_prove on a bracket of 1e-6 (1 + |t|) around its t: the
+ *       condition for upholding it against POV-Ray on a numeric object
  *   rl_arb_judge(s, ray, tmin, sol, pov, ev, n)   the rule: true when the
  *       solver is proven wrong, ev says why.  POV-Ray's point proven a root
  *       inside the bounds before the solver's first hit (or where the
@@ -47,6 +50,7 @@ typedef struct rl_arb_root {
 long double rl_arb_eval(const rl_expr *e, const long double *x, const long double *xe, long double *err);
 bool rl_arb_prove(const rl_scene *s, int k, rl_ray ray, double t_lo, double t_hi, rl_arb_root *root);
 bool rl_arb_scan(const rl_scene *s, rl_ray ray, double t0, double t1, rl_arb_root *root);
+bool rl_arb_prove_hit(const rl_scene *s, rl_ray ray, const rl_hit *h, rl_arb_root *root);
 bool rl_arb_judge(const rl_scene *s, rl_ray ray, double tmin, const rl_hit *sol, const rl_pov_hit *pov,
                   char *ev, size_t n);
 

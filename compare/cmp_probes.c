@@ -312,6 +312,15 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
     /* 3. Does a known POV-Ray failure explain it? */
     char mech[200];
     rl_blame b = explain(s, ray, pov, &pr, &hc, cert_hit, mech, sizeof mech);
+    /* 4. Upholding the solver against POV-Ray on a numeric object needs its
+     * hit proven by the arbiter too: "certified" above is its own code. */
+    rl_arb_root own;
+    if (b == RL_BLAME_POVRAY && ev->sol_hit && rl_cmp_is_numeric(&s->objects[hs->obj]) &&
+        !rl_arb_prove_hit(s, ray, hs, &own)) {
+        b = RL_BLAME_UNKNOWN;
+        snprintf(mech, sizeof mech, "the arbiter cannot prove the solver's hit (no certificate inside the domain and "
+                 "bounds), so POV-Ray is not proven wrong");
+    }
     rl_cmp_add_finding(r, "probes", i, -1, -1, b, pr.what, "%s; %s; %s", ev_pov, ev_sol, mech);
     return b;
 }

@@ -160,6 +160,35 @@ static void test_parametric(void **state)
     rl_scene_free(s);
 }
 
+/* The solver's own hit must be proven before POV-Ray is blamed against it:
+ * the Example 1.8 book ray's root at t = 0.732 has tau above the domain (a
+ * solver with a domain bound off would claim it): not proven; t = 1.744
+ * is.  On a torus whose (u, v) domain is a whole period both ways, the
+ * point where both seams meet is proven (no domain edge there). */
+static void test_prove_solver_hit(void **state)
+{
+    (void)state;
+    rl_scene *s = parse("object surface { parametric\n"
+                        "  x = (1 + u - sin(u)) * cos(v)\n  y = 1 - cos(u)\n  z = -(1 + u - sin(u)) * sin(v)\n"
+                        "  u 0.1*pi 1.4*pi\n  v 0 1.5*pi period 2*pi }\n"
+                        "ray book -8 0 8  4 0.5 -4\n");
+    rl_ray r = book_ray(s);
+    rl_arb_root root;
+    rl_hit h = fake_hit(r, 0.7320);
+    assert_false(rl_arb_prove_hit(s, r, &h, &root));
+    h = fake_hit(r, 1.74358740678067);
+    assert_true(rl_arb_prove_hit(s, r, &h, &root));
+    rl_scene_free(s);
+    s = parse("object ring { parametric\n"
+              "  x = (1.5 + 0.5*cos(u)) * cos(v)\n  y = 0.5*sin(u)\n  z = -(1.5 + 0.5*cos(u)) * sin(v)\n"
+              "  u 0 2*pi period 2*pi\n  v 0 2*pi period 2*pi }\n"
+              "ray seam 4 0 0  -1 0 0\n");
+    r = book_ray(s);
+    h = fake_hit(r, 2);
+    assert_true(rl_arb_prove_hit(s, r, &h, &root));
+    rl_scene_free(s);
+}
+
 /* The evaluator's bound: exact cancellation keeps a positive bound, a
  * domain edge inside the error makes it infinite, and a sign is never
  * claimed where the bound covers zero (a tangent root is not provable). */
@@ -189,6 +218,7 @@ int main(void)
         cmocka_unit_test(test_wrong_method_fails),
         cmocka_unit_test(test_quadric),
         cmocka_unit_test(test_parametric),
+        cmocka_unit_test(test_prove_solver_hit),
         cmocka_unit_test(test_eval_bounds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
