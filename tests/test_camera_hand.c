@@ -11,7 +11,9 @@
  * and held against rl_view_project, and against POV-Ray itself: three
  * small emitting spheres at such points rendered through camera vectors
  * written here from the same hand formulas (not by povgen), whose pixel
- * centroids must land on the expected pixels within 0.35 px. */
+ * centroids must land on the expected pixels within 0.35 px.  Cameras of
+ * one image size are the frames of one POV-Ray animation (one process
+ * start for all of them). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -56,34 +58,29 @@ static void hand_camera(const rl_camera *c, hand *h)
     }
 }
 
-/* POV-Ray: the camera vectors of the hand formulas, three spheres 2.5
- * pixels wide in red, green and blue; the centroid of each colour. */
-static void povray_centroids(const rl_camera *c, const hand *h, double cx[3], double cy[3])
+/* One frame of the POV-Ray check: the camera vectors of the hand formulas,
+ * three spheres 2.5 pixels wide in red, green and blue. */
+static void write_frame(FILE *f, const rl_camera *c, const hand *h)
 {
     double span = h->pix * c->image_w, dist = rl_v3_len(rl_v3_sub(c->look_at, c->pos));
     double back = c->far ? dist + 10 * span : dist;
     rl_vec3 loc = rl_v3_madd(c->look_at, h->d, -back), rt = rl_v3_scale(h->r, c->far ? span : span / dist);
     rl_vec3 up = rl_v3_scale(h->u, (c->far ? span : span / dist) * c->image_h / c->image_w);
-    char path[600], cmd[1400];
-    snprintf(path, sizeof path, "%s/hand.pov", dir);
-    FILE *f = fopen(path, "w");
-    assert_non_null(f);
-    fprintf(f, "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\nbackground { rgb 0 }\n"
-               "camera { %s location <%.17g,%.17g,%.17g> direction <%.17g,%.17g,%.17g>\n"
+    fprintf(f, "camera { %s location <%.17g,%.17g,%.17g> direction <%.17g,%.17g,%.17g>\n"
                " right <%.17g,%.17g,%.17g> up <%.17g,%.17g,%.17g> }\n",
             c->far ? "orthographic" : "perspective", loc.x, loc.y, loc.z, h->d.x, h->d.y, h->d.z, rt.x, rt.y, rt.z,
             up.x, up.y, up.z);
     for (int k = 0; k < 3; k++)
         fprintf(f, "sphere { <%.17g,%.17g,%.17g>, %.17g pigment { rgb <%d,%d,%d> } finish { ambient 0 diffuse 0 emission 1 } }\n",
                 h->pt[k].x, h->pt[k].y, h->pt[k].z, 1.25 * h->pix, k == 0, k == 1, k == 2);
-    fclose(f);
-    snprintf(cmd, sizeof cmd, "cd %s && HOME=%s povray -D -GA -A +W%d +H%d +Ihand.pov +Ohand.png >log.txt 2>&1", dir,
-             dir, c->image_w, c->image_h);
-    assert_int_equal(system(cmd), 0);
-    snprintf(path, sizeof path, "%s/hand.png", dir);
+}
+
+/* The centroid of each marker colour in a rendered frame. */
+static void centroids(const char *png, double cx[3], double cy[3])
+{
     int w, hh;
     unsigned short *rgb;
-    assert_int_equal(rl_image_read_rgb16(path, &w, &hh, &rgb, NULL), RL_OK);
+    assert_int_equal(rl_image_read_rgb16(png, &w, &hh, &rgb, NULL), RL_OK);
     for (int k = 0; k < 3; k++) {
         double sx = 0, sy = 0, n = 0;
         for (int i = 0; i < w * hh; i++)
@@ -95,63 +92,111 @@ static void povray_centroids(const rl_camera *c, const hand *h, double cx[3], do
     free(rgb);
 }
 
-/* Scenes that share a camera (the Example 1.8 variants) are rendered once. */
-static bool seen_before(const rl_camera *c)
+typedef struct shot {
+    char file[256];
+    rl_camera cam;
+    hand h;
+} shot;
+
+static bool mismatch(const shot *sh, int k, double px, double py, double cx, double cy)
 {
-    static rl_camera seen[64];
-    static int nseen;
-    for (int i = 0; i < nseen; i++)
-        if (!memcmp(&seen[i], c, sizeof *c))
-            return true;
-    if (nseen < 64)
-        seen[nseen++] = *c;
-    return false;
+    if (fabs(px - sh->h.x[k]) <= 1e-6 && fabs(py - sh->h.y[k]) <= 1e-6 && !(fabs(cx - sh->h.x[k]) > 0.35) &&
+        !(fabs(cy - sh->h.y[k]) > 0.35))
+        return false;
+    fprintf(stderr, "%s: point %d: by hand (%.4f, %.4f), rl_view_project (%.4f, %.4f), POV-Ray (%.4f, %.4f)\n",
+            sh->file, k, sh->h.x[k], sh->h.y[k], px, py, cx, cy);
+    return true;
 }
 
-static void check_scene(const char *file, bool render)
+/* The hand pixels against rl_view_project; the shot is kept for POV-Ray
+ * unless a scene before had the same camera (the Example 1.8 variants). */
+static void check_scene(const char *file, shot *shots, int *nshots)
 {
     rl_scene *s = NULL;
     rl_diag dg = {0};
     assert_int_equal(rl_scene_load(file, &s, &dg), RL_OK);
     const rl_camera *c = &s->camera;
-    if (!c->present) {
-        rl_scene_free(s);
-        return;
-    }
-    hand h;
-    hand_camera(c, &h);
-    assert_true(h.x[0] == c->image_w / 2.0 && h.y[0] == c->image_h / 2.0);
+    shot sh;
+    memset(&sh, 0, sizeof sh);
+    sh.cam = *c;
+    snprintf(sh.file, sizeof sh.file, "%s", file);
+    hand_camera(c, &sh.h);
     rl_view v;
-    assert_int_equal(rl_camera_view(c, c->image_w, c->image_h, 100, &v), RL_OK);
-    double cx[3], cy[3];
-    render = render && !seen_before(c);
-    if (render)
-        povray_centroids(c, &h, cx, cy);
-    for (int k = 0; k < 3; k++) {
-        double px, py;
-        assert_true(rl_view_project(&v, h.pt[k], &px, &py));
-        if (fabs(px - h.x[k]) > 1e-6 || fabs(py - h.y[k]) > 1e-6 ||
-            (render && (fabs(cx[k] - h.x[k]) > 0.35 || fabs(cy[k] - h.y[k]) > 0.35))) {
-            fprintf(stderr, "%s: point %d: by hand (%.4f, %.4f), rl_view_project (%.4f, %.4f), POV-Ray (%.4f, %.4f)\n",
-                    file, k, h.x[k], h.y[k], px, py, render ? cx[k] : NAN, render ? cy[k] : NAN);
-            fail();
+    if (c->present) {
+        assert_true(sh.h.x[0] == c->image_w / 2.0 && sh.h.y[0] == c->image_h / 2.0);
+        assert_int_equal(rl_camera_view(c, c->image_w, c->image_h, 100, &v), RL_OK);
+        for (int k = 0; k < 3; k++) {
+            double px, py;
+            assert_true(rl_view_project(&v, sh.h.pt[k], &px, &py));
+            if (mismatch(&sh, k, px, py, NAN, NAN))
+                fail();
         }
     }
+    bool seen = !c->present;
+    for (int i = 0; i < *nshots && !seen; i++)
+        seen = !memcmp(&shots[i].cam, c, sizeof *c);
+    if (!seen && *nshots < 64)
+        shots[(*nshots)++] = sh;
     rl_scene_free(s);
+}
+
+/* Every shot of one image size as a frame of one POV-Ray animation (one
+ * process start, not one per camera), then each frame's centroids. */
+static void render_group(const shot *shots, int n, int w, int h)
+{
+    char path[600], cmd[1400];
+    int idx[64], m = 0;
+    snprintf(path, sizeof path, "%s/hand.pov", dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "#version 3.7;\nglobal_settings { assumed_gamma 1.0 }\nbackground { rgb 0 }\n#switch (frame_number)\n");
+    for (int i = 0; i < n; i++)
+        if (shots[i].cam.image_w == w && shots[i].cam.image_h == h) {
+            idx[m++] = i;
+            fprintf(f, "#case (%d)\n", m);
+            write_frame(f, &shots[i].cam, &shots[i].h);
+            fprintf(f, "#break\n");
+        }
+    fprintf(f, "#end\n");
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "cd %s && HOME=%s povray -D -GA -A +W%d +H%d +KFI1 +KFF%d +Ihand.pov +Ohand.png >log.txt 2>&1",
+             dir, dir, w, h, m);
+    assert_int_equal(system(cmd), 0);
+    int digits = m >= 10 ? 2 : 1;
+    for (int j = 0; j < m; j++) {
+        double cx[3], cy[3];
+        snprintf(path, sizeof path, m > 1 ? "%s/hand%0*d.png" : "%s/hand.png", dir, digits, j + 1);
+        centroids(path, cx, cy);
+        for (int k = 0; k < 3; k++)
+            if (mismatch(&shots[idx[j]], k, shots[idx[j]].h.x[k], shots[idx[j]].h.y[k], cx[k], cy[k]))
+                fail();
+    }
 }
 
 static void test_every_camera(void **state)
 {
     (void)state;
-    bool render = system("povray --version >/dev/null 2>&1") == 0;
-    if (!render)
-        fprintf(stderr, "povray not installed: rl_view_project only\n");
+    static shot shots[64];
+    int nshots = 0;
     glob_t g;
     assert_int_equal(glob("scenes/*.rl", 0, NULL, &g), 0);
-    assert_non_null(mkdtemp(dir));
     for (size_t i = 0; i < g.gl_pathc; i++)
-        check_scene(g.gl_pathv[i], render);
+        check_scene(g.gl_pathv[i], shots, &nshots);
     globfree(&g);
+    assert_true(nshots >= 5);
+    if (system("povray --version >/dev/null 2>&1") != 0) {
+        fprintf(stderr, "povray not installed: rl_view_project only\n");
+        return;
+    }
+    assert_non_null(mkdtemp(dir));
+    bool done[64] = {false};
+    for (int i = 0; i < nshots; i++) {
+        if (done[i])
+            continue;
+        for (int j = i; j < nshots; j++)
+            done[j] |= shots[j].cam.image_w == shots[i].cam.image_w && shots[j].cam.image_h == shots[i].cam.image_h;
+        render_group(shots, nshots, shots[i].cam.image_w, shots[i].cam.image_h);
+    }
     assert_int_equal(test_rmtree(dir), 0);
 }
 
