@@ -138,15 +138,18 @@ static void test_quadric(void **state)
     rl_scene_free(s);
 }
 
+/* Example 1.8, corrected (SPEC errata 1), with the book ray. */
+static const char example_18[] = "object surface { parametric\n"
+                                 "  x = (1 + u - sin(u)) * cos(v)\n  y = 1 - cos(u)\n  z = -(1 + u - sin(u)) * sin(v)\n"
+                                 "  u 0.1*pi 1.4*pi\n  v 0 1.5*pi period 2*pi }\n"
+                                 "ray book -8 0 8  4 0.5 -4\n";
+
 /* Example 1.8 (corrected): the degree argument proves t = 1.744, in the
  * domain; t = 0.732 has tau above the domain and is refused. */
 static void test_parametric(void **state)
 {
     (void)state;
-    rl_scene *s = parse("object surface { parametric\n"
-                        "  x = (1 + u - sin(u)) * cos(v)\n  y = 1 - cos(u)\n  z = -(1 + u - sin(u)) * sin(v)\n"
-                        "  u 0.1*pi 1.4*pi\n  v 0 1.5*pi period 2*pi }\n"
-                        "ray book -8 0 8  4 0.5 -4\n");
+    rl_scene *s = parse(example_18);
     rl_ray r = book_ray(s);
     rl_arb_root root;
     assert_true(rl_arb_prove(s, 0, r, 1.743, 1.746, &root));
@@ -168,10 +171,7 @@ static void test_parametric(void **state)
 static void test_prove_solver_hit(void **state)
 {
     (void)state;
-    rl_scene *s = parse("object surface { parametric\n"
-                        "  x = (1 + u - sin(u)) * cos(v)\n  y = 1 - cos(u)\n  z = -(1 + u - sin(u)) * sin(v)\n"
-                        "  u 0.1*pi 1.4*pi\n  v 0 1.5*pi period 2*pi }\n"
-                        "ray book -8 0 8  4 0.5 -4\n");
+    rl_scene *s = parse(example_18);
     rl_ray r = book_ray(s);
     rl_arb_root root;
     rl_hit h = fake_hit(r, 0.7320);
