@@ -20,38 +20,8 @@
 #define NRAYS 2000
 #define MAXR 64
 
-typedef struct ray_fn { const rl_expr *f; rl_vec3 q, V; } ray_fn;
-
-static double ray_h(void *ctx, double t)
-{
-    ray_fn *r = ctx;
-    rl_vec3 p = rl_v3_at(r->q, r->V, t);
-    double v[2] = {p.x, p.z};
-    return p.y - rl_expr_eval(r->f, v);
-}
-
-static double ray_hd(void *ctx, double t, double *dh)
-{
-    ray_fn *r = ctx;
-    rl_vec3 p = rl_v3_at(r->q, r->V, t);
-    double v[2] = {p.x, p.z}, g[2];
-    double f = rl_expr_eval_grad(r->f, v, g);
-    *dh = r->V.y - g[0] * r->V.x - g[1] * r->V.z;
-    return p.y - f;
-}
-
-static rl_interval lin(double q, double v, rl_interval t) { return rl_iv_add(rl_iv_point(q), rl_iv_mul(rl_iv_point(v), t)); }
-
-static rl_interval ray_hiv(void *ctx, rl_interval t, rl_interval *dh)
-{
-    ray_fn *r = ctx;
-    rl_interval v[2] = {lin(r->q.x, r->V.x, t), lin(r->q.z, r->V.z, t)}, g[2];
-    rl_interval f = rl_expr_eval_iv(r->f, v, dh ? g : NULL);
-    if (dh)
-        *dh = rl_iv_sub(rl_iv_point(r->V.y),
-                        rl_iv_add(rl_iv_mul(g[0], rl_iv_point(r->V.x)), rl_iv_mul(g[1], rl_iv_point(r->V.z))));
-    return rl_iv_sub(lin(r->q.y, r->V.y, t), f);
-}
+/* h(t) = y - f(x, z) along each ray: the adapter the surfaces use. */
+typedef rl_expr_ray ray_fn;
 
 static bool box_span(rl_vec3 q, rl_vec3 V, double *t0, double *t1)
 {
@@ -94,8 +64,8 @@ int main(void)
     while (n < NRAYS) {
         rl_vec3 q = rl_v3(-12 + 24.0 * rand() / RAND_MAX, 1.5 + 0.5 * rand() / RAND_MAX, -12 + 24.0 * rand() / RAND_MAX);
         rl_vec3 aim = rl_v3(-12 + 24.0 * rand() / RAND_MAX, -1 + 1.5 * rand() / RAND_MAX, -12 + 24.0 * rand() / RAND_MAX);
-        ray_fn r = {f, q, rl_v3_norm(rl_v3_sub(aim, q))};
-        if (!box_span(r.q, r.V, &span[n][0], &span[n][1]))
+        ray_fn r = {f, true, {q, rl_v3_norm(rl_v3_sub(aim, q))}};
+        if (!box_span(r.r.q, r.r.v, &span[n][0], &span[n][1]))
             continue;
         rays[n++] = r;
     }
@@ -116,7 +86,7 @@ int main(void)
                 long evals = 0, ivs = 0, roots = 0, missed = 0;
                 double t = now();
                 for (int i = 0; i < NRAYS; i++) {
-                    rl_root_fn fn = {ray_h, ray_hd, ray_hiv, &rays[i]};
+                    rl_root_fn fn = rl_expr_ray_fn(&rays[i]);
                     rl_root r[MAXR];
                     rl_root_stats s;
                     int nr = m->solve(&fn, span[i][0], span[i][1], &o, r, MAXR, &s);

@@ -86,22 +86,7 @@ static bool subset_hit(tracer *tr, rl_ray ray, const unsigned char *set, rl_hit 
     memset(&opts, 0, sizeof opts);
     opts.solve.method = tr->method;
     opts.first_only = true;
-    rl_hit buf[RL_MAX_HITS];
-    bool found = false;
-    for (int k = 0; k < s->nobjects; k++) {
-        if (set && !set[k])
-            continue;
-        int n = rl_object_line_hits(s, k, ray, &opts, buf, RL_MAX_HITS, NULL);
-        for (int i = 0; i < n; i++) {
-            if (buf[i].flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE))
-                continue;
-            if (!found || buf[i].t < out->t) {
-                *out = buf[i];
-                found = true;
-            }
-            break;
-        }
-    }
+    bool found = rl_scene_first_hit_in(s, ray, &opts, set, out, NULL);
     if (found) {
         if (!rl_cmp_hit_certain(s, out))
             tr->certain = false;
@@ -510,14 +495,10 @@ static void ic_disagreements(img_cmp *c, rl_cmp_result *r, long nband)
     if (nfind > MAX_FINDINGS_PER_PASS)
         rl_cmp_add_finding(r, c->pname, -1, -1, -1, RL_BLAME_NONE, "more pixels",
                            "%d more differing pixels not listed", nfind - MAX_FINDINGS_PER_PASS);
-    int unexplained = nblame[RL_BLAME_SOLVER] + nblame[RL_BLAME_INPUT] + nblame[RL_BLAME_UNKNOWN];
-    rl_cmp_add_check(r, c->pname, "differing pixels off band", unexplained, 0, 0, 0, 0,
-                     "%ld of %ld pixels outside the %ld-pixel silhouette band differ (%.3g%%): %d POV-Ray "
-                     "defects, %d solver, %d input, %d unproven (limit 0 not proven to be POV-Ray's)",
-                     ndiff, ncomp, nband, ncomp ? 100.0 * ndiff / ncomp : 0.0, nblame[RL_BLAME_POVRAY],
-                     nblame[RL_BLAME_SOLVER], nblame[RL_BLAME_INPUT], nblame[RL_BLAME_UNKNOWN]);
-    rl_cmp_add_check(r, c->pname, "POV-Ray defects", nblame[RL_BLAME_POVRAY], 0, INFINITY, 0, 0,
-                     "%d pixels where POV-Ray is proven wrong (WARN when any)", nblame[RL_BLAME_POVRAY]);
+    char intro[128];
+    snprintf(intro, sizeof intro, "%ld of %ld pixels outside the %ld-pixel silhouette band differ (%.3g%%)", ndiff,
+             ncomp, nband, ncomp ? 100.0 * ndiff / ncomp : 0.0);
+    rl_cmp_add_blame_checks(r, c->pname, "differing pixels off band", nblame, intro, "pixels", "");
 }
 
 static rl_status ic_position_check(img_cmp *c, rl_cmp_result *r, rl_diag *d)

@@ -366,14 +366,9 @@ rl_status rl_cmp_probes(const rl_scene *s, const rl_pov_hit *ph, int n, rl_cmp_r
         }
         nblame[attribute(s, i, &ev, pov, r)]++;
     }
-    int unexplained = nblame[RL_BLAME_SOLVER] + nblame[RL_BLAME_INPUT] + nblame[RL_BLAME_UNKNOWN];
-    rl_cmp_add_check(r, "probes", "disagreements", unexplained, 0, 0, 0, 0,
-                     "%d of %d rays agree (hit/miss and point); %d disagree: %d POV-Ray defects, %d solver, "
-                     "%d input, %d unproven (limit 0 not proven to be POV-Ray's)",
-                     nagree, m, m - nagree, nblame[RL_BLAME_POVRAY], nblame[RL_BLAME_SOLVER], nblame[RL_BLAME_INPUT],
-                     nblame[RL_BLAME_UNKNOWN]);
-    rl_cmp_add_check(r, "probes", "POV-Ray defects", nblame[RL_BLAME_POVRAY], 0, INFINITY, 0, 0,
-                     "%d rays where POV-Ray is proven wrong (WARN when any; listed below)", nblame[RL_BLAME_POVRAY]);
+    char intro[96];
+    snprintf(intro, sizeof intro, "%d of %d rays agree (hit/miss and point); %d disagree", nagree, m, m - nagree);
+    rl_cmp_add_blame_checks(r, "probes", "disagreements", nblame, intro, "rays", "; listed below");
     if (nboth > 0) {
         rl_cmp_stats_t sd, sr, sa, sar;
         rl_cmp_stats(dist, nboth, &sd);

@@ -88,6 +88,18 @@ rl_cmp_finding *rl_cmp_add_finding(rl_cmp_result *r, const char *pass, int ray, 
     return f;
 }
 
+void rl_cmp_add_blame_checks(rl_cmp_result *r, const char *pass, const char *metric, const int nblame[5],
+                             const char *intro, const char *unit, const char *suffix)
+{
+    int unexplained = nblame[RL_BLAME_SOLVER] + nblame[RL_BLAME_INPUT] + nblame[RL_BLAME_UNKNOWN];
+    rl_cmp_add_check(r, pass, metric, unexplained, 0, 0, 0, 0,
+                     "%s: %d POV-Ray defects, %d solver, %d input, %d unproven (limit 0 not proven to be POV-Ray's)",
+                     intro, nblame[RL_BLAME_POVRAY], nblame[RL_BLAME_SOLVER], nblame[RL_BLAME_INPUT],
+                     nblame[RL_BLAME_UNKNOWN]);
+    rl_cmp_add_check(r, pass, "POV-Ray defects", nblame[RL_BLAME_POVRAY], 0, INFINITY, 0, 0,
+                     "%d %s where POV-Ray is proven wrong (WARN when any%s)", nblame[RL_BLAME_POVRAY], unit, suffix);
+}
+
 void rl_cmp_add_image(rl_cmp_result *r, const char *relpath)
 {
     if (r->nimages < (int)(sizeof r->images / sizeof r->images[0]))

@@ -130,6 +130,12 @@ __attribute__((format(printf, 8, 9)))
 #endif
 rl_cmp_finding *rl_cmp_add_finding(rl_cmp_result *r, const char *pass, int ray, int px, int py,
                                    rl_blame blame, const char *what, const char *fmt, ...);
+/* A pass's blame counts (indexed by rl_blame) as its two checks: METRIC,
+ * the disagreements not proven to be POV-Ray's (limit 0), its text `intro`
+ * then the counts; and "POV-Ray defects" (WARN when any), counted in
+ * `unit`, `suffix` closing its text. */
+void rl_cmp_add_blame_checks(rl_cmp_result *r, const char *pass, const char *metric, const int nblame[5],
+                             const char *intro, const char *unit, const char *suffix);
 void rl_cmp_add_image(rl_cmp_result *r, const char *relpath);
 rl_verdict rl_cmp_finish(rl_cmp_result *r);
 int rl_cmp_exit_code(const rl_cmp_result *r);

@@ -25,64 +25,13 @@
 
 static uint64_t seed;
 
-/* h(t) along a ray: explicit y = f(x, z) gives h = y - f; implicit f(x,y,z). */
-typedef struct ray_fn {
-    rl_expr *f;
-    bool is_explicit;
-    rl_vec3 q, V;
-} ray_fn;
+/* h(t) along a ray (rl_root.h's rl_expr_ray, the adapter the surfaces use):
+ * explicit y = f(x, z) gives h = y - f; implicit f(x,y,z). */
+typedef rl_expr_ray ray_fn;
+static rl_expr *ex17_f;
 
-static double ray_h(void *ctx, double t)
-{
-    ray_fn *r = ctx;
-    rl_vec3 p = rl_v3_at(r->q, r->V, t);
-    if (r->is_explicit) {
-        double v[2] = {p.x, p.z};
-        return p.y - rl_expr_eval(r->f, v);
-    }
-    double v[3] = {p.x, p.y, p.z};
-    return rl_expr_eval(r->f, v);
-}
-
-static double ray_hd(void *ctx, double t, double *dh)
-{
-    ray_fn *r = ctx;
-    rl_vec3 p = rl_v3_at(r->q, r->V, t);
-    if (r->is_explicit) {
-        double v[2] = {p.x, p.z}, g[2];
-        double f = rl_expr_eval_grad(r->f, v, g);
-        *dh = r->V.y - g[0] * r->V.x - g[1] * r->V.z;
-        return p.y - f;
-    }
-    double v[3] = {p.x, p.y, p.z}, g[3];
-    double f = rl_expr_eval_grad(r->f, v, g);
-    *dh = g[0] * r->V.x + g[1] * r->V.y + g[2] * r->V.z;
-    return f;
-}
-
-static rl_interval lin(double q, double v, rl_interval t) { return rl_iv_add(rl_iv_point(q), rl_iv_mul(rl_iv_point(v), t)); }
-
-static rl_interval ray_hiv(void *ctx, rl_interval t, rl_interval *dh)
-{
-    ray_fn *r = ctx;
-    rl_interval x = lin(r->q.x, r->V.x, t), y = lin(r->q.y, r->V.y, t), z = lin(r->q.z, r->V.z, t);
-    if (r->is_explicit) {
-        rl_interval v[2] = {x, z}, g[2];
-        rl_interval f = rl_expr_eval_iv(r->f, v, dh ? g : NULL);
-        if (dh)
-            *dh = rl_iv_sub(rl_iv_point(r->V.y), rl_iv_add(rl_iv_mul(g[0], rl_iv_point(r->V.x)),
-                                                            rl_iv_mul(g[1], rl_iv_point(r->V.z))));
-        return rl_iv_sub(y, f);
-    }
-    rl_interval v[3] = {x, y, z}, g[3];
-    rl_interval f = rl_expr_eval_iv(r->f, v, dh ? g : NULL);
-    if (dh)
-        *dh = rl_iv_add(rl_iv_add(rl_iv_mul(g[0], rl_iv_point(r->V.x)), rl_iv_mul(g[1], rl_iv_point(r->V.y))),
-                        rl_iv_mul(g[2], rl_iv_point(r->V.z)));
-    return f;
-}
-
-static rl_root_fn fn_of(ray_fn *r) { rl_root_fn fn = {ray_h, ray_hd, ray_hiv, r}; return fn; }
+static double ray_h(const ray_fn *r, double t) { return rl_expr_ray_h(r, t); }
+static rl_root_fn fn_of(const ray_fn *r) { return rl_expr_ray_fn(r); }
 
 /* The span of t >= 0 inside an axis box (slabs); false when the ray misses it. */
 static bool box_span(rl_vec3 q, rl_vec3 V, rl_vec3 lo, rl_vec3 hi, double *t0, double *t1)
@@ -126,17 +75,17 @@ static const double BOOK_ROOTS[5] = {4.5531, 5.4930, 7.6782, 8.5783, 10.250};  /
 static int setup_ex17(void **st)
 {
     (void)st;
-    ex17.f = parse("exp(-0.02*(x^2 + z^2)) * cos(1*x) * cos(0.5*z)", XZ, 2, NULL, NULL);
+    ex17.f = ex17_f = parse("exp(-0.02*(x^2 + z^2)) * cos(1*x) * cos(0.5*z)", XZ, 2, NULL, NULL);
     ex17.is_explicit = true;
-    ex17.q = rl_v3(10, 1, 0);
-    ex17.V = rl_v3(-2, -0.1, -0.2);
-    return box_span(ex17.q, ex17.V, rl_v3(-12, -2, -12), rl_v3(12, 2, 12), &ex17_t0, &ex17_t1) ? 0 : -1;
+    ex17.r.q = rl_v3(10, 1, 0);
+    ex17.r.v = rl_v3(-2, -0.1, -0.2);
+    return box_span(ex17.r.q, ex17.r.v, rl_v3(-12, -2, -12), rl_v3(12, 2, 12), &ex17_t0, &ex17_t1) ? 0 : -1;
 }
 
 static int teardown_ex17(void **st)
 {
     (void)st;
-    rl_expr_free(ex17.f);
+    rl_expr_free(ex17_f);
     return 0;
 }
 
@@ -170,7 +119,7 @@ static void test_ex17_book_march(void **st)
     assert_true(fabs(r[0].t - 4.553155) < 5e-7);
     double h = fabs(ray_h(&ex17, r[0].t));
     assert_true(h >= 5.15e-9 && h < 5.25e-9);  /* the book's |h| = 5.2e-9 */
-    rl_vec3 p = rl_v3_at(ex17.q, ex17.V, r[0].t);
+    rl_vec3 p = rl_v3_at(ex17.r.q, ex17.r.v, r[0].t);
     /* The book prints 4 digits, some truncated (x = 0.89369 as 0.8936). */
     assert_true(fabs(p.x - 0.8936) < 1e-4 && fabs(p.y - 0.5447) < 1e-4 && fabs(p.z - -0.9106) < 1e-4);
     /* The bracket really holds the root. */
@@ -306,7 +255,7 @@ static void test_sphere_all_methods(void **st)
         assert_ptr_equal(rl_method_find(m->name)->root, m);
         for (size_t i = 0; i < sizeof SPHERE_RAYS / sizeof *SPHERE_RAYS; i++) {
             const ray_case *rc = &SPHERE_RAYS[i];
-            ray_fn r = {f, false, rc->q, rc->V};
+            ray_fn r = {f, false, {rc->q, rc->V}};
             rl_root_fn fn = fn_of(&r);
             double t0 = 0, t1 = 20 / rl_v3_len(rc->V), want[2];
             int nw = sphere_roots(&s, rc->q, rc->V, t0, t1, want);
@@ -347,7 +296,7 @@ static void test_tangent_not_missed(void **st)
     (void)st;
     sphere s = {{0, 0, 0}, 1};
     rl_expr *f = parse("x^2 + y^2 + z^2 - R^2", XYZ, 3, sphere_lookup, &s);
-    ray_fn r = {f, false, rl_v3(-3, 1, 0), rl_v3(1, 0, 0)};
+    ray_fn r = {f, false, {rl_v3(-3, 1, 0), rl_v3(1, 0, 0)}};
     rl_root_fn fn = fn_of(&r);
     rl_root_opts o = {0, 1e-9, 0, 0, false};
     rl_root got[8];
@@ -369,9 +318,9 @@ static void test_random_rays_interval_superset(void **st)
     for (int k = 0; k < 300; k++) {
         rl_vec3 q = rl_v3(-12 + 24 * test_uniform(), 1.5 + test_uniform(), -12 + 24 * test_uniform());
         rl_vec3 aim = rl_v3(-12 + 24 * test_uniform(), -1 + 1.5 * test_uniform(), -12 + 24 * test_uniform());
-        ray_fn r = {ex17.f, true, q, rl_v3_norm(rl_v3_sub(aim, q))};
+        ray_fn r = {ex17.f, true, {q, rl_v3_norm(rl_v3_sub(aim, q))}};
         double t0, t1;
-        if (!box_span(r.q, r.V, rl_v3(-12, -2, -12), rl_v3(12, 2, 12), &t0, &t1))
+        if (!box_span(r.r.q, r.r.v, rl_v3(-12, -2, -12), rl_v3(12, 2, 12), &t0, &t1))
             continue;
         rl_root_fn fn = fn_of(&r);
         rl_root_opts om = {0.002, 1e-10, 0, 0, false}, oi = {0, 1e-10, 0, 0, false};

@@ -11,6 +11,8 @@
  *       box.  Returns the count written (at most max).
  *   rl_scene_first_hit(s, ray, opts, &hit, st)  nearest valid hit over all
  *       objects with t >= opts->tmin; false on a miss
+ *   rl_scene_first_hit_in(s, ray, opts, set, &hit, st)   the same over the
+ *       objects k with set[k] != 0 (set NULL: all)
  *   rl_scene_all_hits(s, ray, opts, hits, max, st)   every valid hit with
  *       t >= tmin, sorted by t (the `--all` list)
  *   rl_hit_spawn(hit, dir)   a secondary ray from the hit, its origin moved
@@ -42,6 +44,8 @@ int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts 
                         int max, rl_trace_stats *st);
 bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit,
                         rl_trace_stats *st);
+bool rl_scene_first_hit_in(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, const unsigned char *set,
+                           rl_hit *hit, rl_trace_stats *st);
 int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
                       rl_trace_stats *st);
 int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,

@@ -83,9 +83,17 @@ static bool object_first(const rl_scene *s, int k, rl_ray r, const rl_trace_opts
 
 bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit, rl_trace_stats *st)
 {
+    return rl_scene_first_hit_in(s, r, opts, NULL, hit, st);
+}
+
+bool rl_scene_first_hit_in(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, const unsigned char *set,
+                           rl_hit *hit, rl_trace_stats *st)
+{
     assert(s && hit);
     bool found = false;
     for (int k = 0; k < s->nobjects; k++) {
+        if (set && !set[k])
+            continue;
         rl_hit h;
         if (object_first(s, k, r, opts, &h, st) && (!found || h.t < hit->t)) {
             *hit = h;
