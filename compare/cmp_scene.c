@@ -1,6 +1,7 @@
 /* cmp_scene.c: one scene's comparison (rl_cmp_scene): which passes are
  * compared in which order, which files pair with them, the scene's expect
  * entries as checks, and --xfail. */
+#include <assert.h>
 #include "cmp_impl.h"
 
 #include <math.h>
@@ -135,6 +136,7 @@ static void mark_xfail(const rl_cmp_inputs *in, rl_cmp_result *r)
 
 rl_status rl_cmp_scene(const rl_scene *s, const rl_cmp_inputs *in, rl_cmp_result *r)
 {
+    assert(s && in && r);
     rl_status st = probes_and_picture(s, in, r);
     image_passes(s, in, r);
     if (in->expects)

@@ -1,6 +1,7 @@
 /* pg_plan.c: what each pass renders (rl_povgen.h, rl_pass_plan): the one
  * place that decides which objects take part and how, for povgen and
  * compare alike. */
+#include <assert.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,6 +75,7 @@ static rl_pass_role role_of(const rl_scene *s, const rl_pass_plan *p, int k)
 
 rl_status rl_povgen_plan(const rl_scene *s, const rl_povgen_opts *opts, rl_pass_plan *p, rl_diag *d)
 {
+    assert(s && opts && p);
     memset(p, 0, sizeof *p);
     p->pass = opts->pass;
     int kind = effect_kind(opts->pass);

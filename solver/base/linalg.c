@@ -1,3 +1,4 @@
+#include <assert.h>
 #include "rl_linalg.h"
 
 #include <float.h>
@@ -72,6 +73,7 @@ static double norm1(const double A[9])
 
 rl_status rl_solve3(const double A[9], const double b[3], double x[3], double *cond)
 {
+    assert(A && b && x);
     double M[9];
     int perm[3];
     memcpy(M, A, sizeof M);

@@ -7,6 +7,7 @@
  * function is not differentiable (abs at 0, min/max at a tie) the partials
  * of one branch are returned.
  */
+#include <assert.h>
 #include "expr_impl.h"
 
 #include <math.h>
@@ -56,6 +57,7 @@ double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
  * them in registers; the rest go through rl_expr_apply. */
 double rl_expr_eval(const rl_expr *e, const double *vars)
 {
+    assert(e);
     double st[RL_EXPR_STACK];
     double *sp = st;  /* next free slot */
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {

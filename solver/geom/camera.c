@@ -1,11 +1,13 @@
 /* camera.c: the observer as a POV-Ray-exact camera (see rl_camera.h for the
  * pixel formula and the handedness argument). */
+#include <assert.h>
 #include "rl_camera.h"
 
 #include <math.h>
 
 rl_status rl_camera_view(const rl_camera *cam, int w, int h, double back, rl_view *out)
 {
+    assert(cam && out);
     if (!cam || !cam->present || !out)
         return RL_EINVAL;
     if (w <= 0 || h <= 0) {

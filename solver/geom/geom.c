@@ -1,3 +1,4 @@
+#include <assert.h>
 #include "rl_geom.h"
 
 #include <float.h>
@@ -23,6 +24,7 @@ bool rl_plane_from_intercepts(rl_vec3 h, rl_vec3 *p0, rl_vec3 *N)
 
 bool rl_plane_hit(rl_vec3 p0, rl_vec3 N, rl_ray r, double *t, double *err)
 {
+    assert(t && err);
     double vn = rl_v3_dot(r.v, N);
     if (vn == 0 || !isfinite(vn))
         return false;

@@ -2,6 +2,7 @@
  * as F11 (A), F21 (b) and D; transforms go through the homogeneous 4x4
  * matrix Q = [[A, b], [b^T, -D]], f(p) = [p 1] Q [p 1]^T, and a surface moved
  * by p' = M p + s has Q' = T^-T Q T^-1. */
+#include <assert.h>
 #include <float.h>
 #include <math.h>
 #include <string.h>
@@ -320,6 +321,7 @@ static dd dd_dot(rl_vec3 a, rl_vec3 b)
 
 int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
 {
+    assert(Q && t && err && tangent);
     if (tangent)
         *tangent = false;
     double ma, mb, mc;

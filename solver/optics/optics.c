@@ -1,3 +1,4 @@
+#include <assert.h>
 #include "rl_optics.h"
 
 rl_vec3 rl_reflect(rl_vec3 V, rl_vec3 N)
@@ -14,6 +15,7 @@ double rl_refract_disc(rl_vec3 V, rl_vec3 N, double n)
 
 bool rl_refract(rl_vec3 V, rl_vec3 N, double n, rl_vec3 *R)
 {
+    assert(R);
     rl_vec3 u = rl_v3_norm(N);
     double vn = rl_v3_dot(V, u);
     double disc = rl_v3_len2(V) - n * n * rl_v3_len2(rl_v3_cross(V, u));

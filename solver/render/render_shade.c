@@ -83,13 +83,6 @@ bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, rl_v
     return false;
 }
 
-bool rl_render_occluded(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist)
-{
-    rl_hit h;
-    rl_ray r = {q, L};
-    return rl_render_first_hit(s, r, RL_RENDER_SHADOW_TOL, &h) && h.t < dist - RL_RENDER_SHADOW_TOL;
-}
-
 /* Ambient, emission and every light's Lambert term (POV-Ray's
  * ComputeDiffuseLight: lights with n^ o l^ below EPSILON are behind). */
 static rl_vec3 local(rctx *c, const rl_hit *h, rl_vec3 n, const rl_look *lk, const path *pa)

@@ -148,9 +148,6 @@ rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render
 /* rgb: w*h*3 floats, row 0 at the top, linear; sig: w*h hashes or NULL. */
 rl_status rl_render_image(const rl_render_scene *rs, const rl_render_opts *o, float *rgb, uint64_t *sig);
 
-/* True when a surface of the scene lies on the ray q + L t (L unit) with
- * RL_RENDER_SHADOW_TOL < t < dist - RL_RENDER_SHADOW_TOL. */
-bool rl_render_occluded(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist);
 /* The light reaching q from direction L at distance dist: false when an
  * opaque surface hides it; else *filter is the product of C T over the
  * bodies crossed (*crossings of them). */
