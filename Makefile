@@ -5,6 +5,7 @@
 #   make test SANITIZE=1   the same under ASan + UBSan (build-san/)
 #   make validate     deps, then the main job over scenes/
 #   make bench        benchmarks (not part of test)
+#   make mutate       seeded faults, each must be caught (tests/mutate/)
 #   make docs         POV-Ray gallery in docs/gallery/
 #   make install PREFIX=/usr/local DESTDIR=
 #
@@ -63,7 +64,7 @@ LIB   := $(BUILD)/libraylab.a
 TLIB  := $(BUILD)/libraylab_tools.a
 RAYLAB := $(BUILD)/raylab
 
-.PHONY: all test validate bench docs deps install clean baseline
+.PHONY: all test validate bench docs deps install clean baseline mutate
 all: $(RAYLAB) $(LIB)
 
 $(BUILD)/%.o: %.c
@@ -105,6 +106,12 @@ validate: deps $(RAYLAB)
 # Keep the last validation's results as the baseline the report compares with.
 baseline:
 	@sh tests/validate.sh --baseline
+
+# The mutation self-test (tests/mutate/): not part of CI, it takes about an
+# hour.  MUTATE_ARGS="--only M01,M02" runs a few.
+mutate: deps
+	@sh .ci/deps.sh mutate
+	@python3 tests/mutate/mutate.py --report mutate-report.md $(MUTATE_ARGS)
 
 bench:
 	@sh .ci/deps.sh bench

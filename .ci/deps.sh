@@ -13,6 +13,10 @@ command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 if [ "${1:-}" = bench ]; then
   pkg-config --exists muparser 2>/dev/null || need="$need libmuparser-dev"
 fi
+# `deps.sh mutate`: the mutation driver is a Python script.
+if [ "${1:-}" = mutate ]; then
+  command -v python3 >/dev/null 2>&1 || need="$need python3"
+fi
 [ -z "$need" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
   echo "deps: installing$need"

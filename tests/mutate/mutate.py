@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""make mutate: the project's own mutation self-test (docs/validate.md).
+
+Each mutant of tests/mutate/mutants.txt replaces one exact piece of text in
+one file.  On a scratch copy of the committed tree (git archive HEAD) the
+driver checks that `make test` and `make validate` pass unmutated, then for
+each mutant: applies it (a mutant whose text is not found exactly once is
+STALE, reported, never counted as killed), runs `make test`; if that passes,
+`make validate`; restores the file.  A mutant is killed by the first of them
+that fails, and the report names the failing test programs or scenes.
+Survivors listed as `equivalent:` in the file (with the argument why) are
+reported as such and do not count against the score.
+
+    python3 tests/mutate/mutate.py [--only ID,ID] [--keep] [--report FILE]
+"""
+import os, re, shutil, subprocess, sys, tempfile, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+
+
+def parse_mutants(path):
+    muts, cur = [], None
+    key = None
+    for line in open(path, encoding="utf-8"):
+        line = line.rstrip("\n")
+        if line.startswith("## "):
+            m = re.match(r"## (\S+) \[([^\]]+)\] (.*)", line)
+            if not m:
+                sys.exit("%s: bad header: %s" % (path, line))
+            cur = {"id": m.group(1), "class": m.group(2), "what": m.group(3), "file": None, "find": "",
+                   "repl": "", "equivalent": None}
+            muts.append(cur)
+            key = None
+        elif cur is None or line.startswith("#") and not line.startswith("##"):
+            continue
+        elif re.match(r"(file|find|repl|equivalent): ?", line):
+            key, val = line.split(":", 1)
+            val = val[1:] if val.startswith(" ") else val
+            cur[key] = val if key != "find" and key != "repl" else val
+        elif key in ("find", "repl") and line.startswith("|"):
+            cur[key] += "\n" + line[1:]
+    for m in muts:
+        if not m["file"] or not m["find"]:
+            sys.exit("%s: mutant %s needs file: and find:" % (path, m["id"]))
+    return muts
+
+
+def run(cmd, cwd, log, timeout):
+    with open(log, "w") as f:
+        try:
+            p = subprocess.run(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT, timeout=timeout)
+            return p.returncode
+        except subprocess.TimeoutExpired:
+            f.write("\nmutate: timed out after %d s\n" % timeout)
+            return 124
+
+
+def failed_tests(log):
+    txt = open(log, errors="replace").read()
+    m = re.search(r"failed test programs:(.*)", txt)
+    return m.group(1).split() if m else ["build or run failure"]
+
+
+def failed_scenes(log):
+    txt = open(log, errors="replace").read()
+    bad = re.findall(r"verdict (\S+): FAIL", txt)
+    bad += ["doctored: " + d for d in re.findall(r"(doctored [^:]*): (?!FAIL, exit 2, as it must)", txt)]
+    return bad or ["validate failed"]
+
+
+def scratch_copy(keep):
+    d = tempfile.mkdtemp(prefix="raylab-mutate-")
+    tar = subprocess.run(["git", "archive", "HEAD"], cwd=ROOT, stdout=subprocess.PIPE, check=True).stdout
+    subprocess.run(["tar", "-x", "-C", d], input=tar, check=True)
+    cache = os.path.join(ROOT, ".cache", "pov")
+    if os.path.isdir(cache):  # unchanged SDL is not rendered again
+        shutil.copytree(cache, os.path.join(d, ".cache", "pov"))
+    return d
+
+
+def main():
+    args = sys.argv[1:]
+    only = None
+    report = None
+    keep = "--keep" in args
+    if "--only" in args:
+        only = set(args[args.index("--only") + 1].split(","))
+    if "--report" in args:
+        report = args[args.index("--report") + 1]
+    muts = parse_mutants(os.path.join(HERE, "mutants.txt"))
+    if only:
+        muts = [m for m in muts if m["id"] in only]
+    d = scratch_copy(keep)
+    logs = os.path.join(d, "mutate-logs")
+    os.makedirs(logs)
+    print("mutate: scratch copy in %s, %d mutants" % (d, len(muts)), flush=True)
+    t0 = time.time()
+    for step, cmd in (("test", ["make", "-s", "test"]), ("validate", ["make", "-s", "validate"])):
+        if run(cmd, d, os.path.join(logs, "base-%s.log" % step), 1800) != 0:
+            sys.exit("mutate: the unmutated tree fails make %s (%s): fix that first" % (step, logs))
+    print("mutate: unmutated tree passes make test and make validate (%.0f s)" % (time.time() - t0), flush=True)
+    rows = []
+    for m in muts:
+        path = os.path.join(d, m["file"])
+        text = open(path, encoding="utf-8").read() if os.path.exists(path) else ""
+        if text.count(m["find"]) != 1:
+            rows.append((m, "STALE", "text found %d times" % text.count(m["find"])))
+            print("%-5s STALE (text found %d times)" % (m["id"], text.count(m["find"])), flush=True)
+            continue
+        open(path, "w", encoding="utf-8").write(text.replace(m["find"], m["repl"], 1))
+        t1 = time.time()
+        log = os.path.join(logs, m["id"] + "-test.log")
+        if run(["make", "-s", "test"], d, log, 1200) != 0:
+            res, by = "killed", "make test: " + " ".join(failed_tests(log))
+        else:
+            log = os.path.join(logs, m["id"] + "-validate.log")
+            if run(["make", "-s", "validate"], d, log, 1800) != 0:
+                res, by = "killed", "make validate: " + " ".join(failed_scenes(log))
+            else:
+                res, by = ("equivalent" if m["equivalent"] else "SURVIVED"), m["equivalent"] or ""
+        open(path, "w", encoding="utf-8").write(text)
+        rows.append((m, res, by))
+        print("%-5s %-10s %4.0f s  %s" % (m["id"], res, time.time() - t1, by), flush=True)
+    write_report(rows, report or os.path.join(d, "mutate-report.md"), time.time() - t0)
+    if not keep:
+        shutil.rmtree(d, ignore_errors=True)
+    counted = [r for r in rows if r[1] in ("killed", "SURVIVED")]
+    killed = sum(1 for r in rows if r[1] == "killed")
+    return 0 if counted and killed >= 0.95 * len(counted) and not any(r[1] == "STALE" for r in rows) else 1
+
+
+def write_report(rows, path, secs):
+    counted = [r for r in rows if r[1] in ("killed", "SURVIVED")]
+    killed = sum(1 for r in rows if r[1] == "killed")
+    score = 100.0 * killed / len(counted) if counted else 0
+    lines = ["# make mutate", "",
+             "%d mutants: %d killed, %d survived, %d equivalent (argued in tests/mutate/mutants.txt), %d stale; "
+             "score %.1f%% of the non-equivalent ones (%.0f s)." % (
+                 len(rows), killed, sum(1 for r in rows if r[1] == "SURVIVED"),
+                 sum(1 for r in rows if r[1] == "equivalent"), sum(1 for r in rows if r[1] == "STALE"), score, secs),
+             "", "| id | class | fault | result | killed by / why |", "|---|---|---|---|---|"]
+    for m, res, by in rows:
+        lines.append("| %s | %s | %s | %s | %s |" % (m["id"], m["class"], m["what"], res, by.replace("|", "/")))
+    open(path, "w").write("\n".join(lines) + "\n")
+    print("\n".join(lines[:3]))
+    print("mutate: report in %s" % path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
