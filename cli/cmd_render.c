@@ -91,7 +91,9 @@ static bool parse_opt(int argc, char **argv, int *i, rargs *a)
 int cli_render_parse(int argc, char **argv, rargs *a, const char *help)
 {
     memset(a, 0, sizeof *a);
-    rl_render_opts_default(&a->ro);
+    /* unset until cli_render_open: the flags over the scene's render { } */
+    a->ro.depth = 0;
+    a->ro.threshold = a->ro.absorb = -1;
     a->bits = 16;
     a->seed = 1;
     for (int i = 1; i < argc; i++) {
@@ -144,10 +146,26 @@ static bool setup(const rl_scene *s, const rargs *a, rl_render_scene *rs)
     return true;
 }
 
-bool cli_render_open(const rargs *a, rl_scene **s, rl_render_scene *rs)
+/* Branch endings: the command line over the scene's render { } over the
+ * defaults. */
+static void merge_opts(const rl_scene *s, rl_render_opts *ro)
+{
+    rl_render_opts cli = *ro;
+    rl_render_opts_scene(s, ro);
+    ro->threads = cli.threads;
+    if (cli.depth > 0)
+        ro->depth = cli.depth;
+    if (cli.threshold >= 0)
+        ro->threshold = cli.threshold;
+    if (cli.absorb >= 0)
+        ro->absorb = cli.absorb;
+}
+
+bool cli_render_open(rargs *a, rl_scene **s, rl_render_scene *rs)
 {
     if (!cli_load_scene(a->scene, s))
         return false;
+    merge_opts(*s, &a->ro);
     if (setup(*s, a, rs))
         return true;
     rl_scene_free(*s);

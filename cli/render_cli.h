@@ -27,7 +27,7 @@ typedef struct rargs {
 } rargs;
 
 int cli_render_parse(int argc, char **argv, rargs *a, const char *help);
-bool cli_render_open(const rargs *a, rl_scene **s, rl_render_scene *rs);
+bool cli_render_open(rargs *a, rl_scene **s, rl_render_scene *rs);
 int cli_render_write_png(const char *path, const float *rgb, int w, int h, int bits);
 int cli_render_tree(const rl_render_scene *rs, const char *at, const rl_render_opts *o, bool json);
 

@@ -93,7 +93,7 @@ static rl_blame judge(const rl_render_scene *rs, const rcmp *c, bool numeric, ch
 static void arbitrate(const rl_render_scene *rs, const rcmp *c, rl_cmp_result *r)
 {
     rl_render_opts o;
-    rl_render_opts_default(&o);
+    rl_render_opts_scene(rs->s, &o);
     rl_render_node nodes[48];
     rl_render_tree t = {nodes, 0, 48};
     size_t at = (size_t)c->wy * c->w + c->wx;
@@ -148,7 +148,7 @@ static rl_status render_mine(const rl_scene *s, rcmp *c, rl_render_scene *rs)
     if (st != RL_OK)
         return st;
     rl_render_opts o;
-    rl_render_opts_default(&o);
+    rl_render_opts_scene(s, &o);
     return rl_render_image(rs, &o, c->mine, c->sig);
 }
 

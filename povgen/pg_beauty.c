@@ -15,8 +15,10 @@ static void sky_and_limits(pg_out *o)
 {
     /* adc_bailout is the energy threshold below which neither side traces
      * a ray; a checkered sky, so that glass shows what it bends */
+    rl_render_opts ro;
+    rl_render_opts_scene(o->s, &ro);
     pg_printf(o, "global_settings { adc_bailout ");
-    pg_num(o, RL_RENDER_THRESHOLD);
+    pg_num(o, ro.threshold);
     pg_printf(o, " }\nsky_sphere { pigment { checker color rgb <%g, %g, %g> color rgb <%g, %g, %g> scale ",
               RL_RENDER_SKY_A, RL_RENDER_SKY_B);
     pg_num(o, RL_RENDER_SKY_SCALE);

@@ -148,6 +148,15 @@ void pg_texture(pg_out *o, int m)
     if (glass) {
         pg_printf(o, "  interior { ior ");
         pg_num(o, mt->ior);
+        /* render { absorb K }: exp(-K d) over a path d inside the body,
+         * POV-Ray's exponential fade (fade_power 1001, black fade_color) */
+        rl_render_opts ro;
+        rl_render_opts_scene(s, &ro);
+        if (ro.absorb > 0) {
+            pg_printf(o, " fade_distance ");
+            pg_num(o, 1 / ro.absorb);
+            pg_printf(o, " fade_power 1001 fade_color rgb 0");
+        }
         pg_printf(o, " }\n");
     }
 }

@@ -50,7 +50,9 @@ static void instance(pg_out *o, int k, const char *texture, const char *flags)
 
 static void pass_beauty(pg_out *o, const rl_view *v)
 {
-    settings(o, false, RL_RENDER_DEPTH);
+    rl_render_opts ro;
+    rl_render_opts_scene(o->s, &ro);
+    settings(o, false, ro.depth);
     pg_beauty(o, v);   /* pg_beauty.c: the picture raylab render matches */
 }
 

@@ -8,6 +8,9 @@
 # p4) come with the effects module; the refraction pass already shows what
 # the observer sees through the body, and compare predicts it pixel by
 # pixel (refracted rays, total internal reflection included).
+# Amber absorbs: light inside the body falls by exp(-0.25 d) over a path d
+# (raylab render and POV-Ray's beauty pass alike; the data passes ignore it).
+render { absorb 0.25 }
 material amber { color 1 0.75 0.3  ior 1.6 }
 material stone { color 0.3 0.3 0.8 }
 

@@ -192,6 +192,38 @@ static void render_all(const rl_render_scene *rs, int threads, float *rgb, uint6
     assert_int_equal(rl_render_image(rs, &o, rgb, sig), RL_OK);
 }
 
+/* render { } reaches the render options and POV-Ray's beauty pass, and the
+ * same numbers, so both sides end branches alike. */
+static void test_render_settings(void **state)
+{
+    (void)state;
+    rl_scene *s = test_scene("render { depth 3 threshold 0.05 absorb 0.25 }\n"
+                             "material g { color 1 1 1 ior 1.5 }\n"
+                             "object b { sphere center 0 0 0 radius 1 material g }\n"
+                             "camera { position 0 0 5 look_at 0 0 0 fov 40 size 32 24 }\n");
+    rl_render_opts o;
+    rl_render_opts_scene(s, &o);
+    assert_int_equal(o.depth, 3);
+    assert_true(o.threshold == 0.05 && o.absorb == 0.25);
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    rl_povgen_opts po = {.pass = RL_PASS_BEAUTY};
+    assert_int_equal(rl_povgen_write(f, s, &po, NULL), RL_OK);
+    fclose(f);
+    assert_non_null(strstr(text, "max_trace_level 3"));
+    assert_non_null(strstr(text, "adc_bailout 0.050000000000000003"));
+    assert_non_null(strstr(text, "fade_distance 4 fade_power 1001"));
+    free(text);
+    rl_scene_free(s);
+    /* unset: the defaults, and no fade */
+    s = test_scene("object b { sphere center 0 0 0 radius 1 }\n");
+    rl_render_opts_scene(s, &o);
+    assert_int_equal(o.depth, RL_RENDER_DEPTH);
+    assert_true(o.threshold == RL_RENDER_THRESHOLD && o.absorb == 0);
+    rl_scene_free(s);
+}
+
 static void test_threads_identical(void **state)
 {
     (void)state;
@@ -363,7 +395,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_diffuse_sphere),    cmocka_unit_test(test_mirror_pixel),
         cmocka_unit_test(test_refracted_pixel),   cmocka_unit_test(test_shadowed_pixel),
-        cmocka_unit_test(test_tree_example_1_9),  cmocka_unit_test(test_threads_identical),
+        cmocka_unit_test(test_tree_example_1_9),  cmocka_unit_test(test_threads_identical), cmocka_unit_test(test_render_settings),
         cmocka_unit_test(test_energy_never_increases), cmocka_unit_test(test_forward_caustic),
         cmocka_unit_test(test_povray_agrees),
     };

@@ -14,6 +14,17 @@ void rl_render_opts_default(rl_render_opts *o)
     o->threshold = RL_RENDER_THRESHOLD;
 }
 
+void rl_render_opts_scene(const rl_scene *s, rl_render_opts *o)
+{
+    rl_render_opts_default(o);
+    if (s->render.depth > 0)
+        o->depth = s->render.depth;
+    if (s->render.threshold >= 0)
+        o->threshold = s->render.threshold;
+    if (s->render.absorb >= 0)
+        o->absorb = s->render.absorb;
+}
+
 rl_look rl_render_look(const rl_scene *s, int k)
 {
     rl_look lk = {.C = rl_v3(0.8, 0.8, 0.8), .D = 0.8, .A = RL_RENDER_AMBIENT, .opacity = 1};

@@ -63,7 +63,8 @@ bool rl_render_first_hit(const rl_scene *s, rl_ray r, double tmin, rl_hit *h)
  * opaque surface on the way; a body lets it through filtered by C T at each
  * crossing, without bending it (POV-Ray's TracePointLightShadowRay: the
  * search restarts at each body's surface and skips SHADOW_TOLERANCE). */
-bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, rl_vec3 *filter, int *crossings)
+bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, double absorb, rl_vec3 *filter,
+                      int *crossings)
 {
     *filter = rl_v3(1, 1, 1);
     *crossings = 0;
@@ -76,6 +77,10 @@ bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, rl_v
         if (!lk.body)
             return false;
         *filter = rl_render_mul(*filter, rl_v3_scale(lk.C, lk.T));
+        /* leaving a body (L along its outward normal): the way here was
+         * inside it, faded as POV-Ray's ComputeShadowTexture fades it */
+        if (absorb > 0 && rl_v3_dot(L, h.N) > 0)
+            *filter = rl_v3_scale(*filter, exp(-absorb * h.t));
         (*crossings)++;
         q = h.p;
         dist -= h.t;
@@ -101,7 +106,7 @@ static rl_vec3 local(rctx *c, const rl_hit *h, rl_vec3 n, const rl_look *lk, con
             continue;
         rl_vec3 fil;
         int cross;
-        bool lit = rl_render_shadow(c->rs->s, h->p, L, dist, &fil, &cross);
+        bool lit = rl_render_shadow(c->rs->s, h->p, L, dist, c->o->absorb, &fil, &cross);
         rl_vec3 term = rl_render_mul(rl_v3_scale(rl_render_mul(lk->C, l->color), kd * cosang), fil);
         path sp = *pa;
         sp.kind = RL_RAY_SHADOW;
@@ -149,6 +154,14 @@ static double relative_ior(const rl_scene *s, path *ch, int obj, double ior)
     if (n < MAX_NEST)
         ch->inside[ch->ninside++] = obj;
     return outer / ior;
+}
+
+static bool inside_body(const path *pa, int obj)
+{
+    for (int i = 0; i < pa->ninside; i++)
+        if (pa->inside[i] == obj)
+            return true;
+    return false;
 }
 
 /* Refracted and reflected children; *tir when the refraction turned into a
@@ -218,8 +231,12 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
     col = rl_v3_add(col, children(c, r, &h, n, &lk, pa, node, &spawned));
     if (!spawned)
         set_end(c, node, RL_END_ABSORBED);
-    if (pa->ninside > 0 && c->o->absorb > 0)
-        col = rl_v3_scale(col, exp(-c->o->absorb * h.t));
+    /* POV-Ray's fade (trace.cpp, ComputeLightedTexture): what comes back
+     * through the surface of a body the ray is inside falls by
+     * exp(-K depth) over the way from the ray's start; an opaque object
+     * inside a body is not faded where it is seen */
+    if (c->o->absorb > 0 && inside_body(pa, h.obj))
+        col = rl_v3_scale(col, exp(-c->o->absorb * h.t * rl_v3_len(r.v)));
     return col;
 }
 

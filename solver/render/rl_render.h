@@ -6,6 +6,7 @@
  *       the camera when the scene has none), the scene's rays as thin flat
  *       marks, the extent; release with rl_render_release (NULL-safe fields)
  *   rl_render_opts_default(&o)                depth 10, threshold 1/255
+ *   rl_render_opts_scene(scene, &o)           those, then the scene's render { }
  *   rl_render_pixel(rs, i, j, o, tree, &sig)  colour of pixel (i, j) through
  *       exactly the camera's ray (rl_view_ray); tree (may be NULL) receives
  *       every ray of the pixel's tree; sig (may be NULL) a hash of the tree's
@@ -31,8 +32,10 @@
  * Energy: a ray carries POV-Ray's weight (1 for primary rays; times R for a
  * reflection, times max(C T) for a refraction or its TIR) and is not traced
  * (black) when the weight is below o->threshold or the path already holds
- * o->depth rays: POV-Ray's adc_bailout and max_trace_level.  Inside a body
- * the colour falls by exp(-o->absorb d) over the distance d travelled.
+ * o->depth rays: POV-Ray's adc_bailout and max_trace_level.  What comes
+ * back through the surface of a body the ray is inside falls by
+ * exp(-o->absorb d), d the way from the ray's start (POV-Ray's fade; an
+ * opaque object inside a body is not faded where it is seen).
  * Shadow rays are hard: a light is hidden by the first opaque surface hit
  * between SHADOW_TOLERANCE (1e-3) and the light; a body on the way lets it
  * through filtered by C T at each crossing, unbent (rl_render_shadow).
@@ -133,6 +136,8 @@ typedef struct rl_render_tree {
 rl_status rl_render_prepare(const rl_scene *s, const rl_view *v, rl_vec3 lo, rl_vec3 hi, rl_render_scene *rs);
 void rl_render_release(rl_render_scene *rs);
 void rl_render_opts_default(rl_render_opts *o);
+/* The defaults, then the scene's `render { depth threshold absorb }`. */
+void rl_render_opts_scene(const rl_scene *s, rl_render_opts *o);
 
 /* The light povgen's beauty pass adds to a scene without one. */
 rl_render_light rl_render_default_light(const rl_view *v, double radius);
@@ -150,8 +155,10 @@ rl_status rl_render_image(const rl_render_scene *rs, const rl_render_opts *o, fl
 
 /* The light reaching q from direction L at distance dist: false when an
  * opaque surface hides it; else *filter is the product of C T over the
- * bodies crossed (*crossings of them). */
-bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, rl_vec3 *filter, int *crossings);
+ * bodies crossed (*crossings of them), faded by exp(-absorb d) over each
+ * stretch d inside a body. */
+bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, double absorb, rl_vec3 *filter,
+                      int *crossings);
 
 const char *rl_render_end_name(rl_render_end e);
 const char *rl_render_kind_name(rl_render_kind k);

@@ -231,6 +231,13 @@ typedef struct rl_scene {
     struct { char name[RL_NAME_MAX]; double value; } *consts; int nconsts;
     rl_solve_opts defaults;     /* `solver { ... }` */
     rl_media media;             /* `solver { n1 N n2 N }` */
+    /* `render { depth N threshold X absorb K }`: how a branch of backward
+     * tracing ends, for raylab render and POV-Ray's beauty pass alike;
+     * depth 0, threshold or absorb negative: not set (the defaults) */
+    struct {
+        int depth;
+        double threshold, absorb;
+    } render;
 } rl_scene;
 
 rl_status rl_scene_load(const char *path, rl_scene **out, rl_diag *diag);

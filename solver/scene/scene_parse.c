@@ -2,6 +2,7 @@
  * material, light, camera, object, ray, probes, expect, effect.  Every error
  * stops the parse with file:line:col; the half-built scene is freed, so the
  * caller gets either a whole scene or nothing. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -81,6 +82,27 @@ static void parse_solver(parser *p)
     while (block_key(p, &t, 0, 0, "solver", NULL))
         if (!parse_solve_option(p, t, &p->scene->defaults, &p->scene->media))
             parse_fail(p, t.line, t.col, "unknown solver key (method, dt, eps, starts, n1, n2)");
+}
+
+static void parse_render(parser *p)
+{
+    expect_kind(p, TK_LBRACE, "'{'");
+    token t;
+    while (block_key(p, &t, 0, 0, "render", NULL)) {
+        token at = lex_peek(p);
+        if (tok_is(t, "depth")) {
+            p->scene->render.depth = parse_int(p);
+            if (p->scene->render.depth < 1 || p->scene->render.depth > 1000)
+                parse_fail_status(p, RL_EINVAL, at.line, at.col, "depth is 1 to 1000 rays along a path");
+            continue;
+        }
+        if (!tok_is(t, "threshold") && !tok_is(t, "absorb"))
+            parse_fail(p, t.line, t.col, "unknown render key (depth, threshold, absorb)");
+        double v = parse_number(p);
+        if (!(v >= 0) || !isfinite(v))
+            parse_fail_status(p, RL_EINVAL, at.line, at.col, "must be a finite number, 0 or more");
+        *(tok_is(t, "threshold") ? &p->scene->render.threshold : &p->scene->render.absorb) = v;
+    }
 }
 
 static double unit_number(parser *p, const char *what)
@@ -461,6 +483,8 @@ static void parse_statement(parser *p, token t)
         parse_const(p);
     else if (tok_is(t, "solver"))
         parse_solver(p);
+    else if (tok_is(t, "render"))
+        parse_render(p);
     else if (tok_is(t, "material"))
         parse_material(p);
     else if (tok_is(t, "light"))
@@ -484,7 +508,7 @@ static void parse_statement(parser *p, token t)
     else if (tok_is(t, "effect"))
         parse_effect(p);
     else
-        parse_fail(p, t.line, t.col, "unknown statement '%.*s' (const, solver, material, light, camera, object, "
+        parse_fail(p, t.line, t.col, "unknown statement '%.*s' (const, solver, render, material, light, camera, object, "
                    "ray, probes, expect, effect)", (int)(t.len > 40 ? 40 : t.len), t.s);
 }
 
@@ -494,6 +518,7 @@ rl_status rl_scene_parse(const char *text, const char *name, rl_scene **out, rl_
     rl_scene *s = calloc(1, sizeof *s);
     if (!s)
         return RL_ENOMEM;
+    s->render.threshold = s->render.absorb = -1;
     parser p = {0};
     p.text = p.pos = p.line_start = text;
     p.line = 1;
