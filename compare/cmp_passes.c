@@ -6,6 +6,7 @@
  * one-pixel band around the silhouettes and outlines; inside the band only
  * the area metrics (IoU, outline distance) see them. */
 #include "cmp_impl.h"
+#include "cmp_arbiter.h"
 #include "cmp_band.h"
 
 #include "rl_surface.h"
@@ -237,9 +238,37 @@ static void predict(tracer *tr, rl_pov_pass pass, const pass_sets *ps, rl_ray ra
 
 /* Settle one pixel: the prediction again with the interval method; blame as
  * for probes (cmp_probes.c). */
+/* The independent arbiter (cmp_arbiter.h) on the camera ray of a position
+ * or object pixel, where every surface is visible: a root it proves before
+ * the solver's first hit makes the solver wrong; a solver hit on a numeric
+ * object that it cannot prove is no ground to blame POV-Ray.  Returns
+ * RL_BLAME_NONE when it has nothing to add. */
+static rl_blame arbitrate_primary(const rl_scene *s, rl_pov_pass pass, rl_ray ray, const pixel_pred *sol, char *ev,
+                                  size_t nev)
+{
+    if (pass != RL_PASS_POSITION && pass != RL_PASS_OBJECT)
+        return RL_BLAME_NONE;
+    rl_arb_root root;
+    double t_end = sol->hit ? sol->h.t - sol->h.err_t : INFINITY;
+    if (rl_arb_scan(s, ray, 0, fmin(t_end, 1e300), &root) && (!sol->hit || root.t_hi < t_end)) {
+        snprintf(ev, nev, "the arbiter proves a root of %s at t=%.9g (%s) before the solver's %s",
+                 s->objects[root.obj].name, root.t, root.how, sol->hit ? "first hit" : "miss");
+        return RL_BLAME_SOLVER;
+    }
+    if (sol->hit && rl_cmp_is_numeric(&s->objects[sol->h.obj]) && !rl_arb_prove_hit(s, ray, &sol->h, &root)) {
+        snprintf(ev, nev, "the arbiter cannot prove the solver's hit on %s, so POV-Ray is not proven wrong",
+                 s->objects[sol->h.obj].name);
+        return RL_BLAME_UNKNOWN;
+    }
+    return RL_BLAME_NONE;
+}
+
 static rl_blame pixel_blame(const rl_scene *s, rl_pov_pass pass, const pass_sets *ps, rl_ray ray,
                             const pixel_pred *sol, int pov_obj, char *ev, size_t nev)
 {
+    rl_blame arb = arbitrate_primary(s, pass, ray, sol, ev, nev);
+    if (arb != RL_BLAME_NONE)
+        return arb;
     tracer tc = {s, rl_method_default(), true, false, false};
     pixel_pred cert;
     predict(&tc, pass, ps, ray, &cert);
