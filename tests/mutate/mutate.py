@@ -11,8 +11,13 @@ that fails, and the report names the failing test programs or scenes.
 Survivors listed as `equivalent:` in the file (with the argument why) are
 reported as such and do not count against the score.
 
-    python3 tests/mutate/mutate.py [--only ID,ID] [--keep] [--report FILE]
+    python3 tests/mutate/mutate.py [--only ID,ID] [--keep] [--both] [--report FILE]
+
+--both runs `make validate` on every mutant, also those `make test` killed,
+and reports how many the POV-Ray comparison catches on its own (a FAIL of
+a check other than the scene's `expect` entries, in report/results.json).
 """
+import json
 import os, re, shutil, subprocess, sys, tempfile, time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -69,6 +74,16 @@ def failed_scenes(log):
     return bad or ["validate failed"]
 
 
+def pov_caught(d):
+    """True when a check of the POV-Ray comparison (not an expect) FAILs."""
+    try:
+        r = json.load(open(os.path.join(d, "report", "results.json")))
+    except (OSError, ValueError):
+        return False
+    return any(c.get("verdict") == "FAIL" and c.get("pass") != "expect" and not c.get("xfail")
+               for sc in r.get("scenes", []) for c in sc.get("checks", []))
+
+
 def scratch_copy(keep):
     d = tempfile.mkdtemp(prefix="raylab-mutate-")
     tar = subprocess.run(["git", "archive", "HEAD"], cwd=ROOT, stdout=subprocess.PIPE, check=True).stdout
@@ -84,6 +99,7 @@ def main():
     only = None
     report = None
     keep = "--keep" in args
+    both = "--both" in args
     if "--only" in args:
         only = set(args[args.index("--only") + 1].split(","))
     if "--report" in args:
@@ -111,15 +127,21 @@ def main():
         open(path, "w", encoding="utf-8").write(text.replace(m["find"], m["repl"], 1))
         t1 = time.time()
         log = os.path.join(logs, m["id"] + "-test.log")
+        pov = None
         if run(["make", "-s", "test"], d, log, 1200) != 0:
             res, by = "killed", "make test: " + " ".join(failed_tests(log))
+            if both:
+                run(["make", "-s", "validate"], d, os.path.join(logs, m["id"] + "-validate.log"), 1800)
+                pov = pov_caught(d)
         else:
             log = os.path.join(logs, m["id"] + "-validate.log")
             if run(["make", "-s", "validate"], d, log, 1800) != 0:
                 res, by = "killed", "make validate: " + " ".join(failed_scenes(log))
             else:
                 res, by = ("equivalent" if m["equivalent"] else "SURVIVED"), m["equivalent"] or ""
+            pov = pov_caught(d) if both else None
         open(path, "w", encoding="utf-8").write(text)
+        m["pov"] = pov
         rows.append((m, res, by))
         print("%-5s %-10s %4.0f s  %s" % (m["id"], res, time.time() - t1, by), flush=True)
     write_report(rows, report or os.path.join(d, "mutate-report.md"), time.time() - t0)
@@ -139,9 +161,15 @@ def write_report(rows, path, secs):
              "score %.1f%% of the non-equivalent ones (%.0f s)." % (
                  len(rows), killed, sum(1 for r in rows if r[1] == "SURVIVED"),
                  sum(1 for r in rows if r[1] == "equivalent"), sum(1 for r in rows if r[1] == "STALE"), score, secs),
-             "", "| id | class | fault | result | killed by / why |", "|---|---|---|---|---|"]
+             "", "| id | class | fault | result | killed by / why | POV-Ray comparison alone |", "|---|---|---|---|---|---|"]
     for m, res, by in rows:
-        lines.append("| %s | %s | %s | %s | %s |" % (m["id"], m["class"], m["what"], res, by.replace("|", "/")))
+        pv = {None: "", True: "caught", False: "missed"}[m.get("pov")]
+        lines.append("| %s | %s | %s | %s | %s | %s |" % (m["id"], m["class"], m["what"], res, by.replace("|", "/"), pv))
+    judged = [r for r in counted if r[0].get("pov") is not None]
+    if judged:
+        npov = sum(1 for r in judged if r[0]["pov"])
+        lines[2] += " The POV-Ray comparison on its own caught %d of %d (%.1f%%)." % (
+            npov, len(judged), 100.0 * npov / len(judged))
     open(path, "w").write("\n".join(lines) + "\n")
     print("\n".join(lines[:3]))
     print("mutate: report in %s" % path)
