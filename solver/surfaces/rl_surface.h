@@ -28,7 +28,8 @@
  *       closed forms or when an enclosure is not finite
  *   params(o, &fn)              the surface as p(u, v) over a domain where the
  *       kind has parameters (parametric; explicit as [x f(x,z) z] over its
- *       box); false otherwise
+ *       box; an ellipsoid or sphere as Example 1.13's p(t, tau), t in
+ *       [0, pi], tau in [0, 2 pi) periodic, normal outward); false otherwise
  *   family                      which methods solve it (rl_method.h)
  *   surface                     false for casters that rays pass through
  *                               (polylines, points)

@@ -1,5 +1,8 @@
 /* Quadrics in closed form (SPEC section 1): a t^2 + 2 b t + c = 0 along the
- * line, both roots with their error bounds; the tangent root is a hit. */
+ * line, both roots with their error bounds; the tangent root is a hit.
+ * Ellipsoids (spheres, rotated ones too) also have parameters, Example
+ * 1.13's p(t, tau) on the unit sphere mapped onto the surface, so the
+ * effects of SPEC 5 can solve on them as on a parametric surface. */
 #include <math.h>
 
 #include "rl_linalg.h"
@@ -70,6 +73,111 @@ static bool quadric_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi)
     return true;
 }
 
+/* An ellipsoid as c + M s: A = L L^T (Cholesky; A of f or of -f positive
+ * definite), M = sqrt(k) L^-T, so (p - c) A (p - c) = k |s|^2 = k on the unit
+ * sphere s.  For an axis-aligned one M is diag(radii).  False for every
+ * other quadric (no natural closed parametrization). */
+static bool ellipsoid_frame(const rl_quadric_geom *g, rl_vec3 *c, double M[3][3])
+{
+    double A[3][3], b[3] = {g->Q.b.x, g->Q.b.y, g->Q.b.z}, D = g->Q.D, sg = g->Q.A[0][0] < 0 ? -1 : 1;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            A[i][j] = sg * g->Q.A[i][j];
+    double L[3][3] = {{0}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j <= i; j++) {
+            double sum = A[i][j];
+            for (int k = 0; k < j; k++)
+                sum -= L[i][k] * L[j][k];
+            if (i == j && !(sum > 0))
+                return false;
+            L[i][j] = i == j ? sqrt(sum) : sum / L[j][j];
+        }
+    /* c = -A^-1 b by the two triangular solves */
+    double y[3], x[3];
+    for (int i = 0; i < 3; i++) {
+        y[i] = -sg * b[i];
+        for (int k = 0; k < i; k++)
+            y[i] -= L[i][k] * y[k];
+        y[i] /= L[i][i];
+    }
+    for (int i = 2; i >= 0; i--) {
+        x[i] = y[i];
+        for (int k = i + 1; k < 3; k++)
+            x[i] -= L[k][i] * x[k];
+        x[i] /= L[i][i];
+    }
+    double k = sg * D + (x[0] * (A[0][0] * x[0] + A[0][1] * x[1] + A[0][2] * x[2]) +
+                  x[1] * (A[1][0] * x[0] + A[1][1] * x[1] + A[1][2] * x[2]) +
+                  x[2] * (A[2][0] * x[0] + A[2][1] * x[1] + A[2][2] * x[2]));
+    if (!(k > 0))
+        return false;
+    /* M = sqrt(k) L^-T: column j solves L^T m = sqrt(k) e_j */
+    for (int j = 0; j < 3; j++)
+        for (int i = 2; i >= 0; i--) {
+            double v = i == j ? sqrt(k) : 0;
+            for (int r = i + 1; r < 3; r++)
+                v -= L[r][i] * M[r][j];
+            M[i][j] = v / L[i][i];
+        }
+    *c = rl_v3(x[0], x[1], x[2]);
+    return true;
+}
+
+/* s(t, tau) = [sin t sin tau, cos t, sin t cos tau] and its partials
+ * (Example 1.13), mapped by M; the normal p_t x p_tau points outward. */
+static void ellipsoid_eval(void *ctx, double t, double tau, rl_vec3 *p, rl_vec3 *pt, rl_vec3 *ptau)
+{
+    rl_vec3 c;
+    double M[3][3];
+    if (!ellipsoid_frame(&((const rl_object *)ctx)->quadric, &c, M))
+        return;
+    double st = sin(t), ct = cos(t), sa = sin(tau), ca = cos(tau);
+    double s[3][3] = {{st * sa, ct, st * ca}, {ct * sa, -st, ct * ca}, {st * ca, 0, -st * sa}};
+    rl_vec3 *out[3] = {p, pt, ptau};
+    for (int k = 0; k < 3; k++) {
+        if (!out[k])
+            continue;
+        double r[3];
+        for (int i = 0; i < 3; i++)
+            r[i] = M[i][0] * s[k][0] + M[i][1] * s[k][1] + M[i][2] * s[k][2];
+        *out[k] = k == 0 ? rl_v3_add(c, rl_v3(r[0], r[1], r[2])) : rl_v3(r[0], r[1], r[2]);
+    }
+}
+
+static void ellipsoid_eval_iv(void *ctx, rl_interval t, rl_interval tau, rl_interval p[3], rl_interval pt[3],
+                              rl_interval ptau[3])
+{
+    rl_vec3 c;
+    double M[3][3];
+    if (!ellipsoid_frame(&((const rl_object *)ctx)->quadric, &c, M))
+        return;
+    rl_interval st = rl_iv_sin(t), ct = rl_iv_cos(t), sa = rl_iv_sin(tau), ca = rl_iv_cos(tau);
+    rl_interval s[3][3] = {{rl_iv_mul(st, sa), ct, rl_iv_mul(st, ca)},
+                           {rl_iv_mul(ct, sa), rl_iv_neg(st), rl_iv_mul(ct, ca)},
+                           {rl_iv_mul(st, ca), rl_iv_point(0), rl_iv_neg(rl_iv_mul(st, sa))}};
+    rl_interval *out[3] = {p, pt, ptau};
+    double cc[3] = {c.x, c.y, c.z};
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; out[k] && i < 3; i++) {
+            rl_interval r = rl_iv_point(k == 0 ? cc[i] : 0);
+            for (int j = 0; j < 3; j++)
+                r = rl_iv_add(r, rl_iv_mul(rl_iv_point(M[i][j]), s[k][j]));
+            out[k][i] = r;
+        }
+}
+
+static bool quadric_params(const rl_object *o, rl_param_fn *fn)
+{
+    rl_vec3 c;
+    double M[3][3];
+    if (!ellipsoid_frame(&o->quadric, &c, M))
+        return false;
+    rl_param_fn f = {ellipsoid_eval, ellipsoid_eval_iv, (void *)o, 0, RL_PI, 0, 2 * RL_PI, 0, 2 * RL_PI};
+    *fn = f;
+    return true;
+}
+
 const rl_surface_type rl_surf_quadric = {
     "quadric", RL_FAMILY_CLOSED, true, quadric_hits, rl_surface_any_hit, quadric_residual, quadric_box,
-    rl_surface_no_edges, rl_surface_no_grad_bound, rl_surface_no_params};
+    rl_surface_no_edges, rl_surface_no_grad_bound, quadric_params};
