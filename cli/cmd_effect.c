@@ -7,12 +7,15 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "effect_cli.h"
 #include "rl_effect_eval.h"
 
 static const char effect_help[] =
     "usage: raylab effect shadow|mirror|refraction SCENE [--json] [--svg FILE] [--per-edge N]\n"
-    "Evaluates the scene's effect blocks of that kind in closed form (planes and\n"
-    "polygons as receivers and mirrors), one run per gamma of the effect's series.\n"
+    "Evaluates the scene's effect blocks of that kind, one run per gamma of the\n"
+    "effect's series: in closed form on planes and polygons, numerically on curved\n"
+    "receivers (mirror, refraction: parametric, explicit, ellipsoids; shadow: any\n"
+    "surface, the first hit of the light ray).\n"
     "Text, per run: a header line, then one line per source point\n"
     "  point I vertex K | edge A-B s S  mult M  image [x y z] [mirror_point [x y z]]\n"
     "      lambda L CLASS [visible]\n"
@@ -20,10 +23,15 @@ static const char effect_help[] =
     "--json: per run the source points with their images (point, mirror_point, lambda,\n"
     "real, visible, projected), the edge fragments in 3D and in picture coordinates,\n"
     "and the pieces clipped by the projected outline.\n"
+    "Curved receivers: every image of each point (point, surface parameters, lambda,\n"
+    "real, visible, residual), per edge the breaks (where the real image count\n"
+    "changes, to 1e-9 in s) and the fragments (polylines) with their visible pieces;\n"
+    "each run says whether completeness is certified (not yet: 'not certified').\n"
     "--svg FILE: the picture-plane view (one run: FILE; several: FILE with -NAME-G\n"
     "before .svg).  --per-edge N: each edge as N points instead of the vertices.\n"
     "Exit 2 on bad usage, a bad scene, no effect of that kind, or what is not done yet\n"
-    "(curved receivers, refraction).\n";
+    "(refraction on planes; mirror and refraction on implicit surfaces and on\n"
+    "quadrics other than ellipsoids).\n";
 
 typedef struct args {
     const char *kind, *scene, *svg;
@@ -94,9 +102,13 @@ static void text_run(FILE *f, const rl_scene *s, const rl_fx_run *r)
     }
     fprintf(f, " observer %s ", r->observer.far ? "far" : "point");
     tvec(f, r->observer.pos);
-    if (e->kind == RL_EFFECT_SHADOW)
+    if (e->kind == RL_EFFECT_SHADOW && !r->curved)
         fprintf(f, " lit_side_seen %s", r->side_visible ? "yes" : "no");
     fputc('\n', f);
+    if (r->curved) {
+        cli_fx_text_curved(f, r);
+        return;
+    }
     for (int i = 0; i < r->npoints; i++) {
         const rl_fx_point *p = &r->points[i];
         if (p->edge < 0)
@@ -230,8 +242,10 @@ static void json_run(FILE *f, const rl_scene *s, const rl_fx_run *r, bool first)
     fputs(", \"e2\": ", f);
     vec(f, r->picture.e2);
     fputs("},\n", f);
-    if (e->kind == RL_EFFECT_SHADOW)
+    if (e->kind == RL_EFFECT_SHADOW && !r->curved)
         fprintf(f, "     \"lit_side_seen\": %s,\n", r->side_visible ? "true" : "false");
+    if (r->curved)
+        cli_fx_json_head_curved(f, r);
     fputs("     \"outline\": [", f);
     for (int i = 0; i < r->noutline; i++) {
         fputs(i ? ", " : "", f);
@@ -243,15 +257,19 @@ static void json_run(FILE *f, const rl_scene *s, const rl_fx_run *r, bool first)
         vec2(f, r->outline_proj[i]);
     }
     fputs("],\n     \"points\": [\n", f);
-    for (int i = 0; i < r->npoints; i++) {
+    for (int i = 0; i < r->npoints && !r->curved; i++) {
         json_point(f, r, &r->points[i], i);
         fputs(i + 1 < r->npoints ? ",\n" : "\n", f);
     }
+    if (r->curved)
+        cli_fx_json_points_curved(f, r);
     fputs("     ],\n     \"fragments\": [\n", f);
-    for (int i = 0; i < r->nedges; i++) {
+    for (int i = 0; i < r->nedges && !r->curved; i++) {
         json_edge(f, r, &r->edges[i]);
         fputs(i + 1 < r->nedges ? ",\n" : "\n", f);
     }
+    if (r->curved)
+        cli_fx_json_edges_curved(f, r);
     fputs("     ]}", f);
 }
 

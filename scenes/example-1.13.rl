@@ -30,7 +30,7 @@ object pyramid {
 
 light lamp { point 10 12 14 }
 camera { position 4 4 16  look_at 0 0.5 0  fov 28  size 320 240 }
-effect image { kind refraction  object pyramid  on body }
+effect image { kind refraction  object pyramid  on body  per_edge 50 }
 
 # A probe from the observer towards the pyramid's centre [0 1 0].
 ray look 4 4 16  -4 -3 -16

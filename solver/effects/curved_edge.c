@@ -27,12 +27,11 @@ static int real_count(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, double s)
     return n < 0 ? -1 : qr->kind == RL_FX_CSHADOW ? k > 0 : k;
 }
 
-/* Narrow [s0, s1] (counts c0 != c1) to stol, keeping a change inside. */
-static bool bisect(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, double stol, rl_fx_break *br)
+bool rl_fx_bisect(rl_fx_count_fn count, void *ctx, double stol, rl_fx_break *br)
 {
     while (br->s1 - br->s0 > stol) {
         double m = 0.5 * (br->s0 + br->s1);
-        int c = real_count(qr, a, b, m);
+        int c = count(ctx, m);
         if (c < 0)
             return false;
         if (c != br->before)
@@ -41,6 +40,17 @@ static bool bisect(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, double stol, rl_
             br->s0 = m;
     }
     return true;
+}
+
+typedef struct edge_ctx {
+    const rl_fx_query *qr;
+    rl_vec3 a, b;
+} edge_ctx;
+
+static int edge_count(void *ctx, double s)
+{
+    const edge_ctx *e = ctx;
+    return real_count(e->qr, e->a, e->b, s);
 }
 
 int rl_fx_edge_breaks(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, int npts, double stol, rl_fx_break *out,
@@ -59,7 +69,8 @@ int rl_fx_edge_breaks(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, int npts, dou
             if (n == max)
                 return -1;
             out[n] = (rl_fx_break){s0, s1, prev, c};
-            if (!bisect(qr, a, b, stol, &out[n]))
+            edge_ctx ec = {qr, a, b};
+            if (!rl_fx_bisect(edge_count, &ec, stol, &out[n]))
                 return -1;
             n++;
         }

@@ -16,6 +16,10 @@ typedef struct fx_problem {
     rl_vec3 q;                  /* the source point, for the residual's scale */
 } fx_problem;
 
+/* The rule of curved_starts.c: true when its criterion was met (else the
+ * grid is at the rule's cap); false at once without eval_iv. */
+bool fx_start_rule(const rl_fx_surface *s, int *nu, int *nv);
+
 int fx_solve_all(const rl_fx_surface *s, const fx_problem *pb, const rl_fx_copts *o, rl_fx_csol *out, int max);
 
 #endif

@@ -5,23 +5,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "effect_impl.h"
-#include "effect_scene.h"
+#include "effect_ctx.h"
 #include "rl_camera.h"
 #include "rl_effect_eval.h"
 #include "rl_geom.h"
 
-typedef struct ctx {
-    const rl_scene *s;
-    const rl_effect *e;
-    fx_caster caster;
-    fx_receiver recv;
-    rl_fx_run *run;
-    char *why;
-    size_t whyn;
-} ctx;
-
-static rl_status fail(ctx *c, const char *fmt, ...)
+rl_status fx_fail(fx_ctx *c, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -38,7 +27,7 @@ int rl_fx_ngamma(const rl_effect *e)
 
 /* The light (shadows) and the observer, gamma scaling the near one of the
  * two that SPEC's series moves: the light for shadows, the observer else. */
-static rl_status sources(ctx *c, double gamma)
+rl_status fx_sources(fx_ctx *c, double gamma)
 {
     const rl_effect *e = c->e;
     rl_fx_run *r = c->run;
@@ -55,14 +44,14 @@ static rl_status sources(ctx *c, double gamma)
         r->observer.far = cam->far;
         r->observer.pos = cam->far ? rl_v3_sub(cam->pos, cam->look_at) : cam->pos;
     } else {
-        return fail(c, "effect %s: no observer (give 'observer' or a camera)", e->name);
+        return fx_fail(c, "effect %s: no observer (give 'observer' or a camera)", e->name);
     }
     if (!r->observer.far && e->kind != RL_EFFECT_SHADOW)
         r->observer.pos = rl_v3_scale(r->observer.pos, gamma);
     return RL_OK;
 }
 
-static rl_status picture(ctx *c)
+rl_status fx_picture(fx_ctx *c)
 {
     rl_fx_picture *p = &c->run->picture;
     static const rl_vec3 ax[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -74,17 +63,17 @@ static rl_status picture(ctx *c)
     }
     rl_view v;
     if (!c->s->camera.present || rl_camera_view(&c->s->camera, 0, 0, 0, &v) != RL_OK)
-        return fail(c, "effect %s: 'picture view' needs a valid camera (or say picture xy, yz or zx)", c->e->name);
+        return fx_fail(c, "effect %s: 'picture view' needs a valid camera (or say picture xy, yz or zx)", c->e->name);
     *p = (rl_fx_picture){c->s->camera.look_at, rl_v3_norm(v.right), rl_v3_norm(v.up)};
     return RL_OK;
 }
 
-static bool on_outline(ctx *c, rl_vec3 p)
+static bool on_outline(fx_ctx *c, rl_vec3 p)
 {
     return c->recv.noutline == 0 || rl_polygon_contains(c->recv.outline, c->recv.noutline, c->recv.plane.N, p);
 }
 
-static void image_of(ctx *c, rl_vec3 q, rl_fx_img *img)
+static void image_of(fx_ctx *c, rl_vec3 q, rl_fx_img *img)
 {
     rl_fx_run *r = c->run;
     memset(img, 0, sizeof *img);
@@ -107,7 +96,7 @@ static void image_of(ctx *c, rl_vec3 q, rl_fx_img *img)
     img->visible = img->visible && on_outline(c, img->p);
 }
 
-static rl_status source_points(ctx *c, int per_edge)
+static rl_status source_points(fx_ctx *c, int per_edge)
 {
     rl_fx_run *r = c->run;
     const fx_caster *k = &c->caster;
@@ -128,12 +117,13 @@ static rl_status source_points(ctx *c, int per_edge)
         pt->q = pt->s == 0 ? a : pt->s == 1 ? b : rl_v3_madd(a, rl_v3_sub(b, a), pt->s);
         image_of(c, pt->q, &pt->img);
         pt->multiplicity = pt->img.real;
+        pt->imgs = &pt->img, pt->nimgs = pt->img.exists;
     }
     r->npoints = n;
     return RL_OK;
 }
 
-static void edge_images(ctx *c, rl_fx_edge *ed)
+static void edge_images(fx_ctx *c, rl_fx_edge *ed)
 {
     rl_fx_run *r = c->run;
     rl_vec3 a = c->caster.verts[ed->va], b = c->caster.verts[ed->vb];
@@ -156,7 +146,7 @@ static void edge_images(ctx *c, rl_fx_edge *ed)
     }
 }
 
-static void edge_project(ctx *c, rl_fx_edge *ed)
+static void edge_project(fx_ctx *c, rl_fx_edge *ed)
 {
     rl_fx_run *r = c->run;
     rl_project_fragment(&r->picture, r->observer, &ed->frag, &ed->proj);
@@ -177,7 +167,7 @@ static void edge_project(ctx *c, rl_fx_edge *ed)
                                 : -1;
 }
 
-static rl_status project_all(ctx *c)
+static rl_status project_all(fx_ctx *c)
 {
     rl_fx_run *r = c->run;
     int nv = c->caster.nverts, no = c->recv.noutline;
@@ -209,18 +199,27 @@ static rl_status project_all(ctx *c)
     return RL_OK;
 }
 
-static rl_status check_kinds(ctx *c)
+/* The caster, and whether the receiver is a plane (closed forms) or
+ * curved (*curved: the numerical path). */
+static rl_status check_kinds(fx_ctx *c, bool *curved)
 {
     const rl_effect *e = c->e;
     if (fx_caster_get(c->s, e->object, &c->caster) != RL_OK)
-        return fail(c, "effect %s: the caster %s is not a polyhedron, polyline or points", e->name,
-                    fx_object_name(c->s, e->object));
-    if (!fx_receiver_get(c->s, e->surface, &c->recv))
-        return fail(c, "effect %s: not yet: curved receivers (%s is not a plane or polygon)", e->name,
-                    fx_object_name(c->s, e->surface));
-    if (e->kind == RL_EFFECT_REFRACTION)
-        return fail(c, "effect %s: not yet: refraction", e->name);
+        return fx_fail(c, "effect %s: the caster %s is not a polyhedron, polyline or points", e->name,
+                       fx_object_name(c->s, e->object));
+    *curved = !fx_receiver_get(c->s, e->surface, &c->recv);
+    if (!*curved && e->kind == RL_EFFECT_REFRACTION)
+        return fx_fail(c, "effect %s: not yet: refraction on a plane", e->name);
     return RL_OK;
+}
+
+static rl_status planar_eval(fx_ctx *c, int per_edge)
+{
+    rl_fx_run *run = c->run;
+    if (c->e->kind == RL_EFFECT_SHADOW)
+        run->side_visible = rl_shadow_side_visible(&c->recv.plane, run->light, run->observer);
+    rl_status st = source_points(c, per_edge);
+    return st == RL_OK ? project_all(c) : st;
 }
 
 rl_status rl_fx_run_eval(const rl_scene *s, int k, int g, int per_edge, rl_fx_run *run, char *why, size_t whyn)
@@ -228,25 +227,22 @@ rl_status rl_fx_run_eval(const rl_scene *s, int k, int g, int per_edge, rl_fx_ru
     memset(run, 0, sizeof *run);
     if (k < 0 || k >= s->neffects)
         return RL_EINVAL;
-    ctx c;
+    fx_ctx c;
     memset(&c, 0, sizeof c);
     c.s = s, c.e = &s->effects[k], c.run = run, c.why = why, c.whyn = whyn;
     if (g < 0 || g >= rl_fx_ngamma(c.e))
-        return fail(&c, "effect %s has no gamma %d", c.e->name, g + 1);
+        return fx_fail(&c, "effect %s has no gamma %d", c.e->name, g + 1);
     run->effect = c.e;
     run->gamma = c.e->ngamma > 0 ? c.e->gamma[g] : 1;
-    rl_status st = check_kinds(&c);
+    bool curved = false;
+    rl_status st = check_kinds(&c, &curved);
     if (st == RL_OK)
-        st = sources(&c, run->gamma);
+        st = fx_sources(&c, run->gamma);
     if (st == RL_OK)
-        st = picture(&c);
-    if (st == RL_OK) {
-        if (c.e->kind == RL_EFFECT_SHADOW)
-            run->side_visible = rl_shadow_side_visible(&c.recv.plane, run->light, run->observer);
-        st = source_points(&c, per_edge > 0 ? per_edge : c.e->per_edge);
-    }
+        st = fx_picture(&c);
+    per_edge = per_edge > 0 ? per_edge : c.e->per_edge;
     if (st == RL_OK)
-        st = project_all(&c);
+        st = curved ? fx_curved_eval(&c, per_edge) : planar_eval(&c, per_edge);
     fx_caster_free(&c.caster);
     if (st != RL_OK)
         rl_fx_run_free(run);
@@ -257,6 +253,7 @@ void rl_fx_run_free(rl_fx_run *run)
 {
     if (!run)
         return;
+    fx_curved_free(run);
     free(run->points);
     free(run->edges);
     free(run->verts_proj);

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "effect_scene.h"
+#include "rl_surface.h"
 
 static bool has_edge(const fx_caster *c, int a, int b)
 {
@@ -96,4 +97,15 @@ bool fx_receiver_get(const rl_scene *s, int obj, fx_receiver *r)
 const char *fx_object_name(const rl_scene *s, int obj)
 {
     return s->objects[obj].name;
+}
+
+bool fx_receiver_params(const rl_scene *s, int obj, rl_param_fn *fn)
+{
+    const rl_object *o = &s->objects[obj];
+    return rl_surface_type_of(o->kind)->params(o, fn);
+}
+
+const char *fx_object_kind(const rl_scene *s, int obj)
+{
+    return rl_surface_type_of(s->objects[obj].kind)->name;
 }

@@ -9,11 +9,15 @@
  *       {p0, V, W} (N = V x W) with its outline (polygon vertices, or none);
  *       false for a curved surface
  *   fx_object_name(s, obj)       the object's name, for reports
+ *   fx_receiver_params(s, obj, &fn)  the receiver as p(u, v) from its kind's
+ *       `params` entry; false where the kind has none
+ *   fx_object_kind(s, obj)       the kind's name, for messages
  */
 #ifndef RL_EFFECT_SCENE_H
 #define RL_EFFECT_SCENE_H
 
 #include "rl_effect_plane.h"
+#include "rl_param.h"
 #include "rl_scene.h"
 
 typedef struct fx_caster {
@@ -34,5 +38,7 @@ rl_status fx_caster_get(const rl_scene *s, int obj, fx_caster *c);
 void fx_caster_free(fx_caster *c);
 bool fx_receiver_get(const rl_scene *s, int obj, fx_receiver *r);
 const char *fx_object_name(const rl_scene *s, int obj);
+bool fx_receiver_params(const rl_scene *s, int obj, rl_param_fn *fn);
+const char *fx_object_kind(const rl_scene *s, int obj);
 
 #endif

@@ -1,6 +1,8 @@
 /* The picture-plane view of an effect run as SVG, after the book's figures
  * 1.66, 1.67, 1.71 and 1.72: object edges, the outline, the effect, and its
- * imaginary parts dashed.  Picture coordinates: u right, v up. */
+ * imaginary parts dashed.  Picture coordinates: u right, v up.  A curved
+ * receiver is drawn as its iso-lines, the effect as its fragments
+ * (polylines), the visible pieces thicker. */
 #include <math.h>
 
 #include "rl_effect_eval.h"
@@ -28,9 +30,29 @@ static void grow_frag(view *v, const rl_fragment *f)
         grow(v, f->b);
 }
 
+static bool img_uv(const rl_fx_run *r, const rl_fx_poly *pl, int k, rl_vec3 *uv)
+{
+    return rl_project_point(&r->picture, r->observer, r->points[pl->pt[k]].imgs[pl->im[k]].p, uv);
+}
+
+static void grow_curved(view *v, const rl_fx_run *r)
+{
+    for (int i = 0; i < r->niso * RL_FX_ISO_PTS; i++)
+        grow(v, r->iso[i]);
+    for (int e = 0; e < r->nedges; e++)
+        for (int p = 0; p < r->edges[e].npolys; p++)
+            for (int k = 0; k < r->edges[e].polys[p].n; k++) {
+                rl_vec3 uv;
+                if (img_uv(r, &r->edges[e].polys[p], k, &uv))
+                    grow(v, uv);
+            }
+}
+
 static view make_view(const rl_fx_run *r)
 {
     view v = {{INFINITY, INFINITY}, {-INFINITY, -INFINITY}, 1};
+    if (r->curved)
+        grow_curved(&v, r);
     for (int i = 0; i < r->nverts; i++)
         if (r->verts_ok[i])
             grow(&v, r->verts_proj[i]);
@@ -68,6 +90,29 @@ static void frag(FILE *f, const view *v, const rl_fragment *g, const char *color
     }
 }
 
+/* Iso-lines of the receiver, then each fragment: real solid, imaginary
+ * dashed, visible pieces thicker. */
+static void draw_curved(FILE *f, const view *v, const rl_fx_run *r)
+{
+    for (int l = 0; l < r->niso; l++)
+        for (int k = 1; k < RL_FX_ISO_PTS; k++) {
+            rl_vec3 a = r->iso[l * RL_FX_ISO_PTS + k - 1], b = r->iso[l * RL_FX_ISO_PTS + k];
+            if (isfinite(a.x) && isfinite(b.x))
+                line(f, v, a, b, "#9db4e8", 0.8, false);
+        }
+    for (int e = 0; e < r->nedges; e++)
+        for (int p = 0; p < r->edges[e].npolys; p++) {
+            const rl_fx_poly *pl = &r->edges[e].polys[p];
+            for (int k = 1; k < pl->n; k++) {
+                rl_vec3 a, b;
+                bool vis = r->points[pl->pt[k - 1]].imgs[pl->im[k - 1]].visible &&
+                           r->points[pl->pt[k]].imgs[pl->im[k]].visible;
+                if (img_uv(r, pl, k - 1, &a) && img_uv(r, pl, k, &b))
+                    line(f, v, a, b, "#c03030", vis ? 2.5 : 1.2, !pl->real);
+            }
+        }
+}
+
 bool rl_fx_svg(FILE *f, const rl_fx_run *r)
 {
     view v = make_view(r);
@@ -80,6 +125,8 @@ bool rl_fx_svg(FILE *f, const rl_fx_run *r)
             fprintf(f, "%s%.3f,%.3f", i ? " " : "", px(&v, r->outline_proj[i]), py(&v, r->outline_proj[i]));
         fputs("\"/>\n", f);
     }
+    if (r->curved)
+        draw_curved(f, &v, r);
     for (int i = 0; i < r->nedges; i++) {
         const rl_fx_edge *e = &r->edges[i];
         if (r->verts_ok[e->va] && r->verts_ok[e->vb])

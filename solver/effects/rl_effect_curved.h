@@ -31,14 +31,27 @@
  *       hit casts it).  Returns the count, -1 when more than max or a
  *       point's solutions overflow RL_FX_MAX_CSOL.
  *
+ *   rl_fx_bisect(count, ctx, stol, br)   narrow br = [s0, s1] (count(s0) =
+ *       before != count(s1) = after) to stol, keeping a change inside; any
+ *       counter (the edges of rl_fx_edge_breaks, the scene's shadows);
+ *       false when count returns -1
+ *
  * Each of the three point functions returns how many solutions it found (real and imaginary: real =
  * lambda >= 0), or -1 when there were more than max.  Every solution has a
  * residual below opts->tol relative to the problem's size (default 1e-12);
  * duplicates (the same point and lambda from several starts) are merged.
- * The search is Newton's method on the 3 unknowns from an nu x nv grid of
- * starts over the domain (default 16 x 16), lambda started by least squares;
- * it is local, so a solution whose basin holds no start can be missed:
- * completeness is not certified here.
+ * The search is Newton's method on the 3 unknowns from starts over the
+ * domain, lambda started by least squares: the explicit lists us x vs when
+ * given (the book's 24 starts of Example 1.11), else an nu x nv grid of
+ * cell centres, nu = nv = 0 picking the grid by the rule of curved_starts.c
+ * from the interval enclosures of the partials (eval_iv; without it a fixed
+ * 16 x 16); seeds, when given, replace the grid (continuation from the
+ * solutions of a nearby point, for locating breaks).  It is local, so a solution whose basin holds no start can be
+ * missed: completeness is not certified here.
+ *
+ *   rl_fx_start_grid(surf, opts, &nu, &nv)   the grid fx_solve_all uses
+ *       (explicit lists: their lengths); true when it came from the rule and
+ *       the rule's criterion was met below its cap
  */
 #ifndef RL_EFFECT_CURVED_H
 #define RL_EFFECT_CURVED_H
@@ -46,6 +59,7 @@
 #include <stdbool.h>
 
 #include "rl_effect_plane.h"
+#include "rl_interval.h"
 
 typedef struct rl_fx_surface {
     /* p(u, v) and its partials; false where the surface is undefined */
@@ -53,12 +67,19 @@ typedef struct rl_fx_surface {
     void *ctx;
     double umin, umax, vmin, vmax;
     double uperiod, vperiod;    /* 0: not periodic */
+    /* enclosures of p, p_u, p_v over a box (rl_param_fn's); NULL: none */
+    void (*eval_iv)(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3],
+                    rl_interval pv[3]);
 } rl_fx_surface;
 
 typedef struct rl_fx_copts {
     int nu, nv;                 /* start grid; 0: 16 */
     int max_iter;               /* Newton steps per start; 0: 60 */
     double tol;                 /* relative residual; 0: 1e-12 */
+    const double *us, *vs;      /* explicit start values (both or none) */
+    int nus, nvs;
+    const double (*seeds)[3];   /* continuation: starts (u, v, lambda) */
+    int nseeds;                 /* > 0: these instead of any grid */
 } rl_fx_copts;
 
 typedef struct rl_fx_csol {
@@ -93,7 +114,10 @@ int rl_fx_refract_curved(const rl_fx_surface *s, double n, rl_fx_source obs, rl_
 int rl_fx_shadow_curved(const rl_fx_surface *s, rl_fx_source light, rl_vec3 q, const rl_fx_copts *o,
                         rl_fx_csol *out, int max);
 
+bool rl_fx_start_grid(const rl_fx_surface *s, const rl_fx_copts *o, int *nu, int *nv);
 int rl_fx_query_point(const rl_fx_query *qr, rl_vec3 q, rl_fx_csol *out, int max);
+typedef int (*rl_fx_count_fn)(void *ctx, double s);
+bool rl_fx_bisect(rl_fx_count_fn count, void *ctx, double stol, rl_fx_break *br);
 int rl_fx_edge_breaks(const rl_fx_query *qr, rl_vec3 a, rl_vec3 b, int npts, double stol, rl_fx_break *out,
                       int max);
 

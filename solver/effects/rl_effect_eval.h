@@ -1,14 +1,17 @@
-/* rl_effect_eval.h: evaluate a scene's `effect` blocks (SPEC 5) with the
- * closed forms of rl_effect_plane.h: planes and polygons as receivers and
- * mirrors, polyhedra, polylines and points as casters.
+/* rl_effect_eval.h: evaluate a scene's `effect` blocks (SPEC 5): with the
+ * closed forms of rl_effect_plane.h on planes and polygons, numerically
+ * (rl_effect_curved.h) on curved receivers; polyhedra, polylines and points
+ * as casters.
  *
  *   rl_fx_run_eval(s, k, g, per_edge, &run, why, n)  effect k of scene s at
  *       its g-th gamma (0-based; an effect without a series has one, 1):
  *       the source points and their images, the image of every edge (3D,
  *       projected onto the picture plane, clipped by the projected receiver
  *       or mirror outline).  per_edge > 0 overrides the effect's own.
- *       RL_EINVAL with a message in why: curved receiver ("not yet: curved
- *       receivers"), refraction, no observer, a caster that is no point set.
+ *       RL_EINVAL with a message in why: refraction on a plane, a receiver
+ *       the curved solver cannot take yet (an implicit surface, a quadric
+ *       other than an ellipsoid: "not yet: ..."), refraction through an
+ *       opaque body, no observer, a caster that is no point set.
  *       On error run holds nothing to free.
  *   rl_fx_ngamma(e)              how many runs the effect's series has
  *   rl_fx_run_free(&run)         NULL-safe, idempotent
@@ -42,6 +45,10 @@ typedef struct rl_fx_img {
     double lambda, v;           /* v = v_q = V_q o N (shadow) or (q - p0) o N (mirror) */
     rl_tq_class cls;            /* shadow only */
     bool real, visible;
+    bool has_uv;                /* curved: the receiver's parameters */
+    double u, w;                /* (u, v) of p(u, v); w is v (v is taken) */
+    double residual;            /* curved: |F| / scale of the solution */
+    rl_vec3 N;                  /* curved: the receiver's raw normal at p */
 } rl_fx_img;
 
 typedef struct rl_fx_point {
@@ -50,8 +57,25 @@ typedef struct rl_fx_point {
     double s;                   /* q = v_a + (v_b - v_a) s */
     rl_vec3 q;
     int multiplicity;
-    rl_fx_img img;
+    rl_fx_img img;              /* planes: the one image */
+    int nimgs;                  /* every image: planes 0 or 1 (&img), curved any */
+    rl_fx_img *imgs;
+    bool refined;               /* curved: added at a break, not one of the N */
 } rl_fx_point;
+
+/* Curved: where the real image count changes along an edge. */
+typedef struct rl_fx_cbreak {
+    double s0, s1;              /* s1 - s0 <= 1e-9 */
+    int before, after;
+} rl_fx_cbreak;
+
+/* Curved: a fragment, images of neighbouring source points of one edge
+ * (pt[k], im[k]: point index into run->points and image index into it). */
+typedef struct rl_fx_poly {
+    int n;
+    int *pt, *im;
+    bool real;
+} rl_fx_poly;
 
 typedef struct rl_fx_edge {
     int va, vb;
@@ -62,6 +86,9 @@ typedef struct rl_fx_edge {
     rl_fragment proj, proj_imag[2];   /* in picture coordinates */
     int npieces;                /* -1: clipping failed; pieces of proj inside the outline */
     rl_piece pieces[RL_FX_MAX_PIECES];
+    int nbreaks, npolys;        /* curved */
+    rl_fx_cbreak *breaks;
+    rl_fx_poly *polys;
 } rl_fx_edge;
 
 typedef struct rl_fx_run {
@@ -80,7 +107,17 @@ typedef struct rl_fx_run {
     int noutline;               /* receiver / mirror outline, 3D and projected */
     rl_vec3 *outline, *outline_proj;
     bool outline_ok;            /* every outline vertex projected */
+    bool curved;                /* solved numerically (the fields below) */
+    int nu, nv;                 /* start grid (or the explicit lists' lengths) */
+    bool rule_met;              /* the start rule's criterion held */
+    bool explicit_starts;       /* the effect's starts_u / starts_v */
+    bool certified;             /* completeness proven (not yet: false) */
+    double n;                   /* refraction: n1 / n2 */
+    int niso;                   /* curved: receiver iso-lines for drawing, */
+    rl_vec3 *iso;               /* niso x RL_FX_ISO_PTS points, projected */
 } rl_fx_run;
+
+#define RL_FX_ISO_PTS 48
 
 int rl_fx_ngamma(const rl_effect *e);
 rl_status rl_fx_run_eval(const rl_scene *s, int k, int g, int per_edge, rl_fx_run *run, char *why, size_t whyn);

@@ -200,6 +200,7 @@ typedef enum rl_effect_kind { RL_EFFECT_SHADOW, RL_EFFECT_MIRROR, RL_EFFECT_REFR
 typedef enum rl_picture_kind { RL_PICTURE_VIEW, RL_PICTURE_XY, RL_PICTURE_YZ, RL_PICTURE_ZX } rl_picture_kind;
 
 #define RL_EFFECT_MAX_GAMMA 16
+#define RL_EFFECT_MAX_STARTS 64
 
 typedef struct rl_effect {
     char name[RL_NAME_MAX];
@@ -215,6 +216,9 @@ typedef struct rl_effect {
     double gamma[RL_EFFECT_MAX_GAMMA];   /* scale a near light (shadow) or a near observer */
     rl_picture_kind picture;
     int per_edge;               /* points per edge, ends included; 0: the vertices only */
+    /* curved receivers: explicit starts u x v (the book's lists); 0: the rule */
+    int nstarts_u, nstarts_v;
+    double starts_u[RL_EFFECT_MAX_STARTS], starts_v[RL_EFFECT_MAX_STARTS];
 } rl_effect;
 
 const char *rl_effect_kind_name(rl_effect_kind k);   /* "shadow", "mirror", "refraction" */

@@ -348,7 +348,7 @@ const char *rl_effect_kind_name(rl_effect_kind k)
 }
 
 static const char *const effect_keys[] = {"kind", "object", "on", "light", "observer", "gamma", "picture",
-                                          "per_edge", NULL};
+                                          "per_edge", "starts_u", "starts_v", NULL};
 
 static bool effect_key_next(parser *p)
 {
@@ -361,22 +361,29 @@ static bool effect_key_next(parser *p)
     return false;
 }
 
-/* gamma G1 G2 ...: the series of SPEC Examples 1.10 and 1.12, up to the
- * next key or the closing brace. */
-static void effect_gamma(parser *p, rl_effect *e, token at)
+/* A list of numbers up to the next key or the closing brace: at least
+ * one, at most max, each positive when `positive`. */
+static int effect_list(parser *p, token at, double *out, int max, bool positive, const char *what)
 {
-    e->ngamma = 0;
+    int n = 0;
     while (!effect_key_next(p)) {
         token g = lex_peek(p);
-        if (e->ngamma == RL_EFFECT_MAX_GAMMA)
-            parse_fail_status(p, RL_ELIMIT, g.line, g.col, "at most %d gamma values", RL_EFFECT_MAX_GAMMA);
+        if (n == max)
+            parse_fail_status(p, RL_ELIMIT, g.line, g.col, "at most %d %s values", max, what);
         double v = parse_number(p);
-        if (!(v > 0))
-            parse_fail_status(p, RL_EINVAL, g.line, g.col, "a gamma must be positive");
-        e->gamma[e->ngamma++] = v;
+        if (positive && !(v > 0))
+            parse_fail_status(p, RL_EINVAL, g.line, g.col, "a %s must be positive", what);
+        out[n++] = v;
     }
-    if (e->ngamma == 0)
-        parse_fail(p, at.line, at.col, "gamma needs at least one value");
+    if (n == 0)
+        parse_fail(p, at.line, at.col, "%s needs at least one value", what);
+    return n;
+}
+
+/* gamma G1 G2 ...: the series of SPEC Examples 1.10 and 1.12. */
+static void effect_gamma(parser *p, rl_effect *e, token at)
+{
+    e->ngamma = effect_list(p, at, e->gamma, RL_EFFECT_MAX_GAMMA, true, "gamma");
 }
 
 /* observer point X Y Z | observer far X Y Z (as a light and the camera). */
@@ -427,6 +434,10 @@ static void effect_key(parser *p, rl_effect *e, token t, bool *has_kind)
         effect_gamma(p, e, t);
     } else if (tok_is(t, "picture")) {
         effect_picture(p, e);
+    } else if (tok_is(t, "starts_u")) {
+        e->nstarts_u = effect_list(p, t, e->starts_u, RL_EFFECT_MAX_STARTS, false, "starts_u");
+    } else if (tok_is(t, "starts_v")) {
+        e->nstarts_v = effect_list(p, t, e->starts_v, RL_EFFECT_MAX_STARTS, false, "starts_v");
     } else if (tok_is(t, "per_edge")) {
         token at = lex_peek(p);
         e->per_edge = parse_int(p);
@@ -434,7 +445,7 @@ static void effect_key(parser *p, rl_effect *e, token t, bool *has_kind)
             parse_fail_status(p, RL_EINVAL, at.line, at.col, "per_edge is 2 to 100000 points");
     } else {
         parse_fail(p, t.line, t.col, "unknown effect key (kind, object, on, light, observer, gamma, picture, "
-                   "per_edge)");
+                   "per_edge, starts_u, starts_v)");
     }
 }
 
@@ -459,6 +470,8 @@ static void parse_effect(parser *p)
         parse_fail(p, nt.line, nt.col, "effect '%s' needs kind, object and on", e->name);
     if (e->kind == RL_EFFECT_SHADOW && e->light < 0)
         parse_fail(p, nt.line, nt.col, "shadow effect '%s' needs a light", e->name);
+    if ((e->nstarts_u > 0) != (e->nstarts_v > 0))
+        parse_fail(p, nt.line, nt.col, "effect '%s': starts_u and starts_v go together", e->name);
 }
 
 static void parse_statement(parser *p, token t)
