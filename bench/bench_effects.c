@@ -67,8 +67,8 @@ int main(void)
         return 1;
     }
     printf("%-34s %-9s %6s %8s %9s %12s\n", "effect / starts", "grid", "points", "images", "seconds", "images/s");
-    int rc = one(s11, 0, "1.11 mirror, book's 24 starts");
-    rc |= one(s11, 1, "1.11 mirror, start rule");
+    int rc = one(s11, 1, "1.11 mirror, book's 24 starts");
+    rc |= one(s11, 0, "1.11 mirror, start rule");
     /* 1.13 with a fixed 6 x 4 grid: the same effect with explicit starts */
     rl_effect *e = &s13->effects[0];
     rc |= one(s13, 0, "1.13 refraction, start rule");

@@ -41,4 +41,16 @@ float rl_cmp_display(unsigned short code);
 rl_status rl_cmp_write_report_image(const char *dir, const char *rel, const char *pass, const char *what,
                                     const rl_image *img, rl_cmp_result *r, rl_diag *d);
 
+/* IoU and outline distance (mean, max) of the solver's mask against
+ * POV-Ray's, as checks of pass `pname`: IoU fails below 1 - (band pixels of
+ * the union) / union, warns below half that; outlines warn > 0.5 / 1 px and
+ * fail > 1 / 1.5 px (mean / max).  band: the silhouette band. */
+struct rl_mask;
+rl_status rl_cmp_mask_checks(const char *pname, const struct rl_mask *msol, const struct rl_mask *mpov,
+                             const struct rl_mask *band, rl_cmp_result *r, rl_diag *d);
+/* The effects against POV-Ray's pass picture (cmp_effect.c): the effect
+ * the pass shows, evaluated from the camera's observer. */
+rl_status rl_cmp_effect(const rl_scene *s, rl_pov_pass pass, const char *effect, const char *png,
+                        const char *outdir, const char *rel, rl_cmp_result *r, rl_diag *d);
+
 #endif

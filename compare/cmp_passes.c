@@ -539,30 +539,36 @@ static rl_status ic_position_check(img_cmp *c, rl_cmp_result *r, rl_diag *d)
     return RL_OK;
 }
 
-static rl_status ic_mask_checks(img_cmp *c, rl_cmp_result *r, rl_diag *d)
+rl_status rl_cmp_mask_checks(const char *pname, const rl_mask *msol, const rl_mask *mpov, const rl_mask *band,
+                             rl_cmp_result *r, rl_diag *d)
 {
     rl_mask_overlap ov;
     rl_outline_dist od;
     rl_status st;
-    if ((st = rl_mask_iou(c->msol, c->mpov, &ov, d)) != RL_OK ||
-        (st = rl_mask_outline_distance(c->msol, c->mpov, &od, d)) != RL_OK)
+    if ((st = rl_mask_iou(msol, mpov, &ov, d)) != RL_OK ||
+        (st = rl_mask_outline_distance(msol, mpov, &od, d)) != RL_OK)
         return st;
     long uni = ov.both + ov.only_a + ov.only_b, nb_union = 0;
-    for (size_t i = 0; i < c->np; i++)
-        nb_union += c->band->data[i] && (c->msol->data[i] || c->mpov->data[i]);
+    for (size_t i = 0; i < (size_t)msol->width * msol->height; i++)
+        nb_union += band->data[i] && (msol->data[i] || mpov->data[i]);
     double fail = uni > 0 ? fmax(0, 1 - (double)nb_union / uni) : 1;
     double warn = uni > 0 ? 1 - 0.5 * nb_union / uni : 1;
-    rl_cmp_add_check(r, c->pname, "IoU", ov.iou, warn, fail, 1, 0.1 * (1 - fail),
+    rl_cmp_add_check(r, pname, "IoU", ov.iou, warn, fail, 1, 0.1 * (1 - fail),
                      "IoU %.5f (both %ld, solver only %ld, POV-Ray only %ld); fail below %.5f = every band "
                      "pixel of the union (%ld of %ld) wrong, warn below %.5f = half of them",
                      ov.iou, ov.both, ov.only_a, ov.only_b, fail, nb_union, uni, warn);
-    rl_cmp_add_check(r, c->pname, "outline distance mean", od.mean, 0.5, 1, 0, 0.05,
+    rl_cmp_add_check(r, pname, "outline distance mean", od.mean, 0.5, 1, 0, 0.05,
                      "%.3g px between the outlines (solver %ld px, POV-Ray %ld px); warn > 0.5, fail > 1 px "
                      "(outlines agree within the one-pixel band)",
                      od.mean, od.n_a, od.n_b);
-    rl_cmp_add_check(r, c->pname, "outline distance max", od.max, 1, 1.5, 0, 0.05,
+    rl_cmp_add_check(r, pname, "outline distance max", od.max, 1, 1.5, 0, 0.05,
                      "%.3g px; warn > 1, fail > 1.5 px (a diagonal neighbour is 1.41 px)", od.max);
     return RL_OK;
+}
+
+static rl_status ic_mask_checks(img_cmp *c, rl_cmp_result *r, rl_diag *d)
+{
+    return rl_cmp_mask_checks(c->pname, c->msol, c->mpov, c->band, r, d);
 }
 
 static rl_status ic_report(img_cmp *c, const char *outdir, const char *rel, rl_cmp_result *r, rl_diag *d)

@@ -136,7 +136,9 @@ static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bo
         for (int k = 0; k < r->nimages; k++) {
             const char *cap = strrchr(r->images[k], '/');
             cap = cap ? cap + 1 : r->images[k];
-            const char *what = strstr(cap, "-overlay") ? "the solver's prediction (red) over POV-Ray's picture"
+            const char *what = strstr(cap, ".svg") ? "the solver's effect in its picture plane, as the book's figures "
+                                                     "draw it (imaginary parts dashed)"
+                               : strstr(cap, "-overlay") ? "the solver's prediction (red) over POV-Ray's picture"
                                : strstr(cap, "-diff") ? "difference: red solver only, green POV-Ray only, grey both"
                                : strstr(cap, "-probes") ? "first hits of the probe rays over POV-Ray's picture: "
                                                           "the solver's red dots, POV-Ray's green rings"

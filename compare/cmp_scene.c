@@ -89,6 +89,13 @@ static void image_passes(const rl_scene *s, const rl_cmp_inputs *in, rl_cmp_resu
                                          r, &d);
         if (st != RL_OK)
             rl_cmp_add_check(r, pname, "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : rl_status_str(st));
+        /* the pass's effect, predicted as a whole (compare/cmp_effect.c) */
+        if (p == RL_PASS_SHADOW || p == RL_PASS_MIRROR || p == RL_PASS_REFRACTION) {
+            rl_diag de = {0};
+            st = rl_cmp_effect(s, p, in->effect, file, in->out_dir, in->rel, r, &de);
+            if (st != RL_OK)
+                rl_cmp_add_check(r, "effect", "input", 1, 0, 0, 0, 0, "%s", de.set ? de.msg : rl_status_str(st));
+        }
     }
 }
 

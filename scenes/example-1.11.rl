@@ -39,13 +39,17 @@ object pyramid {
 }
 
 light lamp { point 20 30 20 }
-camera { far 1 1 1  look_at 1 1 1  width 30  size 160 120 }
+# The view frames the images (x 1..8.6, z 0.8..7 on the surface), not the
+# whole surface: at 160 px a pixel is 0.075 units, so a moved image shows.
+camera { far 1 1 1  look_at 4.8 0.1 3.9  width 12  size 160 120 }
+# `rule` first: the mirror pass and its comparison show the first mirror
+# effect, and the rule's is the more complete prediction.
+effect rule { kind mirror  object pyramid  on surface  per_edge 21 }
 effect book {
   kind mirror  object pyramid  on surface  per_edge 21
   starts_u 1 3 4 5 7 10
   starts_v 1 3 5 7
 }
-effect rule { kind mirror  object pyramid  on surface  per_edge 21 }
 
 # A probe from the observer's side down onto the surface under the pyramid.
 ray look 13 13 13  -1 -1 -1

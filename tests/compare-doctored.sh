@@ -10,6 +10,12 @@
 #   - the mirror mask of Example 1.12 and the refraction mask of Example
 #     1.13 re-rendered with the picture moved by 3 pixels (the camera's
 #     direction turned by 3 pixel widths along its right vector).
+#   - the effects (compare/cmp_effect.c): Example 1.10's shadow with one
+#     shadow vertex moved (the caster's p4 moved by 1, its shadow p'_4 by
+#     about 12 pixels) and Example 1.12's mirror image with one image point
+#     moved (p1 moved by 0.3, its image by about 5 pixels): compare must
+#     fail, and by the effect check itself (a FAIL line of fx-shadow /
+#     fx-mirror), against the renders of the true scenes.
 # The metric-by-metric doctoring at 0.5x and 10x of each limit is in
 # tests/test_compare_limits.c and tests/test_compare_masks.c.
 # usage: sh tests/compare-doctored.sh RAYLAB WORKDIR
@@ -81,5 +87,19 @@ for sp in example-1.12:mirror example-1.13:refraction; do
   d=$(render_doctored "$sd" "$p" "$size" 3 "")
   expect_fail "$p mask of $s moved by 3 pixels" "scenes/$s.rl" "$sd/doctored-$p.txt" --image "$p=$d/out.png"
   rm -rf "$d"
+done
+# doctor_vertex SCENE N DX: the scene with the N-th `vertex` line's x moved by DX
+doctor_vertex() {
+  awk -v n="$2" -v dx="$3" '$1 == "vertex" && ++k == n { $2 = $2 + dx } { print }' "$1"
+}
+for sv in example-1.10:shadow:4:1 example-1.12:mirror:1:0.3; do
+  s=${sv%%:*} rest=${sv#*:}; p=${rest%%:*} rest=${rest#*:}; v=${rest%:*} dx=${rest#*:}
+  sd=$WORK/$s png=$(awk -v p="$p" '$2 == p { print $3 }' "$sd/outputs" 2>/dev/null)
+  [ -n "$png" ] && [ -f "$png" ] || continue
+  doctor_vertex "scenes/$s.rl" "$v" "$dx" > "$sd/doctored-fx.rl"
+  expect_fail "$s $p effect with vertex $v moved by $dx" "$sd/doctored-fx.rl" "$sd/doctored-fx.txt" --image "$p=$png"
+  if ! grep -q "FAIL  fx-$p" "$sd/doctored-fx.txt"; then
+    echo "doctored $s effect: the fx-$p check did not fail"; bad=1
+  fi
 done
 exit $bad

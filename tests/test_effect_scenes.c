@@ -370,7 +370,7 @@ static void test_example_1_11(void **state)
     rl_diag d;
     assert_int_equal(rl_scene_load("scenes/example-1.11.rl", &sc, &d), RL_OK);
     surf s = {.kind = 2};
-    rl_fx_run book = eval_run(sc, 0, 0), rule = eval_run(sc, 1, 0);
+    rl_fx_run rule = eval_run(sc, 0, 0), book = eval_run(sc, 1, 0);
     assert_true(book.explicit_starts && book.nu == 6 && book.nv == 4);
     assert_false(rule.explicit_starts);
     assert_true(rule.nu * rule.nv > 24);
