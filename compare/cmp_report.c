@@ -87,6 +87,29 @@ static void fmt_value(char *buf, size_t n, double v)
         snprintf(buf, n, "%.4g", v);
 }
 
+/* The scene's pictures, each with what it shows. */
+static void write_figures(FILE *f, const rl_cmp_result *r)
+{
+    for (int k = 0; k < r->nimages; k++) {
+        const char *cap = strrchr(r->images[k], '/');
+        cap = cap ? cap + 1 : r->images[k];
+        const char *what = strstr(cap, ".svg") ? "the solver's effect in its picture plane, as the book's figures "
+                                                 "draw it (imaginary parts dashed)"
+                           : strstr(cap, "-overlay") ? "the solver's prediction (red) over POV-Ray's picture"
+                           : strstr(cap, "-diff") ? "difference: red solver only, green POV-Ray only, grey both"
+                           : strstr(cap, "-probes") ? "first hits of the probe rays over POV-Ray's picture: "
+                                                      "the solver's red dots, POV-Ray's green rings"
+                                                    : "POV-Ray's render";
+        fputs("<figure><img src=\"", f);
+        html_esc(f, r->images[k]);
+        fputs("\" alt=\"", f);
+        html_esc(f, cap);
+        fputs("\"><figcaption>", f);
+        html_esc(f, cap);
+        fprintf(f, ": %s</figcaption></figure>\n", what);
+    }
+}
+
 static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bool have_base)
 {
     FILE *f = fopen(path, "w");
@@ -133,24 +156,7 @@ static rl_status write_html(const char *path, const rl_cmp_result *rs, int n, bo
         fprintf(f, ": <span class=\"%s\">%s</span></h2>\n", label_class(v), v);
         if (r->nimages == 0)
             fputs("<p class=\"text\">No rendered pictures: this scene has no camera.</p>\n", f);
-        for (int k = 0; k < r->nimages; k++) {
-            const char *cap = strrchr(r->images[k], '/');
-            cap = cap ? cap + 1 : r->images[k];
-            const char *what = strstr(cap, ".svg") ? "the solver's effect in its picture plane, as the book's figures "
-                                                     "draw it (imaginary parts dashed)"
-                               : strstr(cap, "-overlay") ? "the solver's prediction (red) over POV-Ray's picture"
-                               : strstr(cap, "-diff") ? "difference: red solver only, green POV-Ray only, grey both"
-                               : strstr(cap, "-probes") ? "first hits of the probe rays over POV-Ray's picture: "
-                                                          "the solver's red dots, POV-Ray's green rings"
-                                                        : "POV-Ray's render";
-            fputs("<figure><img src=\"", f);
-            html_esc(f, r->images[k]);
-            fputs("\" alt=\"", f);
-            html_esc(f, cap);
-            fputs("\"><figcaption>", f);
-            html_esc(f, cap);
-            fprintf(f, ": %s</figcaption></figure>\n", what);
-        }
+        write_figures(f, r);
         fputs("<table><tr><th>pass</th><th>metric</th><th>verdict</th><th>value</th>", f);
         if (have_base)
             fputs("<th>baseline</th>", f);

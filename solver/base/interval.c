@@ -324,3 +324,11 @@ rl_interval rl_iv_intersect(rl_interval a, rl_interval b)
     rl_interval r = rl_iv(fmax_d(a.lo, b.lo), fmin_d(a.hi, b.hi));
     return rl_iv_is_empty(r) ? rl_iv_empty() : r;
 }
+
+double rl_iv_width3(const rl_interval c[3])
+{
+    double w = 0;
+    for (int i = 0; i < 3; i++)
+        w += rl_iv_width(c[i]) * rl_iv_width(c[i]);
+    return sqrt(w);
+}

@@ -26,6 +26,10 @@ static inline bool rl_iv_contains(rl_interval a, double x) { return a.lo <= x &&
 static inline double rl_iv_mid(rl_interval a) { return 0.5 * a.lo + 0.5 * a.hi; }
 static inline double rl_iv_width(rl_interval a) { return a.hi - a.lo; }
 
+/* Euclidean length of the widths of a 3-vector enclosure: how far apart two
+ * points of the box can be (start-grid rules of param.c, curved_starts.c). */
+double rl_iv_width3(const rl_interval c[3]);
+
 rl_interval rl_iv_empty(void);
 rl_interval rl_iv_add(rl_interval a, rl_interval b);
 rl_interval rl_iv_sub(rl_interval a, rl_interval b);

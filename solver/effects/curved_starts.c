@@ -25,14 +25,6 @@
 #define MAX_PER_AXIS 96
 #define MAX_STARTS 4096
 
-static double iv_width3(const rl_interval c[3])
-{
-    double w = 0;
-    for (int i = 0; i < 3; i++)
-        w += rl_iv_width(c[i]) * rl_iv_width(c[i]);
-    return sqrt(w);
-}
-
 /* The largest |p_u|, |p_v| at sample points: the scale the widths compare to. */
 static void scales(const rl_fx_surface *s, double *su, double *sv)
 {
@@ -53,7 +45,7 @@ static double variation(const rl_fx_surface *s, double su, double sv, double u0,
 {
     rl_interval p[3], pu[3], pv[3];
     s->eval_iv(s->ctx, rl_iv(u0, u1), rl_iv(v0, v1), p, pu, pv);
-    double w = fmax(iv_width3(pu) / su, iv_width3(pv) / sv);
+    double w = fmax(rl_iv_width3(pu) / su, rl_iv_width3(pv) / sv);
     return isfinite(w) ? w : INFINITY;
 }
 

@@ -90,14 +90,6 @@ bool rl_param_inside(const rl_param_fn *fn, double u, double v, double tol)
 #define GRID_MAX 33
 #define GRID_SAMPLES 9
 
-static double iv_len(const rl_interval c[3])
-{
-    double w = 0;
-    for (int i = 0; i < 3; i++)
-        w += rl_iv_width(c[i]) * rl_iv_width(c[i]);
-    return sqrt(w);
-}
-
 /* Enclosures over cell [a, b] of the parameter `along` (0: u, 1: v) at the
  * other parameter's value `at`. */
 static void cell_partials(const rl_param_fn *fn, int along, double a, double b, double at, rl_interval pu[3],
@@ -139,7 +131,7 @@ static int grid_rule(const rl_param_fn *fn, int along)
                 rl_interval pu[3], pv[3];
                 double at = olo + (ohi - olo) * j / (GRID_SAMPLES - 1);
                 cell_partials(fn, along, lo + c * h, lo + (c + 1) * h, at, pu, pv);
-                flat = iv_len(pu) <= 0.5 * su && iv_len(pv) <= 0.5 * sv;
+                flat = rl_iv_width3(pu) <= 0.5 * su && rl_iv_width3(pv) <= 0.5 * sv;
             }
         if (flat)
             return n;
