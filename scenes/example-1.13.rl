@@ -4,10 +4,15 @@
 # inside: f(p1) = f(p2) = -0.0556, f(p3) = f(p4) = -0.5 for
 # f = (x/2)^2 + (y/3)^2 + (z/2)^2 - 1.
 #
-# The refracted images (1.151-1.153, points without a solution near p1 and
-# p4) come with the effects module; the refraction pass already shows what
-# the observer sees through the body, and compare predicts it pixel by
-# pixel (refracted rays, total internal reflection included).
+# `raylab effect refraction` solves 1.151b with R = lambda (S - p) (1.152)
+# for every point of the edges (50 per edge) through the ellipsoid's
+# p(t, tau) = [a sin t sin tau, b cos t, c sin t cos tau]: p1 and p4 and the
+# points near them have no real image (lambda < 0, or total internal
+# reflection), p2 and p3 one each; where the count changes along an edge
+# is located to 1e-9 (tests/test_effect_scenes.c checks both).  The
+# refraction pass shows what the observer sees through the body; compare
+# predicts it pixel by pixel and checks the effect's image points and
+# fragments against it (compare/cmp_effect.c).
 material amber { color 1 0.75 0.3  ior 1.6 }
 material stone { color 0.3 0.3 0.8 }
 

@@ -291,6 +291,7 @@ static void test_brute_force_explicit(void **state)
      * the scan says so */
     rl_fx_run one = eval_run(sc, 2, 0);
     int found = 0;
+    printf("control, one start (the misses below must be reported):\n");
     assert_true(scan_run(&s, &one, &found) > 0);
     rl_fx_run_free(&one);
     rl_scene_free(sc);

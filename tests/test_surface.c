@@ -14,6 +14,7 @@
 #include "pg_impl.h"
 #include "rl_check.h"
 #include "rl_method.h"
+#include "rl_quadric.h"
 #include "rl_surface.h"
 #include "rl_trace.h"
 
@@ -135,6 +136,38 @@ static void test_entries_agree(void **state)
     rl_scene_free(s);
 }
 
+/* The quadric's params entry: an ellipsoid, rotated and moved, as p(t, tau)
+ * lies on the surface, its p_t x p_tau is the outward normal (parallel to
+ * grad f, same direction), and t = 0, pi are its poles; a cylinder has no
+ * parameters. */
+static void test_quadric_params(void **state)
+{
+    (void)state;
+    rl_scene *s = load("object e { ellipsoid center 0.5 -1 2 radii 1 2 3 rotate 20 35 -50 }\n"
+                       "object c { cylinder center 0 0 0 axis 0 1 0 radius 1 }\n");
+    const rl_object *e = &s->objects[0];
+    const rl_surface_type *t = rl_surface_type_of(e->kind);
+    rl_param_fn fn;
+    assert_true(t->params(e, &fn));
+    assert_true(fn.umin == 0 && fn.umax == RL_PI && fn.vperiod == 2 * RL_PI);
+    for (int i = 1; i < 8; i++)
+        for (int j = 0; j < 8; j++) {
+            rl_vec3 p, pu, pv;
+            fn.eval(fn.ctx, RL_PI * i / 8, 2 * RL_PI * j / 8, &p, &pu, &pv);
+            double f, dist;
+            assert_true(t->residual(e, p, &f, &dist) && dist <= 1e-12);
+            rl_vec3 N = rl_v3_cross(pu, pv), g = rl_quadric_grad(&e->quadric.Q, p);
+            double c = rl_v3_dot(N, g) / (rl_v3_len(N) * rl_v3_len(g));
+            assert_true(c > 1 - 1e-12);
+        }
+    rl_vec3 n0, n1;
+    fn.eval(fn.ctx, 0, 1, &n0, NULL, NULL);
+    fn.eval(fn.ctx, 0, 4, &n1, NULL, NULL);
+    assert_true(rl_v3_len(rl_v3_sub(n0, n1)) <= 1e-12);
+    assert_false(rl_surface_type_of(s->objects[1].kind)->params(&s->objects[1], &fn));
+    rl_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -142,6 +175,7 @@ int main(void)
         cmocka_unit_test(test_quantity_table_full),
         cmocka_unit_test(test_method_table),
         cmocka_unit_test(test_entries_agree),
+        cmocka_unit_test(test_quadric_params),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

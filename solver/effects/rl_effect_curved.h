@@ -1,7 +1,7 @@
 /* rl_effect_curved.h: optical effects of a point on a curved surface, found
  * numerically (SPEC 5, 5.1 to 5.3), against a small callback interface of
- * the surface, not against the scene's surface kinds (not wired into them
- * yet).
+ * the surface; the scene's kinds come in through their `params` entry
+ * (curved_run.c builds the callbacks from it).
  *
  * The surface: p(u, v) with its partials over a box domain, optionally
  * periodic in u and/or v (parameters are wrapped as 1.139 says).  Normal
