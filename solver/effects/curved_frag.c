@@ -65,14 +65,13 @@ static int walk_count(void *ctx, double s)
             memcpy(both[n++], w->seeds->x[side][i], sizeof both[0]);
     fx_crun cr = *w->cr;
     cr.query.opts.seeds = (const double (*)[3])both, cr.query.opts.nseeds = n;
-    rl_fx_point pt;
-    memset(&pt, 0, sizeof pt);
-    if (n == 0 || fx_crun_point(w->c, &cr, q, &pt) != RL_OK)
-        return n == 0 ? 0 : -1;
-    seeds_set(w->seeds, pt.multiplicity == w->before ? 0 : 1, pt.imgs, pt.nimgs);
-    int k = pt.multiplicity;
-    free(pt.imgs);
-    return k;
+    rl_fx_img im[RL_FX_MAX_CSOL];
+    int m = n > 0 ? fx_crun_solve(&cr, q, im, RL_FX_MAX_CSOL) : 0, k = 0;
+    for (int i = 0; i < m; i++)
+        k += im[i].real;
+    if (m > 0)
+        seeds_set(w->seeds, k == w->before ? 0 : 1, im, m);
+    return m < 0 ? -1 : k;
 }
 
 static rl_status add_point(edge_walk *w, int edge, double s, bool refined)

@@ -100,7 +100,7 @@ static int shadow_images(fx_ctx *c, rl_vec3 q, rl_fx_img *out, int max)
     return n;
 }
 
-static int solve_images(fx_crun *cr, rl_vec3 q, rl_fx_img *out, int max)
+int fx_crun_solve(fx_crun *cr, rl_vec3 q, rl_fx_img *out, int max)
 {
     rl_fx_csol sol[RL_FX_MAX_CSOL];
     int n = rl_fx_query_point(&cr->query, q, sol, RL_FX_MAX_CSOL);
@@ -147,7 +147,7 @@ rl_status fx_crun_point(fx_ctx *c, fx_crun *cr, rl_vec3 q, rl_fx_point *pt)
 {
     rl_fx_img buf[RL_FX_MAX_CSOL];
     int n = c->e->kind == RL_EFFECT_SHADOW ? shadow_images(c, q, buf, RL_FX_MAX_CSOL)
-                                           : solve_images(cr, q, buf, RL_FX_MAX_CSOL);
+                                           : fx_crun_solve(cr, q, buf, RL_FX_MAX_CSOL);
     if (n < 0)
         return fx_fail(c, "effect %s: more than %d images at one point", c->e->name, RL_FX_MAX_CSOL);
     pt->q = q, pt->nimgs = n, pt->multiplicity = 0;
@@ -168,7 +168,7 @@ int fx_crun_count(fx_ctx *c, fx_crun *cr, rl_vec3 q)
 {
     rl_fx_img buf[RL_FX_MAX_CSOL];
     int n = c->e->kind == RL_EFFECT_SHADOW ? shadow_images(c, q, buf, RL_FX_MAX_CSOL)
-                                           : solve_images(cr, q, buf, RL_FX_MAX_CSOL), k = 0;
+                                           : fx_crun_solve(cr, q, buf, RL_FX_MAX_CSOL), k = 0;
     for (int i = 0; i < n; i++)
         k += buf[i].real;
     return n < 0 ? -1 : k;

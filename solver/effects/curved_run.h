@@ -7,6 +7,8 @@
  *       each flagged real and visible, multiplicity = real ones
  *   fx_crun_count(c, cr, q)      real images at q (a shadow: 0 or 1); -1 on
  *       overflow
+ *   fx_crun_solve(cr, q, out, max)  mirror, refraction: the images of q
+ *       without visibility (what counting needs); -1 on overflow
  */
 #ifndef RL_CURVED_RUN_H
 #define RL_CURVED_RUN_H
@@ -24,5 +26,6 @@ typedef struct fx_crun {
 rl_status fx_crun_init(fx_ctx *c, fx_crun *cr);
 rl_status fx_crun_point(fx_ctx *c, fx_crun *cr, rl_vec3 q, rl_fx_point *pt);
 int fx_crun_count(fx_ctx *c, fx_crun *cr, rl_vec3 q);
+int fx_crun_solve(fx_crun *cr, rl_vec3 q, rl_fx_img *out, int max);
 
 #endif
