@@ -20,6 +20,7 @@
 
 #include <cmocka.h>
 
+#include "curved_impl.h"
 #include "rl_effect_eval.h"
 #include "util.h"
 
@@ -297,6 +298,56 @@ static void test_brute_force_explicit(void **state)
     rl_scene_free(sc);
 }
 
+/* The wave as p(x, z) with enclosures, written here (rl_fx_surface). */
+static bool wave_eval(void *ctx, double x, double z, rl_vec3 *p, rl_vec3 *px, rl_vec3 *pz)
+{
+    (void)ctx;
+    double fx, fz, y = wave(x, z, &fx, &fz);
+    *p = rl_v3(x, y, z), *px = rl_v3(1, fx, 0), *pz = rl_v3(0, fz, 1);
+    return true;
+}
+
+static void wave_iv(void *ctx, rl_interval x, rl_interval z, rl_interval p[3], rl_interval px[3], rl_interval pz[3])
+{
+    (void)ctx;
+    rl_interval sx = rl_iv_sin(rl_iv_mul(rl_iv_point(1.3), x)), cx = rl_iv_cos(rl_iv_mul(rl_iv_point(1.3), x));
+    rl_interval sz = rl_iv_sin(rl_iv_mul(rl_iv_point(0.7), z)), cz = rl_iv_cos(rl_iv_mul(rl_iv_point(0.7), z));
+    p[0] = x, p[2] = z;
+    p[1] = rl_iv_add(rl_iv_mul(rl_iv_point(0.4), rl_iv_mul(sx, cz)), rl_iv_mul(rl_iv_point(0.05), x));
+    px[0] = rl_iv_point(1), px[2] = rl_iv_point(0), pz[0] = rl_iv_point(0), pz[2] = rl_iv_point(1);
+    px[1] = rl_iv_add(rl_iv_mul(rl_iv_point(0.52), rl_iv_mul(cx, cz)), rl_iv_point(0.05));
+    pz[1] = rl_iv_mul(rl_iv_point(-0.28), rl_iv_mul(sx, sz));
+}
+
+/* The cell exclusion never drops a cell that holds an image, and drops
+ * most of them (else it would be no use). */
+static void test_cell_exclusion(void **state)
+{
+    (void)state;
+    rl_scene *sc = test_scene(wave_scene);
+    rl_fx_surface fs = {wave_eval, NULL, -4, 4, -4, 4, 0, 0, wave_iv};
+    rl_fx_cells *cells = rl_fx_cells_make(&fs, 64, 64);
+    assert_non_null(cells);
+    long excluded = 0, total = 0;
+    for (int k = 0; k < 2; k++) {
+        rl_fx_run run = eval_run(sc, k, 0);
+        for (int i = 0; i < run.npoints; i++) {
+            for (int c = 0; c < 64 * 64; c++, total++)
+                excluded += fx_cell_excluded(cells, c, RL_FX_CMIRROR, run.observer, run.points[i].q);
+            for (int m = 0; m < run.points[i].nimgs; m++) {
+                const rl_fx_img *im = &run.points[i].imgs[m];
+                int cu = (int)fmin(63, floor((im->u + 4) / 8 * 64)), cv = (int)fmin(63, floor((im->w + 4) / 8 * 64));
+                assert_false(fx_cell_excluded(cells, cu * 64 + cv, RL_FX_CMIRROR, run.observer, run.points[i].q));
+            }
+        }
+        rl_fx_run_free(&run);
+    }
+    printf("cell exclusion: %ld of %ld cells excluded\n", excluded, total);
+    assert_true(excluded > total / 2);
+    rl_fx_cells_free(cells);
+    rl_scene_free(sc);
+}
+
 /* (p - c) A (p - c) = 1 with cross terms, written as POV-Ray's ten
  * coefficients (so the scene's quadric is not the test's formula). */
 static void ellipsoid_scene(const surf *s, char *buf, size_t n)
@@ -430,6 +481,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_brute_force_explicit),
         cmocka_unit_test(test_brute_force_ellipsoid),
+        cmocka_unit_test(test_cell_exclusion),
         cmocka_unit_test(test_example_1_11),
         cmocka_unit_test(test_example_1_13),
     };

@@ -13,6 +13,8 @@
 #include "curved_run.h"
 #include "rl_trace.h"
 
+#define CELL_REFINE 2
+
 /* p(u, v) of the receiver, for the Newton search: false where the value is
  * not finite (outside an expression's domain). */
 static bool surf_eval(void *ctx, double u, double v, rl_vec3 *p, rl_vec3 *pu, rl_vec3 *pv)
@@ -33,7 +35,7 @@ rl_status fx_crun_init(fx_ctx *c, fx_crun *cr)
 {
     const rl_effect *e = c->e;
     rl_fx_run *r = c->run;
-    memset(&cr->query, 0, sizeof cr->query);
+    memset(cr, 0, sizeof *cr);
     if (e->kind == RL_EFFECT_SHADOW) {
         cr->query.kind = RL_FX_CSHADOW, cr->query.src = r->light;
         return RL_OK;
@@ -64,7 +66,20 @@ rl_status fx_crun_init(fx_ctx *c, fx_crun *cr)
     r->rule_met = rl_fx_start_grid(&cr->surf, &cr->query.opts, &r->nu, &r->nv);
     /* the rule once per run, not once per point */
     cr->query.opts.nu = r->nu, cr->query.opts.nv = r->nv;
+    /* The rule's grid refined CELL_REFINE times each way: exclusion keeps
+     * few cells, and starts in the small cells that may hold an image sit
+     * near it (from the coarse centres alone, a kept cell's start could run
+     * elsewhere while the excluded neighbour's start had found it).
+     * Without the enclosures every coarse start runs: slower, not wrong. */
+    cr->cells = r->explicit_starts ? NULL : rl_fx_cells_make(&cr->surf, CELL_REFINE * r->nu, CELL_REFINE * r->nv);
+    cr->query.opts.cells = cr->cells;
     return RL_OK;
+}
+
+void fx_crun_free(fx_crun *cr)
+{
+    rl_fx_cells_free(cr->cells);
+    cr->cells = NULL;
 }
 
 static rl_vec3 light_dir(rl_fx_source l, rl_vec3 q)

@@ -184,9 +184,16 @@ int fx_solve_all(const rl_fx_surface *s, const fx_problem *pb, const rl_fx_copts
         nu = o->nseeds, nv = 1;
     else
         rl_fx_start_grid(s, o, &nu, &nv);
+    /* With cell enclosures (not for explicit lists or seeds): the starts
+     * are the centres of their cells that the exclusion keeps. */
+    const rl_fx_cells *cells = !seeded && o && o->cells && o->nus == 0 && pb->kind != RL_FX_CSHADOW ? o->cells : NULL;
+    if (cells)
+        nu = cells->nu, nv = cells->nv;
     for (int i = 0; i < nu; i++)
         for (int j = 0; j < nv; j++) {
             double x[3] = {0, 0, 0};
+            if (cells && fx_cell_excluded(cells, i * nv + j, pb->kind, pb->src, pb->q))
+                continue;
             if (seeded)
                 memcpy(x, o->seeds[i], sizeof x);
             else

@@ -49,6 +49,11 @@
  * solutions of a nearby point, for locating breaks).  It is local, so a solution whose basin holds no start can be
  * missed: completeness is not certified here.
  *
+ *   rl_fx_cells_make(surf, nu, nv)   the surface's enclosures over the cells
+ *       of an nu x nv grid (p and p_u x p_v; NULL without eval_iv or on
+ *       failure); set as opts->cells, the search skips every cell whose
+ *       enclosure proves it holds no image (curved_cells.c), with the same
+ *       grid.  rl_fx_cells_free(cells): NULL-safe.
  *   rl_fx_start_grid(surf, opts, &nu, &nv)   the grid fx_solve_all uses
  *       (explicit lists: their lengths); true when it came from the rule and
  *       the rule's criterion was met below its cap
@@ -72,6 +77,12 @@ typedef struct rl_fx_surface {
                     rl_interval pv[3]);
 } rl_fx_surface;
 
+/* Enclosures over the cells of a start grid (rl_fx_cells_make). */
+typedef struct rl_fx_cells {
+    int nu, nv;
+    rl_interval (*p)[3], (*n)[3];   /* per cell, u-major: p and N = p_u x p_v */
+} rl_fx_cells;
+
 typedef struct rl_fx_copts {
     int nu, nv;                 /* start grid; 0: 16 */
     int max_iter;               /* Newton steps per start; 0: 60 */
@@ -80,6 +91,7 @@ typedef struct rl_fx_copts {
     int nus, nvs;
     const double (*seeds)[3];   /* continuation: starts (u, v, lambda) */
     int nseeds;                 /* > 0: these instead of any grid */
+    const rl_fx_cells *cells;   /* the grid's enclosures: exclusion (may be NULL) */
 } rl_fx_copts;
 
 typedef struct rl_fx_csol {
@@ -114,6 +126,8 @@ int rl_fx_refract_curved(const rl_fx_surface *s, double n, rl_fx_source obs, rl_
 int rl_fx_shadow_curved(const rl_fx_surface *s, rl_fx_source light, rl_vec3 q, const rl_fx_copts *o,
                         rl_fx_csol *out, int max);
 
+rl_fx_cells *rl_fx_cells_make(const rl_fx_surface *s, int nu, int nv);
+void rl_fx_cells_free(rl_fx_cells *c);
 bool rl_fx_start_grid(const rl_fx_surface *s, const rl_fx_copts *o, int *nu, int *nv);
 int rl_fx_query_point(const rl_fx_query *qr, rl_vec3 q, rl_fx_csol *out, int max);
 typedef int (*rl_fx_count_fn)(void *ctx, double s);
