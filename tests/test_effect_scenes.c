@@ -333,11 +333,11 @@ static void test_cell_exclusion(void **state)
         rl_fx_run run = eval_run(sc, k, 0);
         for (int i = 0; i < run.npoints; i++) {
             for (int c = 0; c < 64 * 64; c++, total++)
-                excluded += fx_cell_excluded(cells, c, RL_FX_CMIRROR, run.observer, run.points[i].q);
+                excluded += fx_cell_excluded(cells, c, RL_FX_CMIRROR, run.observer, 1, run.points[i].q);
             for (int m = 0; m < run.points[i].nimgs; m++) {
                 const rl_fx_img *im = &run.points[i].imgs[m];
                 int cu = (int)fmin(63, floor((im->u + 4) / 8 * 64)), cv = (int)fmin(63, floor((im->w + 4) / 8 * 64));
-                assert_false(fx_cell_excluded(cells, cu * 64 + cv, RL_FX_CMIRROR, run.observer, run.points[i].q));
+                assert_false(fx_cell_excluded(cells, cu * 64 + cv, RL_FX_CMIRROR, run.observer, 1, run.points[i].q));
             }
         }
         rl_fx_run_free(&run);

@@ -9,8 +9,12 @@
  *   mirror:      (p - q) x R = 0 with R = S_p (N o N) - 2 (S_p o N) N, the
  *                reflection of S_p about N without the division (1.146b:
  *                p - q is parallel to the reflected line of sight);
- *   refraction:  (p - q) o (N x S_p) = 0: incident ray, normal and
- *                refracted ray lie in one plane (1.151).
+ *   refraction:  n (p - q) x N / |p - q| = +-S_p x N / |S_p|: Snell's law
+ *                on the tangential components (1.142 gives |R| = n |V| and
+ *                R_t = n^2 V_t), + for real images (R along S_p), - for
+ *                imaginary ones; a cell goes when both signs are excluded.
+ *                (Coplanarity alone, one equation, kept a whole band of
+ *                cells and made Example 1.13 three times slower.)
  * A cell is excluded when some component's enclosure misses 0.  Interval
  * arithmetic only widens, so an excluded cell truly holds no image: the
  * skipped starts lose nothing; the kept ones are not a proof of
@@ -76,7 +80,25 @@ void rl_fx_cells_free(rl_fx_cells *c)
     free(c);
 }
 
-bool fx_cell_excluded(const rl_fx_cells *c, int k, rl_fx_ckind kind, rl_fx_source obs, rl_vec3 q)
+/* Both signs of Snell's tangential law fail somewhere over the cell. */
+static bool refract_excluded(const rl_interval D[3], const rl_interval S[3], const rl_interval N[3], double n)
+{
+    rl_interval DN[3], SN[3];
+    iv_cross(D, N, DN);
+    iv_cross(S, N, SN);
+    rl_interval kd = rl_iv_div(rl_iv_point(n), rl_iv_sqrt(iv_dot(D, D)));
+    rl_interval ks = rl_iv_div(rl_iv_point(1), rl_iv_sqrt(iv_dot(S, S)));
+    for (int sg = -1; sg <= 1; sg += 2) {
+        bool out = false;
+        for (int i = 0; i < 3 && !out; i++)
+            out = !has_zero(rl_iv_sub(rl_iv_mul(kd, DN[i]), rl_iv_mul(rl_iv_point(sg), rl_iv_mul(ks, SN[i]))));
+        if (!out)
+            return false;
+    }
+    return true;
+}
+
+bool fx_cell_excluded(const rl_fx_cells *c, int k, rl_fx_ckind kind, rl_fx_source obs, double n, rl_vec3 q)
 {
     const rl_interval *P = c->p[k], *N = c->n[k];
     double qq[3] = {q.x, q.y, q.z}, ss[3] = {obs.pos.x, obs.pos.y, obs.pos.z};
@@ -85,10 +107,8 @@ bool fx_cell_excluded(const rl_fx_cells *c, int k, rl_fx_ckind kind, rl_fx_sourc
         D[i] = rl_iv_sub(P[i], rl_iv_point(qq[i]));
         S[i] = obs.far ? rl_iv_point(ss[i]) : rl_iv_sub(rl_iv_point(ss[i]), P[i]);
     }
-    if (kind == RL_FX_CREFRACT) {
-        iv_cross(N, S, G);
-        return !has_zero(iv_dot(D, G));
-    }
+    if (kind == RL_FX_CREFRACT)
+        return refract_excluded(D, S, N, n);
     rl_interval nn = iv_dot(N, N), sn = rl_iv_mul(rl_iv_point(2), iv_dot(S, N)), R[3];
     for (int i = 0; i < 3; i++)
         R[i] = rl_iv_sub(rl_iv_mul(S[i], nn), rl_iv_mul(sn, N[i]));

@@ -92,7 +92,7 @@ int rl_fx_mirror_curved(const rl_fx_surface *s, rl_fx_source obs, rl_vec3 q, con
                         rl_fx_csol *out, int max)
 {
     effect_data d = {obs, q, 1};
-    fx_problem pb = {mirror_F, mirror_start, &d, q, RL_FX_CMIRROR, obs};
+    fx_problem pb = {mirror_F, mirror_start, &d, q, RL_FX_CMIRROR, obs, 1};
     return fx_solve_all(s, &pb, o, out, max);
 }
 
@@ -100,7 +100,7 @@ int rl_fx_refract_curved(const rl_fx_surface *s, double n, rl_fx_source obs, rl_
                          rl_fx_csol *out, int max)
 {
     effect_data d = {obs, q, n};
-    fx_problem pb = {refract_F, refract_start, &d, q, RL_FX_CREFRACT, obs};
+    fx_problem pb = {refract_F, refract_start, &d, q, RL_FX_CREFRACT, obs, n};
     return n > 0 ? fx_solve_all(s, &pb, o, out, max) : 0;
 }
 
@@ -116,7 +116,7 @@ int rl_fx_shadow_curved(const rl_fx_surface *s, rl_fx_source light, rl_vec3 q, c
     effect_data d = {light, q, 1};
     if (rl_v3_len2(light_dir(&d)) == 0)
         return 0;
-    fx_problem pb = {shadow_F, shadow_start, &d, q, RL_FX_CSHADOW, light};
+    fx_problem pb = {shadow_F, shadow_start, &d, q, RL_FX_CSHADOW, light, 1};
     int n = fx_solve_all(s, &pb, o, out, max);
     if (n > 1)
         qsort(out, (size_t)n, sizeof *out, by_t);

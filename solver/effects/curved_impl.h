@@ -16,10 +16,12 @@ typedef struct fx_problem {
     rl_vec3 q;                  /* the source point, for the residual's scale */
     rl_fx_ckind kind;           /* for the cell exclusion (shadow: none) */
     rl_fx_source src;
+    double n;                   /* refraction: n1 / n2 */
 } fx_problem;
 
-/* Cell k of c proves that it holds no image of q (curved_cells.c). */
-bool fx_cell_excluded(const rl_fx_cells *c, int k, rl_fx_ckind kind, rl_fx_source obs, rl_vec3 q);
+/* Cell k of c proves that it holds no image of q (curved_cells.c); n is
+ * refraction's n1 / n2. */
+bool fx_cell_excluded(const rl_fx_cells *c, int k, rl_fx_ckind kind, rl_fx_source obs, double n, rl_vec3 q);
 
 /* The rule of curved_starts.c: true when its criterion was met (else the
  * grid is at the rule's cap); false at once without eval_iv. */

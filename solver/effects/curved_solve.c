@@ -163,6 +163,17 @@ bool rl_fx_start_grid(const rl_fx_surface *s, const rl_fx_copts *o, int *nu, int
     return met;
 }
 
+/* How many cells the exclusion keeps for this point.  When that exceeds the
+ * rule's own grid (wide enclosures: Example 1.13's ellipsoid keeps a third
+ * of its cells), the fine cells would only cost more starts. */
+static int kept_cells(const rl_fx_cells *c, const fx_problem *pb)
+{
+    int k = 0;
+    for (int i = 0; i < c->nu * c->nv; i++)
+        k += !fx_cell_excluded(c, i, pb->kind, pb->src, pb->n, pb->q);
+    return k;
+}
+
 /* The k-th start: the explicit lists, else the centre of cell (i, j): no
  * start on a periodic seam or a pole. */
 static void start_at(const rl_fx_surface *s, const rl_fx_copts *o, int nu, int nv, int i, int j, double x[3])
@@ -187,12 +198,14 @@ int fx_solve_all(const rl_fx_surface *s, const fx_problem *pb, const rl_fx_copts
     /* With cell enclosures (not for explicit lists or seeds): the starts
      * are the centres of their cells that the exclusion keeps. */
     const rl_fx_cells *cells = !seeded && o && o->cells && o->nus == 0 && pb->kind != RL_FX_CSHADOW ? o->cells : NULL;
-    if (cells)
+    if (cells && kept_cells(cells, pb) <= nu * nv)
         nu = cells->nu, nv = cells->nv;
+    else
+        cells = NULL;   /* enclosures too wide to prune: the rule's grid, every start */
     for (int i = 0; i < nu; i++)
         for (int j = 0; j < nv; j++) {
             double x[3] = {0, 0, 0};
-            if (cells && fx_cell_excluded(cells, i * nv + j, pb->kind, pb->src, pb->q))
+            if (cells && fx_cell_excluded(cells, i * nv + j, pb->kind, pb->src, pb->n, pb->q))
                 continue;
             if (seeded)
                 memcpy(x, o->seeds[i], sizeof x);
