@@ -342,6 +342,30 @@ static void test_random_rays_interval_superset(void **st)
     assert_int_equal(fails, 0);
 }
 
+/* The adapter's h'(t) against a central difference of h, and inside the
+ * interval derivative over a small interval around t, along random rays:
+ * a derivative that drops a term would only slow Newton down, unseen by
+ * the roots it certifies. */
+static void test_ray_derivative(void **st)
+{
+    (void)st;
+    rl_root_fn fn = fn_of(&ex17);
+    for (int i = 0; i < 200; i++) {
+        ray_fn r = ex17;
+        r.r.q = rl_v3(test_range(-10, 10), test_range(-1, 2), test_range(-10, 10));
+        r.r.v = rl_v3(test_range(-1, 1), test_range(-1, 1), test_range(-1, 1));
+        fn = fn_of(&r);
+        double t = test_range(0, 10), dh, e = 1e-5;
+        fn.hd(fn.ctx, t, &dh);
+        double fd = (fn.h(fn.ctx, t + e) - fn.h(fn.ctx, t - e)) / (2 * e);
+        rl_interval D;
+        fn.hiv(fn.ctx, rl_iv(t - 1e-9, t + 1e-9), &D);
+        if (!(fabs(dh - fd) <= 1e-6 * (1 + fabs(fd))) || !(dh >= D.lo && dh <= D.hi))
+            fail_msg("seed %llu ray %d t %g: h' = %.17g, difference %.17g, enclosure [%g, %g]",
+                     (unsigned long long)seed, i, t, dh, fd, D.lo, D.hi);
+    }
+}
+
 int main(void)
 {
     seed = test_seed_or("test_root", 20240611ull);
@@ -354,6 +378,7 @@ int main(void)
         cmocka_unit_test(test_sphere_all_methods),
         cmocka_unit_test(test_tangent_not_missed),
         cmocka_unit_test(test_random_rays_interval_superset),
+        cmocka_unit_test(test_ray_derivative),
     };
     return cmocka_run_group_tests(tests, setup_ex17, teardown_ex17);
 }
