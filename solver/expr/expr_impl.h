@@ -67,6 +67,10 @@ int rl_expr_op_arity(rl_expr_op op);
 double rl_expr_apply(rl_expr_op op, int arg, double a, double b);
 rl_interval rl_expr_apply_iv(rl_expr_op op, int arg, rl_interval a, rl_interval b);
 
+/* The RL_IV_* flags (rl_expr.h) one operator raises: r = op(a, b) over
+ * the input enclosures a, b (b unused by unary operators). */
+int rl_expr_iv_check(rl_expr_op op, rl_interval a, rl_interval b, rl_interval r);
+
 /* Tree -> code; RL_ELIMIT when the stack would exceed RL_EXPR_STACK. */
 rl_status rl_expr_compile(rl_expr *e);
 

@@ -53,9 +53,11 @@ static void chain(ivdual *r, int nv, rl_interval ca, const ivdual *a, rl_interva
 
 static rl_interval pt(double x) { return rl_iv_point(x); }
 
-static void apply_ivdual(rl_expr_op op, int arg, ivdual *a, const ivdual *b, int nv)
+static void apply_ivdual(rl_expr_op op, int arg, ivdual *a, const ivdual *b, int nv, int *flags)
 {
     rl_interval x = a->v, y = b ? b->v : pt(0), v = rl_expr_apply_iv(op, arg, x, y);
+    if (flags)
+        *flags |= rl_expr_iv_check(op, x, y, v);
     rl_interval one = pt(1), zero = pt(0);
     ivdual r;
     r.v = v;
@@ -110,6 +112,22 @@ static void apply_ivdual(rl_expr_op op, int arg, ivdual *a, const ivdual *b, int
 
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad)
 {
+    return rl_expr_eval_iv_flags(e, vars, grad, NULL);
+}
+
+/* One operator on the value stack, its enclosure checked when flags is set. */
+static rl_interval apply_checked(rl_expr_op op, int arg, rl_interval a, rl_interval b, int *flags)
+{
+    rl_interval r = rl_expr_apply_iv(op, arg, a, b);
+    if (flags)
+        *flags |= rl_expr_iv_check(op, a, b, r);
+    return r;
+}
+
+rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags)
+{
+    if (flags)
+        *flags = 0;
     if (!grad) {
         rl_interval st[RL_EXPR_STACK];
         int sp = 0;
@@ -119,11 +137,11 @@ rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interv
                 st[sp++] = in->op == RL_OP_NUM ? in->num_iv : vars[in->arg];
                 break;
             case 1:
-                st[sp - 1] = rl_expr_apply_iv(in->op, in->arg, st[sp - 1], pt(0));
+                st[sp - 1] = apply_checked(in->op, in->arg, st[sp - 1], pt(0), flags);
                 break;
             default:
                 sp--;
-                st[sp - 1] = rl_expr_apply_iv(in->op, in->arg, st[sp - 1], st[sp]);
+                st[sp - 1] = apply_checked(in->op, in->arg, st[sp - 1], st[sp], flags);
                 break;
             }
         }
@@ -142,11 +160,11 @@ rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interv
             break;
         }
         case 1:
-            apply_ivdual(in->op, in->arg, &st[sp - 1], NULL, nv);
+            apply_ivdual(in->op, in->arg, &st[sp - 1], NULL, nv, flags);
             break;
         default:
             sp--;
-            apply_ivdual(in->op, in->arg, &st[sp - 1], &st[sp], nv);
+            apply_ivdual(in->op, in->arg, &st[sp - 1], &st[sp], nv, flags);
             break;
         }
     }

@@ -28,6 +28,13 @@
  *   rl_expr_eval_iv(e, vars, grad)       interval value over the box `vars`;
  *                                        grad (may be NULL) gets interval
  *                                        enclosures of each partial
+ *   rl_expr_eval_iv_flags(e, vars, grad, &flags)   the same, and *flags
+ *                                        gets the RL_IV_* bits below: where
+ *                                        any is set the enclosure is still
+ *                                        valid for the points where f is
+ *                                        defined, but f may have a pole, a
+ *                                        domain edge or a jump in the box, so
+ *                                        a sign change there proves no root
  *   rl_expr_print_pov(e, names, buf, n)  POV-Ray SDL function text with the
  *                                        variables renamed to names[i];
  *                                        returns the length it needs (like
@@ -43,6 +50,13 @@
 #include "rl_status.h"
 
 #define RL_EXPR_MAXVARS 4
+
+/* Why an interval evaluation cannot vouch for continuity on its box. */
+enum {
+    RL_IV_UNBOUNDED = 1,  /* a subterm's enclosure reaches +-inf: a pole, or overflow */
+    RL_IV_DOMAIN = 2,     /* an argument leaves its domain (sqrt, log, pow, asin, acos) */
+    RL_IV_JUMP = 4        /* a branch cut inside the box (atan2 across the negative x axis) */
+};
 
 typedef struct rl_expr rl_expr;
 
@@ -62,6 +76,7 @@ bool rl_expr_is_const(const rl_expr *e, double *value);
 double rl_expr_eval(const rl_expr *e, const double *vars);
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
+rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags);
 size_t rl_expr_print_pov(const rl_expr *e, const char *const *names, char *buf, size_t n);
 
 #endif
