@@ -116,7 +116,7 @@ int main(void)
                 long evals = 0, ivs = 0, roots = 0, missed = 0;
                 double t = now();
                 for (int i = 0; i < NRAYS; i++) {
-                    rl_root_fn fn = {ray_h, ray_hd, ray_hiv, &rays[i]};
+                    rl_root_fn fn = {ray_h, ray_hd, ray_hiv, &rays[i], NULL};
                     rl_root r[MAXR];
                     rl_root_stats s;
                     int nr = m->solve(&fn, span[i][0], span[i][1], &o, r, MAXR, &s);

@@ -81,7 +81,7 @@ static rl_interval ray_hiv(void *ctx, rl_interval t, rl_interval *dh)
     return f;
 }
 
-static rl_root_fn fn_of(ray_fn *r) { rl_root_fn fn = {ray_h, ray_hd, ray_hiv, r}; return fn; }
+static rl_root_fn fn_of(ray_fn *r) { rl_root_fn fn = {ray_h, ray_hd, ray_hiv, r, NULL}; return fn; }
 
 /* The span of t >= 0 inside an axis box (slabs); false when the ray misses it. */
 static bool box_span(rl_vec3 q, rl_vec3 V, rl_vec3 lo, rl_vec3 hi, double *t0, double *t1)
@@ -340,7 +340,8 @@ static void test_sphere_all_methods(void **st)
 }
 
 /* A tangent ray: a double root that no sign change shows.  interval must
- * still report it (unresolved), never drop it. */
+ * still report it, as a multiple root (a tangent hit, not an undecided
+ * span: h is continuous and h' changes sign in the box), never drop it. */
 static void test_tangent_not_missed(void **st)
 {
     (void)st;
@@ -354,7 +355,7 @@ static void test_tangent_not_missed(void **st)
     assert_true(n >= 1);
     bool near = false;
     for (int i = 0; i < n; i++)
-        near |= fabs(got[i].t - 3) <= got[i].err + 1e-6 && (got[i].flags & RL_ROOT_UNRESOLVED);
+        near |= fabs(got[i].t - 3) <= got[i].err && got[i].flags == RL_ROOT_MULTIPLE;
     assert_true(near);
     rl_expr_free(f);
 }

@@ -21,10 +21,16 @@
  *             (RL_STOP_RESIDUAL).  stats: steps, divisions = halvings.
  *   interval: subdivision of [t0,t1] with interval Newton where the
  *             derivative enclosure excludes 0; isolates every root to width
- *             <= eps, flags each certified simple root RL_ROOT_CERTIFIED, and
- *             reports unresolved boxes (tangency, clusters, width <= eps with 0
- *             in the derivative) flagged RL_ROOT_UNRESOLVED, midpoint as t.
- *             Never misses a root of the real function (inclusion property).
+ *             <= eps (or to the precision of t where eps is below it).
+ *             Flags: RL_ROOT_CERTIFIED a unique simple root; 0 a sign change
+ *             of a continuous h proven in the box; RL_ROOT_MULTIPLE no sign
+ *             change but h' changes sign and H contains 0 (a double root or a
+ *             pair closer than the box: the tangent case); RL_ROOT_UNRESOLVED
+ *             a span it cannot decide (a pole, a domain edge or jump of h, a
+ *             box beyond the precision of its evaluation, the work cap):
+ *             NOT a root, the caller reports the span [t - err, t + err].
+ *             Never misses a root of the real function (inclusion property):
+ *             every root is in a returned box.
  */
 #ifndef RL_ROOT_H
 #define RL_ROOT_H
@@ -38,6 +44,10 @@ typedef struct rl_root_fn {
     double (*hd)(void *ctx, double t, double *dh);                        /* value, dh/dt */
     rl_interval (*hiv)(void *ctx, rl_interval t, rl_interval *dh);        /* dh may be NULL */
     void *ctx;
+    /* Optional: hiv that also sets *flags to the RL_IV_* bits of rl_expr.h
+     * (nonzero: h may be discontinuous or unbounded on t, so a sign change
+     * proves nothing).  NULL: every box counts as continuous. */
+    rl_interval (*hiv_flags)(void *ctx, rl_interval t, rl_interval *dh, int *flags);
 } rl_root_fn;
 
 enum { RL_STOP_DELTA = 1, RL_STOP_RESIDUAL = 2 };   /* opts.stop bits: any set bit that holds stops */
@@ -52,7 +62,8 @@ typedef struct rl_root_opts {
 
 enum {
     RL_ROOT_CERTIFIED = 1,   /* a unique simple root proven in [t - err, t + err] */
-    RL_ROOT_UNRESOLVED = 2   /* cannot exclude a root here, nor prove one */
+    RL_ROOT_UNRESOLVED = 2,  /* cannot exclude a root here, nor prove one: a span, not a root */
+    RL_ROOT_MULTIPLE = 4     /* an extremum of h touching 0 within precision (tangent) */
 };
 
 typedef struct rl_root {

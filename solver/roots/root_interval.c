@@ -3,14 +3,23 @@
  *
  * A box X is dropped when the enclosure H(X) excludes 0 (or is empty: h is
  * undefined there), which is what makes the method never miss a root.  When
- * the derivative enclosure D(X) excludes 0, the Newton image
+ * h is continuous on X (no RL_IV_* flag from fn->hiv_flags) and the
+ * derivative enclosure D(X) excludes 0, the Newton image
  * N = m - H(m) / D(X) (m the midpoint, H(m) a point enclosure) is taken: if N
  * lies strictly inside X, X holds exactly one root (a simple one) and the
  * box is contracted by Newton to width <= eps, flagged RL_ROOT_CERTIFIED;
  * if N misses X there is no root; otherwise X shrinks to N intersect X or is
- * halved.  A box no wider than eps with 0 in D(X) (a tangency, a cluster, a
- * multiple root) is reported RL_ROOT_UNRESOLVED at its midpoint; so are the
- * boxes left when the budget of box visits runs out.
+ * halved.  Newton and sign changes prove nothing across a pole or a jump, so
+ * a flagged box is only ever halved.
+ *
+ * A box that cannot usefully be halved (no wider than eps, or at the
+ * precision of t: its midpoint is one of its ends) is decided by decide():
+ * a sign change of a continuous h is a root; an extremum of h (h' changes
+ * sign) whose enclosure holds 0 is a multiple root within precision; all
+ * else (a pole, a domain edge, a jump, a box whose evaluation is too coarse)
+ * is an undecided span, RL_ROOT_UNRESOLVED, never a root.  When the budget
+ * of box visits or the stack runs out, the rest of the span is one
+ * undecided span: the work cap is reported, not hidden.
  *
  * Boxes are visited depth first, left half first, so results come out
  * sorted.  Overlapping results are merged: two overlapping certified boxes
@@ -24,7 +33,9 @@
 #include <math.h>
 #include <string.h>
 
-#define STACK_MAX 256      /* depth-first: depth of halvings (<= ~64 per ulp range) */
+/* Depth first: the stack grows by one per halving, and halving a span of
+ * 2e300 down to the ulp of 1e-300 takes under 2100 steps. */
+#define STACK_MAX 2200
 #define VISIT_MAX 1000000  /* box visits per call */
 
 typedef struct search {
@@ -38,6 +49,7 @@ typedef struct search {
 } search;
 
 static bool certified(int flags) { return flags & RL_ROOT_CERTIFIED; }
+static bool is_root(int flags) { return !(flags & RL_ROOT_UNRESOLVED); }
 
 static rl_root root_of(rl_interval x, int flags)
 {
@@ -54,7 +66,7 @@ static void emit(search *s, rl_interval x, int flags)
             x = rl_iv_intersect(s->last, x);
         } else {
             x = rl_iv_hull(s->last, x);
-            flags = RL_ROOT_UNRESOLVED;
+            flags = prev->flags == flags ? flags : RL_ROOT_UNRESOLVED;
         }
         *prev = root_of(x, flags);
         s->last = x;
@@ -69,9 +81,13 @@ static void emit(search *s, rl_interval x, int flags)
     s->have_last = true;
 }
 
-static rl_interval hiv(search *s, rl_interval t, rl_interval *d)
+/* H(t) and D(t); *flags nonzero when h may be discontinuous on t. */
+static rl_interval hiv(search *s, rl_interval t, rl_interval *d, int *flags)
 {
     s->st->iv_evals++;
+    *flags = 0;
+    if (s->fn->hiv_flags)
+        return s->fn->hiv_flags(s->fn->ctx, t, d, flags);
     return s->fn->hiv(s->fn->ctx, t, d);
 }
 
@@ -79,8 +95,11 @@ static rl_interval hiv(search *s, rl_interval t, rl_interval *d)
 static rl_interval newton(search *s, rl_interval x, rl_interval d)
 {
     double m = rl_iv_mid(x);
-    rl_interval hm = hiv(s, rl_iv_point(m), NULL);
+    int fl;
+    rl_interval hm = hiv(s, rl_iv_point(m), NULL, &fl);
     s->st->divisions++;
+    if (fl)
+        return x;  /* h(m) undefined or infinite: no contraction */
     return rl_iv_sub(rl_iv_point(m), rl_iv_div(hm, d));
 }
 
@@ -89,13 +108,95 @@ static void contract(search *s, rl_interval x)
 {
     for (int k = 0; k < s->o.max_iter && rl_iv_width(x) > s->o.eps; k++) {
         rl_interval d;
-        hiv(s, x, &d);
+        int fl;
+        hiv(s, x, &d, &fl);
         rl_interval nx = rl_iv_intersect(x, newton(s, x, d));
         if (rl_iv_is_empty(nx) || !(rl_iv_width(nx) < rl_iv_width(x)))
             break;  /* the limit of floating point: x is as tight as it gets */
         x = nx;
     }
     emit(s, x, RL_ROOT_CERTIFIED);
+}
+
+static int sign_of(rl_interval v) { return v.lo > 0 ? 1 : v.hi < 0 ? -1 : 0; }
+
+/* Move the end *e of a precision-limited zone outward (dir -1 or +1), in
+ * doubling steps from w, until h has a certified sign there or the span
+ * [lim_lo, lim_hi] ends.  Returns that sign (0: none), *d gets D at *e. */
+static int widen(search *s, double *e, int dir, double w, double lim_lo, double lim_hi, rl_interval *d,
+                 int *flags)
+{
+    for (int k = 0; k < 64; k++, w *= 2) {
+        rl_interval h = hiv(s, rl_iv_point(*e), d, flags);
+        if (*flags || sign_of(h) != 0 || *e == (dir < 0 ? lim_lo : lim_hi))
+            return *flags ? 0 : sign_of(h);
+        double n = *e + dir * w;
+        *e = dir < 0 ? fmax(n, lim_lo) : fmin(n, lim_hi);
+    }
+    return 0;
+}
+
+/* A box too small to halve, with 0 in H(x).  Where the evaluation cannot
+ * tell h from 0 (a tangency: h = (t - 3)^2 computed as x^2 + 1 - 1 is
+ * indistinguishable from 0 over about sqrt(DBL_EPSILON)) the box grows to
+ * the whole zone, to ends where h has a sign.  Then: opposite signs of a
+ * continuous h, a root; equal signs with h' of opposite signs, an extremum
+ * touching 0 within precision, a multiple root; else undecided.  *x becomes
+ * the zone; returns its flags. */
+static int decide(search *s, rl_interval *x, bool clean, double t0, double t1)
+{
+    if (!clean)
+        return RL_ROOT_UNRESOLVED;
+    rl_interval da, db;
+    int fa, fb;
+    double w = fmax(rl_iv_width(*x), fmax(fabs(x->lo), fabs(x->hi)) * 0x1p-52);
+    int sa = widen(s, &x->lo, -1, w, t0, t1, &da, &fa), sb = widen(s, &x->hi, 1, w, t0, t1, &db, &fb);
+    int fz;
+    rl_interval dz;
+    hiv(s, *x, &dz, &fz);  /* the zone may have grown over a pole */
+    if (fa || fb || fz)
+        return RL_ROOT_UNRESOLVED;
+    if (sa * sb < 0)
+        return 0;  /* continuous, opposite signs: a root inside */
+    if (sa != 0 && sa == sb && sign_of(da) * sign_of(db) < 0)
+        return RL_ROOT_MULTIPLE;
+    return RL_ROOT_UNRESOLVED;
+}
+
+/* Newton on a continuous box whose D excludes 0.  Returns true when x is
+ * finished (certified or dropped); else *x is what is left to halve. */
+static bool newton_box(search *s, rl_interval *x, rl_interval d, rl_interval *stack, int *sp)
+{
+    rl_interval n = newton(s, *x, d);
+    if (n.lo > x->lo && n.hi < x->hi) {
+        contract(s, n);
+        return true;
+    }
+    rl_interval nx = rl_iv_intersect(*x, n);
+    if (rl_iv_is_empty(nx))
+        return true;
+    if (rl_iv_width(nx) < 0.5 * rl_iv_width(*x) && *sp < STACK_MAX) {
+        stack[(*sp)++] = nx;
+        return true;
+    }
+    *x = nx;
+    if (rl_iv_width(*x) <= s->o.eps) {
+        /* Monotone on a tiny box: the signs at its ends decide. */
+        int fa, fb;
+        rl_interval ha = hiv(s, rl_iv_point(x->lo), NULL, &fa), hb = hiv(s, rl_iv_point(x->hi), NULL, &fb);
+        if (!fa && !fb && sign_of(ha) * sign_of(hb) < 0) {
+            emit(s, *x, RL_ROOT_CERTIFIED);
+            return true;
+        }
+        if (!fa && !fb && sign_of(ha) != 0 && sign_of(ha) == sign_of(hb))
+            return true;
+    }
+    return false;
+}
+
+static bool stop_now(const search *s, int n_before)
+{
+    return s->o.first_only && s->n > n_before && is_root(s->roots[s->n - 1].flags);
 }
 
 static int solve_interval(const rl_root_fn *fn, double t0, double t1, const rl_root_opts *opts,
@@ -105,57 +206,45 @@ static int solve_interval(const rl_root_fn *fn, double t0, double t1, const rl_r
     search s = {fn, rl_root_opts_resolve(opts, t0, t1), stats ? stats : &dummy, roots, max, 0,
                 rl_iv_empty(), false};
     memset(s.st, 0, sizeof *s.st);
-    if (!(t0 <= t1) || !fn->hiv)
+    if (!(t0 <= t1) || !(fn->hiv || fn->hiv_flags))
         return 0;
-    rl_interval stack[STACK_MAX];
+    static _Thread_local rl_interval stack[STACK_MAX];
     int sp = 0;
     long visits = 0;
     stack[sp++] = rl_iv(t0, t1);
     while (sp > 0) {
         rl_interval x = stack[--sp];
+        int n_before = s.n;
+        if (s.have_last && x.lo < s.last.hi) {  /* inside a zone decide() grew: done */
+            if (x.hi <= s.last.hi)
+                continue;
+            x.lo = s.last.hi;
+        }
         if (++visits > VISIT_MAX) {
-            emit(&s, x, RL_ROOT_UNRESOLVED);
-            continue;
+            emit(&s, rl_iv(x.lo, t1), RL_ROOT_UNRESOLVED);  /* the rest lies right of x */
+            break;
         }
         rl_interval d;
-        rl_interval h = hiv(&s, x, &d);
+        int fl;
+        rl_interval h = hiv(&s, x, &d, &fl);
         if (rl_iv_is_empty(h) || !rl_iv_contains(h, 0))
             continue;
-        if (!rl_iv_contains(d, 0) && !rl_iv_is_empty(d)) {
-            rl_interval n = newton(&s, x, d);
-            if (n.lo > x.lo && n.hi < x.hi) {
-                contract(&s, n);
-                if (s.o.first_only && s.n > 0)
-                    break;
-                continue;
-            }
-            rl_interval nx = rl_iv_intersect(x, n);
-            if (rl_iv_is_empty(nx))
-                continue;
-            if (rl_iv_width(nx) < 0.5 * rl_iv_width(x) && sp < STACK_MAX) {
-                stack[sp++] = nx;
-                continue;
-            }
-            x = nx;
-            if (rl_iv_width(x) <= s.o.eps) {
-                /* Monotone on a tiny box: the signs at its ends decide. */
-                rl_interval ha = hiv(&s, rl_iv_point(x.lo), NULL), hb = hiv(&s, rl_iv_point(x.hi), NULL);
-                if ((ha.hi < 0 && hb.lo > 0) || (ha.lo > 0 && hb.hi < 0)) {
-                    emit(&s, x, RL_ROOT_CERTIFIED);
-                    if (s.o.first_only)
-                        break;
-                    continue;
-                }
-                if ((ha.lo > 0 && hb.lo > 0) || (ha.hi < 0 && hb.hi < 0))
-                    continue;
-            }
-        }
-        double m = rl_iv_mid(x);
-        if (rl_iv_width(x) <= s.o.eps || !(x.lo < m && m < x.hi) || sp + 2 > STACK_MAX) {
-            emit(&s, x, RL_ROOT_UNRESOLVED);
-            if (s.o.first_only)
+        if (!fl && !rl_iv_contains(d, 0) && !rl_iv_is_empty(d) && newton_box(&s, &x, d, stack, &sp)) {
+            if (stop_now(&s, n_before))
                 break;
             continue;
+        }
+        double m = rl_iv_mid(x);
+        if (rl_iv_width(x) <= s.o.eps || !(x.lo < m && m < x.hi)) {
+            int flags = decide(&s, &x, fl == 0, t0, t1);
+            emit(&s, x, flags);
+            if (stop_now(&s, n_before))
+                break;
+            continue;
+        }
+        if (sp + 2 > STACK_MAX) {
+            emit(&s, rl_iv(x.lo, t1), RL_ROOT_UNRESOLVED);
+            break;
         }
         s.st->divisions++;
         stack[sp++] = rl_iv(m, x.hi);  /* right pushed first: left popped first */
