@@ -1,6 +1,10 @@
 /* rl_vec.h: 3-vectors as rows [x y z] (SPEC notation), by value, inline.
  *
  *   rl_v3(x,y,z)  add sub scale dot cross len len2 norm (unit; zero stays zero)
+ *   rl_v3_len_safe, rl_v3_norm_safe: the same without overflow or underflow
+ *       of the squares (scaled by a power of two first, so equal to len and
+ *       norm wherever those do not overflow); a non-finite vector has no
+ *       direction (norm_safe gives 0, len_safe inf)
  *   rl_ray {q, v}: p(t) = q + V t
  *   rl_v3_madd(a, b, s) = a + b s      rl_v3_at(q, V, t) = q + V t
  */
@@ -33,6 +37,24 @@ static inline rl_vec3 rl_v3_norm(rl_vec3 a)
 {
     double l = rl_v3_len(a);
     return l > 0 ? rl_v3_scale(a, 1.0 / l) : a;
+}
+static inline int rl_v3_exp_(rl_vec3 a)
+{
+    int e;
+    frexp(fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z))), &e);
+    return e;
+}
+static inline rl_vec3 rl_v3_ldexp_(rl_vec3 a, int e) { return rl_v3(ldexp(a.x, e), ldexp(a.y, e), ldexp(a.z, e)); }
+static inline double rl_v3_len_safe(rl_vec3 a)
+{
+    int e = rl_v3_exp_(a);
+    return ldexp(rl_v3_len(rl_v3_ldexp_(a, -e)), e);
+}
+static inline rl_vec3 rl_v3_norm_safe(rl_vec3 a)
+{
+    if (!(isfinite(a.x) && isfinite(a.y) && isfinite(a.z)))
+        return rl_v3(0, 0, 0);
+    return rl_v3_norm(rl_v3_ldexp_(a, -rl_v3_exp_(a)));
 }
 static inline double rl_v3_get(rl_vec3 a, int i) { return i == 0 ? a.x : i == 1 ? a.y : a.z; }
 

@@ -9,11 +9,13 @@
 #include "rl_geom.h"
 #include "rl_root.h"
 #include "rl_trace.h"
+#include "surf_singular.h"
 
 typedef struct hctx {
     const rl_expr *f;
     bool explicit_;
     rl_ray r;
+    int *iv_flags;  /* set during h_iv_flags: where the RL_IV_* bits go */
 } hctx;
 
 static void point(const hctx *c, double t, double v[3])
@@ -64,7 +66,7 @@ static rl_interval h_iv(void *ctx, rl_interval t, rl_interval *dh)
     } else {
         x[0] = lin(q.x, V.x, t), x[1] = lin(q.y, V.y, t), x[2] = lin(q.z, V.z, t);
     }
-    rl_interval f = rl_expr_eval_iv(c->f, x, dh ? g : NULL);
+    rl_interval f = rl_expr_eval_iv_flags(c->f, x, dh ? g : NULL, c->iv_flags);
     if (c->explicit_) {
         if (dh)
             *dh = rl_iv_sub(rl_iv_point(V.y),
@@ -75,6 +77,15 @@ static rl_interval h_iv(void *ctx, rl_interval t, rl_interval *dh)
         *dh = rl_iv_add(rl_iv_add(rl_iv_mul(g[0], rl_iv_point(V.x)), rl_iv_mul(g[1], rl_iv_point(V.y))),
                         rl_iv_mul(g[2], rl_iv_point(V.z)));
     return f;
+}
+
+static rl_interval h_iv_flags(void *ctx, rl_interval t, rl_interval *dh, int *flags)
+{
+    hctx *c = ctx;
+    c->iv_flags = flags;
+    rl_interval r = h_iv(ctx, t, dh);
+    c->iv_flags = NULL;
+    return r;
 }
 
 /* Raw normal (1.61a): grad f, or [-df/dx, 1, -df/dz] for y = f(x,z). */
@@ -89,6 +100,51 @@ static rl_vec3 normal_at(const hctx *c, rl_vec3 p)
     double v[3] = {p.x, p.y, p.z};
     rl_expr_eval_grad(c->f, v, g);
     return rl_v3(g[0], g[1], g[2]);
+}
+
+static rl_vec3 grad_cb(const void *ctx, rl_vec3 p) { return normal_at(ctx, p); }
+
+static bool usable(rl_vec3 N)
+{
+    return isfinite(N.x) && isfinite(N.y) && isfinite(N.z) && (N.x != 0 || N.y != 0 || N.z != 0);
+}
+
+/* One root to one hit.  An undecided span keeps no normal; at a multiple
+ * root (or where grad f vanishes) the normal comes from the next derivative
+ * (surf_singular.h), or is flagged undefined. */
+static void root_to_hit(const hctx *c, const rl_object *o, const rl_root *rt, rl_hit *h, rl_trace_stats *st)
+{
+    rl_ray r = c->r;
+    rl_vec3 p = rl_v3_at(r.q, r.v, rt->t);
+    if (rt->flags & RL_ROOT_UNRESOLVED) {
+        rl_hit_fill(h, o, r, rt->t, rt->err, rl_v3(0, 0, 0));
+        h->flags |= RL_HIT_UNRESOLVED;
+        if (st)
+            st->unresolved++;
+        return;
+    }
+    rl_vec3 N = normal_at(c, p);
+    rl_hit_fill(h, o, r, rt->t, rt->err, N);
+    h->residual = fabs(h_val((void *)c, rt->t));
+    if (rt->flags & RL_ROOT_CERTIFIED)
+        h->flags |= RL_HIT_CERTIFIED;
+    if (rt->flags & RL_ROOT_MULTIPLE)
+        h->flags |= RL_HIT_TANGENT;
+    if (!c->explicit_ && ((rt->flags & RL_ROOT_MULTIPLE) || !usable(N))) {
+        h->N = h->n = rl_singular_normal(grad_cb, c, p, r.v, 4 * h->err);
+        if (!usable(h->n))
+            h->flags |= RL_HIT_NORMAL_UNDEFINED;
+    }
+}
+
+/* More roots than the list holds: the last slot becomes the undecided rest
+ * of the span, so the cap is reported, never silent. */
+static void cap_rest(rl_root *last, double t1)
+{
+    double lo = last->t - last->err;
+    last->t = 0.5 * lo + 0.5 * t1;
+    last->err = fmax(last->t - lo, t1 - last->t);
+    last->flags = RL_ROOT_UNRESOLVED;
 }
 
 static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
@@ -109,8 +165,8 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, 
         m = rl_root_method_find("interval");
     if (!m)
         return 0;
-    hctx c = {o->f, o->kind == RL_SURF_EXPLICIT, r};
-    rl_root_fn fn = {h_val, h_der, h_iv, &c};
+    hctx c = {o->f, o->kind == RL_SURF_EXPLICIT, r, NULL};
+    rl_root_fn fn = {h_val, h_der, h_iv, &c, h_iv_flags};
     rl_root_opts ro = {0};
     ro.dt = cfg->dt;
     /* Default: 1e-12 in distance along the ray (interval Newton converges
@@ -127,20 +183,13 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, 
         int k = m->solve(&fn, t0, t1, &ro, roots + n, (max < RL_MAX_HITS ? max : RL_MAX_HITS) - n, &rs);
         if (k <= 0)
             break;
-        for (int i = n; i < n + k; i++) {
-            rl_hit *h = &hits[i];
-            rl_vec3 p = rl_v3_at(r.q, r.v, roots[i].t);
-            rl_hit_fill(h, o, r, roots[i].t, roots[i].err, normal_at(&c, p));
-            h->residual = fabs(h_val(&c, roots[i].t));
-            if (roots[i].flags & RL_ROOT_CERTIFIED)
-                h->flags |= RL_HIT_CERTIFIED;
-            if (roots[i].flags & RL_ROOT_UNRESOLVED) {
-                h->flags |= RL_HIT_UNRESOLVED;
-                if (st)
-                    st->unresolved++;
-            }
-        }
+        if (rs.truncated)
+            cap_rest(&roots[n + k - 1], t1);
+        for (int i = n; i < n + k; i++)
+            root_to_hit(&c, o, &roots[i], &hits[i], st);
         n += k;
+        if (rs.truncated)
+            break;
         if (!ro.first_only || n >= max || rl_bounds_contains(&o->bounds, hits[n - 1].p, 0))
             break;
         double next = roots[n - 1].t + roots[n - 1].err + ro.eps;
