@@ -47,7 +47,7 @@ static int hits_of(ctx *c, rl_hit *h, int max, rl_trace_stats *st)
     all.first_only = max > 1 ? false : all.first_only;
     int n = rl_object_line_hits(c->s, c->only, c->ray, &all, buf, RL_MAX_HITS, st), m = 0;
     for (int i = 0; i < n && m < max; i++)
-        if (!(buf[i].flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE)))
+        if (!(buf[i].flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE | RL_HIT_UNRESOLVED)))
             h[m++] = buf[i];
     return m;
 }
@@ -119,7 +119,7 @@ static bool eval(ctx *c)
         o.first_only = false;
         int n = rl_object_line_hits(c->s, j, c->ray, &o, buf, RL_MAX_HITS, &st), m = 0;
         for (int i = 0; i < n; i++)
-            if (!(buf[i].flags & RL_HIT_BEHIND))
+            if (!(buf[i].flags & (RL_HIT_BEHIND | RL_HIT_UNRESOLVED)))
                 buf[m++] = buf[i];
         if (!strcmp(q, "nroots")) {
             set1(c, m);

@@ -217,6 +217,13 @@ static void line_mags(const rl_quadric *Q, rl_ray r, double *ma, double *mb, dou
     *mc = vAv(absA, aq, aq) + 2 * rl_v3_dot(ab, aq) + fabs(Q->D);
 }
 
+bool rl_quadric_line_finite(const rl_quadric *Q, rl_ray r)
+{
+    double ma, mb, mc;
+    line_mags(Q, r, &ma, &mb, &mc);
+    return isfinite(ma) && isfinite(mb) && isfinite(mc);
+}
+
 void rl_quadric_line(const rl_quadric *Q, rl_ray r, double *a, double *b, double *c)
 {
     *a = vAv(Q->A, r.v, r.v);

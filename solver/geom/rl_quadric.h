@@ -20,6 +20,10 @@
  *   rl_quadric_roots(Q, ray, t[2], err[2], &tangent)  real roots on the line,
  *                                     sorted, each with an error bound in t;
  *                                     returns 0, 1 or 2
+ *   rl_quadric_line_finite(Q, ray)    false when the magnitudes of a, b, c
+ *                                     overflow: rl_quadric_roots then says 0
+ *                                     without having looked (the caller
+ *                                     must not call that a miss)
  *
  * Error model: rl_quadric_roots computes a, b, c and d in double-double
  * (about 2^-104) from the ray's own q and V, so neither a far origin nor a
@@ -53,6 +57,7 @@ double rl_quadric_eval(const rl_quadric *Q, rl_vec3 p);
 rl_vec3 rl_quadric_grad(const rl_quadric *Q, rl_vec3 p);
 void rl_quadric_line(const rl_quadric *Q, rl_ray r, double *a, double *b, double *c);
 int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent);
+bool rl_quadric_line_finite(const rl_quadric *Q, rl_ray r);
 
 /* a t^2 + 2 b t + c = 0 with coefficient error bounds ea, eb, ec (>= 0).
  * Cancellation-free; a == 0 (or negligible against its error) is the linear

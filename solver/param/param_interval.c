@@ -429,10 +429,8 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
         double m = rl_iv_mid(X.x[k]);
         bool splittable = m > X.x[k].lo && m < X.x[k].hi;
         if (max3(s) <= floor_ || !splittable) {
-            int before = n;
+            /* An undecided box is no hit: a first-hit query searches on. */
             n = emit_unresolved(&c, &X, t0, t1, o.eps, gap, &o, sols, n, max);
-            if (o.first_only && n > before)
-                stop_t = fmin(stop_t, X.x[0].hi);
             continue;
         }
         box lo = X, hi = X;

@@ -1,7 +1,22 @@
 /* Quadrics in closed form (SPEC section 1): a t^2 + 2 b t + c = 0 along the
- * line, both roots with their error bounds; the tangent root is a hit. */
+ * line, both roots with their error bounds; the tangent root is a hit.
+ * Coefficients beyond the double range (what is left after the tracer's
+ * rescaling of the ray) are not a miss: the whole line is reported
+ * undecided.  A gradient no larger than its own error (2 |F11| err, at a
+ * cone's apex) defines no normal: flagged undefined. */
+#include <float.h>
+
 #include "rl_quadric.h"
 #include "rl_trace.h"
+
+static double max_abs_a(const rl_quadric *Q)
+{
+    double m = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            m = fmax(m, fabs(Q->A[i][j]));
+    return m;
+}
 
 static int quadric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
                         rl_hit *hits, int max, rl_trace_stats *st)
@@ -12,13 +27,21 @@ static int quadric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, c
     int n = rl_quadric_roots(&o->quad, r, t, err, &tangent);
     if (st)
         st->evals++;
+    if (n == 0 && max > 0 && !rl_quadric_line_finite(&o->quad, r)) {
+        rl_hit_fill(&hits[0], o, r, 0, DBL_MAX, rl_v3(0, 0, 0));
+        hits[0].flags |= RL_HIT_UNRESOLVED;
+        return 1;
+    }
     if (n > max)
         n = max;
+    double ma = max_abs_a(&o->quad);
     for (int i = 0; i < n; i++) {
         rl_vec3 p = rl_v3_at(r.q, r.v, t[i]);
         rl_hit_fill(&hits[i], o, r, t[i], err[i], rl_quadric_grad(&o->quad, p));
         if (tangent)
             hits[i].flags |= RL_HIT_TANGENT;
+        if (rl_v3_len_safe(hits[i].N) <= 2 * 3 * ma * hits[i].err)
+            hits[i].flags |= RL_HIT_NORMAL_UNDEFINED;
     }
     return n;
 }

@@ -36,7 +36,7 @@ int rl_ray_parse_line(const char *line, rl_ray *r, int *col, const char **why)
     }
     r->q = rl_v3(v[0], v[1], v[2]);
     r->v = rl_v3(v[3], v[4], v[5]);
-    if (rl_v3_len2(r->v) == 0) {
+    if (r->v.x == 0 && r->v.y == 0 && r->v.z == 0) {  /* not len2: 1e-300 squared underflows */
         *col = 1;
         *why = "the direction is zero";
         return -2;

@@ -8,11 +8,24 @@
  *       roots on the line, sorted by t, each with point, normal, error bound
  *       and flags (BEHIND: t < 0, OUTSIDE: fails psi).  Closed forms return
  *       the whole line; numeric kinds search t >= tmin inside the object's
- *       box.  Returns the count written (at most max).
+ *       box.  Returns the count written (at most max).  A direction whose
+ *       length is far from 1 (beyond 2^+-32) is rescaled by a power of two
+ *       (exact) for the solvers and t mapped back, so any finite nonzero
+ *       direction is solved as well as a unit one; a result that is not
+ *       finite becomes RL_HIT_UNRESOLVED, a normal that is zero or not
+ *       finite RL_HIT_NORMAL_UNDEFINED (N = n = 0): never NaN.
  *   rl_scene_first_hit(s, ray, opts, &hit, st)  nearest valid hit over all
  *       objects with t >= opts->tmin; false on a miss
  *   rl_scene_all_hits(s, ray, opts, hits, max, st)   every valid hit with
  *       t >= tmin, sorted by t (the `--all` list)
+ *   rl_scene_first_hit_spans(s, ray, opts, &hit, &spans, st)
+ *   rl_scene_all_hits_spans(s, ray, opts, hits, max, &spans, st)
+ *       the same, and every span of t the solvers could not decide (a pole,
+ *       a jump, a box beyond the precision of its evaluation, a work or
+ *       list cap: RL_HIT_UNRESOLVED roots) goes to *spans (may be NULL): for
+ *       a first hit those that begin before it (a root may hide there), on a
+ *       miss all.  Such a span is never a hit.  A full list grows its last
+ *       span rather than drop one.  st->undecided counts the spans.
  *   rl_hit_spawn(hit, dir)   a secondary ray from the hit, its origin moved
  *       off the surface along the normal, to the side `dir` goes, by twice
  *       the hit's error bound (not a fixed epsilon): it cannot find its own
@@ -32,8 +45,10 @@ enum {
     RL_HIT_BEHIND = 1,      /* t < tmin */
     RL_HIT_OUTSIDE = 2,     /* outside the object's bounds (psi < 0) */
     RL_HIT_TANGENT = 4,     /* double root within error (grazing) */
-    RL_HIT_UNRESOLVED = 8,  /* numeric: a root could not be excluded nor proven */
-    RL_HIT_CERTIFIED = 16   /* numeric: a unique root proven in [t-err, t+err] */
+    RL_HIT_UNRESOLVED = 8,  /* undecided: a root could not be excluded nor proven in
+                               [t - err_t, t + err_t]; a span, never a hit */
+    RL_HIT_CERTIFIED = 16,  /* numeric: a unique root proven in [t-err, t+err] */
+    RL_HIT_NORMAL_UNDEFINED = 32  /* singular point: no normal (N and n are 0) */
 };
 
 typedef struct rl_hit {
@@ -59,7 +74,13 @@ typedef struct rl_trace_stats {
     long evals, iv_evals, iters, steps, divisions;
     long starts, rejected;    /* parametric multi-start */
     long unresolved;
+    long undecided;           /* spans reported by the *_spans queries */
 } rl_trace_stats;
+
+/* Spans of t on one ray where no solver could decide whether a root is. */
+#define RL_MAX_SPANS 16
+typedef struct rl_span { int obj; double t0, t1; } rl_span;
+typedef struct rl_spans { rl_span s[RL_MAX_SPANS]; int n; } rl_spans;
 
 /* The resolved settings a surface's solver runs with. */
 typedef struct rl_solve_cfg {
@@ -86,6 +107,10 @@ bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
                         rl_trace_stats *st);
 int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
                       rl_trace_stats *st);
+bool rl_scene_first_hit_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit,
+                              rl_spans *spans, rl_trace_stats *st);
+int rl_scene_all_hits_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
+                            rl_spans *spans, rl_trace_stats *st);
 rl_ray rl_hit_spawn(const rl_hit *h, rl_vec3 dir);
 void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace_opts *opts, rl_solve_cfg *out);
 

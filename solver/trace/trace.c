@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "rl_geom.h"
+#include "trace_impl.h"
 
 void rl_hit_fill(rl_hit *h, const rl_object *o, rl_ray r, double t, double err_t, rl_vec3 N)
 {
@@ -16,10 +17,10 @@ void rl_hit_fill(rl_hit *h, const rl_object *o, rl_ray r, double t, double err_t
     h->t = t;
     h->p = rl_v3_at(r.q, r.v, t);
     h->N = N;
-    h->n = rl_v3_norm(N);
+    h->n = rl_v3_norm_safe(N);
     h->err_t = err_t;
     double pm = fabs(h->p.x) + fabs(h->p.y) + fabs(h->p.z);
-    h->err = err_t * rl_v3_len(r.v) + 4 * DBL_EPSILON * pm;
+    h->err = err_t * rl_v3_len_safe(r.v) + 4 * DBL_EPSILON * pm;
     (void)o;
 }
 
@@ -56,7 +57,7 @@ int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts 
         return 0;
     rl_solve_cfg cfg;
     rl_trace_resolve_opts(s, o, opts, &cfg);
-    int n = type->line_hits(o, r, &cfg, opts, hits, max, st);
+    int n = rl_trace_scaled(type, o, r, &cfg, opts, hits, max, st);
     double tmin = opts ? opts->tmin : 0;
     for (int i = 0; i < n; i++) {
         hits[i].obj = k;
@@ -71,48 +72,15 @@ int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts 
     return n;
 }
 
-static bool valid(const rl_hit *h)
-{
-    return !(h->flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE));
-}
-
 bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit, rl_trace_stats *st)
 {
-    rl_hit buf[RL_MAX_HITS];
-    bool found = false;
-    for (int k = 0; k < s->nobjects; k++) {
-        int n = rl_object_line_hits(s, k, r, opts, buf, RL_MAX_HITS, st);
-        for (int i = 0; i < n; i++) {
-            if (!valid(&buf[i]))
-                continue;
-            if (!found || buf[i].t < hit->t) {
-                *hit = buf[i];
-                found = true;
-            }
-            break; /* sorted: the first valid root is this object's hit */
-        }
-    }
-    return found;
+    return rl_scene_first_hit_spans(s, r, opts, hit, NULL, st);
 }
 
 int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
                       rl_trace_stats *st)
 {
-    rl_hit buf[RL_MAX_HITS];
-    int m = 0;
-    /* Every hit: a first-hit shortcut would drop the later ones. */
-    rl_trace_opts all = {{0}, 0, false};
-    if (opts)
-        all = *opts;
-    all.first_only = false;
-    for (int k = 0; k < s->nobjects; k++) {
-        int n = rl_object_line_hits(s, k, r, &all, buf, RL_MAX_HITS, st);
-        for (int i = 0; i < n && m < max; i++)
-            if (valid(&buf[i]))
-                hits[m++] = buf[i];
-    }
-    rl_hits_sort(hits, m);
-    return m;
+    return rl_scene_all_hits_spans(s, r, opts, hits, max, NULL, st);
 }
 
 rl_ray rl_hit_spawn(const rl_hit *h, rl_vec3 dir)

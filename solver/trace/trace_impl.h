@@ -1,0 +1,17 @@
+/* trace_impl.h: private to the tracer (trace*.c).
+ *
+ *   rl_trace_scaled(type, o, r, cfg, opts, hits, max, st)   type->line_hits
+ *       on the ray with its direction rescaled by a power of two when its
+ *       length is beyond 2^+-32 (t, tmin, dt, eps mapped exactly), then every
+ *       result made safe: non-finite t or point -> RL_HIT_UNRESOLVED, zero or
+ *       non-finite normal -> RL_HIT_NORMAL_UNDEFINED with N = n = 0.
+ */
+#ifndef RL_TRACE_IMPL_H
+#define RL_TRACE_IMPL_H
+
+#include "rl_trace.h"
+
+int rl_trace_scaled(const rl_surface_type *type, const rl_object *o, rl_ray r, rl_solve_cfg *cfg,
+                    const rl_trace_opts *opts, rl_hit *hits, int max, rl_trace_stats *st);
+
+#endif

@@ -1,0 +1,112 @@
+/* trace_query.c: the scene queries, steps 2 and 3 of SPEC section 2 over
+ * every object, with the undecided spans beside the hits (contract in
+ * rl_trace.h).
+ *
+ * An RL_HIT_UNRESOLVED root is a span [t - err_t, t + err_t] where a root
+ * may or may not be: never a hit, always reported.  For a first-hit query
+ * only spans that begin before the hit matter (a root there would come
+ * first); those after it do not change the answer.  The bound check is not
+ * applied to a span (part of it may lie inside), nor t >= tmin unless the
+ * whole span is behind.
+ */
+#include "rl_trace.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+
+static bool valid(const rl_hit *h)
+{
+    return !(h->flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE | RL_HIT_UNRESOLVED));
+}
+
+static void span_add(rl_spans *sp, const rl_hit *h, double tmin)
+{
+    double t0 = fmax(h->t - h->err_t, -DBL_MAX), t1 = fmin(h->t + h->err_t, DBL_MAX);  /* printable */
+    if (!sp || t1 < tmin)
+        return;
+    rl_span x = {h->obj, t0 < tmin ? tmin : t0, t1};
+    if (sp->n < RL_MAX_SPANS) {
+        sp->s[sp->n++] = x;
+        return;
+    }
+    rl_span *last = &sp->s[RL_MAX_SPANS - 1];  /* full: grow the last, lose nothing */
+    last->t0 = x.t0 < last->t0 ? x.t0 : last->t0;
+    last->t1 = x.t1 > last->t1 ? x.t1 : last->t1;
+}
+
+/* Keep the spans that begin before t (all when t is +inf), count them. */
+static void spans_before(rl_spans *sp, double t, rl_trace_stats *st)
+{
+    if (!sp)
+        return;
+    int m = 0;
+    for (int i = 0; i < sp->n; i++)
+        if (sp->s[i].t0 < t)
+            sp->s[m++] = sp->s[i];
+    sp->n = m;
+    if (st)
+        st->undecided += m;
+}
+
+bool rl_scene_first_hit_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit,
+                              rl_spans *spans, rl_trace_stats *st)
+{
+    rl_hit buf[RL_MAX_HITS];
+    bool found = false;
+    double tmin = opts ? opts->tmin : 0;
+    if (spans)
+        spans->n = 0;
+    for (int k = 0; k < s->nobjects; k++) {
+        int n = rl_object_line_hits(s, k, r, opts, buf, RL_MAX_HITS, st);
+        for (int i = 0; i < n; i++) {
+            if (buf[i].flags & RL_HIT_UNRESOLVED)
+                span_add(spans, &buf[i], tmin);
+            if (!valid(&buf[i]))
+                continue;
+            if (!found || buf[i].t < hit->t) {
+                *hit = buf[i];
+                found = true;
+            }
+            break; /* sorted: the first valid root is this object's hit */
+        }
+    }
+    spans_before(spans, found ? hit->t : INFINITY, st);
+    return found;
+}
+
+static int cmp_span(const void *a, const void *b)
+{
+    double ta = ((const rl_span *)a)->t0, tb = ((const rl_span *)b)->t0;
+    return ta < tb ? -1 : ta > tb ? 1 : 0;
+}
+
+int rl_scene_all_hits_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
+                            rl_spans *spans, rl_trace_stats *st)
+{
+    rl_hit buf[RL_MAX_HITS];
+    int m = 0;
+    /* Every hit: a first-hit shortcut would drop the later ones. */
+    rl_trace_opts all = {{0}, 0, false};
+    if (opts)
+        all = *opts;
+    all.first_only = false;
+    if (spans)
+        spans->n = 0;
+    for (int k = 0; k < s->nobjects; k++) {
+        int n = rl_object_line_hits(s, k, r, &all, buf, RL_MAX_HITS, st);
+        for (int i = 0; i < n; i++) {
+            if (buf[i].flags & RL_HIT_UNRESOLVED)
+                span_add(spans, &buf[i], all.tmin);
+            else if (valid(&buf[i]) && m < max)
+                hits[m++] = buf[i];
+            else if (valid(&buf[i]))
+                span_add(spans, &buf[i], all.tmin);  /* the list is full: say where the rest is */
+        }
+    }
+    rl_hits_sort(hits, m);
+    if (spans)
+        qsort(spans->s, (size_t)spans->n, sizeof spans->s[0], cmp_span);
+    spans_before(spans, INFINITY, st);
+    return m;
+}
