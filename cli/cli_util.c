@@ -101,14 +101,31 @@ missing:
 
 void cli_print_hit(FILE *out, const rl_scene *s, const rl_hit *h)
 {
-    fprintf(out, "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g", s->objects[h->obj].name, h->t, h->p.x, h->p.y,
-            h->p.z, h->n.x, h->n.y, h->n.z);
+    fprintf(out, "%s %.17g %.17g %.17g %.17g", s->objects[h->obj].name, h->t, h->p.x, h->p.y, h->p.z);
+    if (h->flags & RL_HIT_NORMAL_UNDEFINED)
+        fputs(" undefined undefined undefined", out);
+    else
+        fprintf(out, " %.17g %.17g %.17g", h->n.x, h->n.y, h->n.z);
+}
+
+void cli_print_spans(FILE *out, const rl_scene *s, const rl_spans *sp)
+{
+    for (int i = 0; i < sp->n; i++)
+        fprintf(out, " undecided %s %.17g %.17g", s->objects[sp->s[i].obj].name, sp->s[i].t0, sp->s[i].t1);
+}
+
+void cli_warn_undecided(const char *prog, const rl_trace_stats *st)
+{
+    if (st->undecided > 0)
+        fprintf(stderr, "%s: warning: %ld undecided span%s (a pole, a discontinuity, the limit of precision "
+                "or a work cap): no hit is reported there, see the `undecided` groups\n",
+                prog, st->undecided, st->undecided == 1 ? "" : "s");
 }
 
 void cli_print_stats(FILE *out, const rl_trace_stats *st, long rays)
 {
     fprintf(out, "stats: rays %ld evals %ld iv_evals %ld iters %ld steps %ld divisions %ld starts %ld rejected %ld "
-            "unresolved %ld\n",
+            "unresolved %ld undecided %ld\n",
             rays, st->evals, st->iv_evals, st->iters, st->steps, st->divisions, st->starts, st->rejected,
-            st->unresolved);
+            st->unresolved, st->undecided);
 }

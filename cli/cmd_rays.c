@@ -14,24 +14,25 @@
 static void print_result(FILE *out, const rl_scene *s, rl_ray r, const rl_trace_opts *o, bool all,
                          rl_trace_stats *st)
 {
+    rl_spans sp;
     if (all) {
         rl_hit hits[RL_MAX_HITS];
-        int n = rl_scene_all_hits(s, r, o, hits, RL_MAX_HITS, st);
+        int n = rl_scene_all_hits_spans(s, r, o, hits, RL_MAX_HITS, &sp, st);
         fprintf(out, "hits %d", n);
         for (int i = 0; i < n; i++) {
             fputc(' ', out);
             cli_print_hit(out, s, &hits[i]);
         }
-        fputc('\n', out);
-        return;
+    } else {
+        rl_hit h;
+        if (!rl_scene_first_hit_spans(s, r, o, &h, &sp, st)) {
+            fputs("miss", out);
+        } else {
+            fputs("hit ", out);
+            cli_print_hit(out, s, &h);
+        }
     }
-    rl_hit h;
-    if (!rl_scene_first_hit(s, r, o, &h, st)) {
-        fputs("miss\n", out);
-        return;
-    }
-    fputs("hit ", out);
-    cli_print_hit(out, s, &h);
+    cli_print_spans(out, s, &sp);
     fputc('\n', out);
 }
 
@@ -41,6 +42,11 @@ static const char rays_help[] =
     "# comments skipped), and writes exactly one line per ray:\n"
     "  miss | hit OBJECT t x y z nx ny nz\n"
     "  with --all: hits K followed by K groups OBJECT t x y z nx ny nz (t >= 0, sorted)\n"
+    "  then, on any line, one group ` undecided OBJECT t0 t1` per span of t where the\n"
+    "  solver could not decide (a pole, a discontinuity, the limit of precision, a\n"
+    "  cap on work or on the RL_MAX_HITS = 64 hits of a list): a root may be there,\n"
+    "  none is reported.  A normal that does not exist (a cone's apex) prints as\n"
+    "  `undefined undefined undefined`.  Any undecided span: one warning at the end.\n"
     "Streams in constant memory.  --stats prints solver counts to standard error.\n"
     "Methods: march, bisect, interval (the default: guaranteed), newton, gradient\n"
     "(the book's multi-start for parametric surfaces).  A method applies to the\n"
@@ -141,6 +147,7 @@ int rl_cmd_rays(int argc, char **argv)
     }
     if (a.stats)
         cli_print_stats(stderr, &st, rays);
+    cli_warn_undecided("raylab rays", &st);
     rl_scene_free(s);
     return rc;
 }
@@ -153,7 +160,16 @@ static void verbose_optics(const rl_scene *s, rl_ray r, const rl_trace_opts *o)
     const rl_object *ob = &s->objects[h.obj];
     double ior = ob->material >= 0 ? s->materials[ob->material].ior : 0;
     rl_vec3 M = rl_reflect(r.v, h.N);
-    printf("normal %.17g %.17g %.17g  |N| %.17g  err %.3g\n", h.N.x, h.N.y, h.N.z, rl_v3_len(h.N), h.err);
+    if (h.flags & RL_HIT_NORMAL_UNDEFINED)
+        printf("normal undefined (a singular point: no derivative of f defines one)  err %.3g  err_t %.3g\n",
+               h.err, h.err_t);
+    else
+        printf("normal %.17g %.17g %.17g  |N| %.17g  err %.3g  err_t %.3g%s\n", h.N.x, h.N.y, h.N.z,
+               rl_v3_len(h.N), h.err, h.err_t, h.flags & RL_HIT_TANGENT ? "  tangent" : "");
+    if (h.flags & RL_HIT_NORMAL_UNDEFINED) {
+        printf("reflected none (no normal)\nrefracted none (no normal)\n");
+        return;
+    }
     printf("reflected %.17g %.17g %.17g\n", M.x, M.y, M.z);
     /* Entering when V o N < 0 (N points out of the body, as grad f does). */
     double n1 = o->solve.n1, n2 = o->solve.n2;
@@ -201,6 +217,8 @@ int rl_cmd_intersect(int argc, char **argv)
         verbose_optics(s, r, &o);
     if (a.stats)
         cli_print_stats(stdout, &st, 1);
+    fflush(stdout);
+    cli_warn_undecided("raylab intersect", &st);
     rl_scene_free(s);
     return CLI_EXIT_OK;
 }
