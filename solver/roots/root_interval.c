@@ -30,6 +30,7 @@
  */
 #include "root_impl.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -136,31 +137,95 @@ static int widen(search *s, double *e, int dir, double w, double lim_lo, double 
     return 0;
 }
 
+#define DECIDE_SPLIT (-1)
+
+/* The extremum of h in x, where h' goes from sign sda to -sda: halve on
+ * the sign of h' at points until it is 0 within its rounding or x cannot
+ * be halved. */
+static rl_interval extremum(search *s, rl_interval x, int sda)
+{
+    for (int k = 0; k < 1100; k++) {
+        double m = rl_iv_mid(x);
+        if (!(x.lo < m && m < x.hi))
+            break;
+        rl_interval d;
+        int fl;
+        hiv(s, rl_iv_point(m), &d, &fl);
+        int sm = sign_of(d);
+        if (fl || sm == 0)
+            return rl_iv_point(m);
+        if (sm == sda)
+            x.lo = m;
+        else
+            x.hi = m;
+    }
+    return x;
+}
+
 /* A box too small to halve, with 0 in H(x).  Where the evaluation cannot
  * tell h from 0 (a tangency: h = (t - 3)^2 computed as x^2 + 1 - 1 is
  * indistinguishable from 0 over about sqrt(DBL_EPSILON)) the box grows to
- * the whole zone, to ends where h has a sign.  Then: opposite signs of a
- * continuous h, a root; equal signs with h' of opposite signs, an extremum
- * touching 0 within precision, a multiple root; else undecided.  *x becomes
- * the zone; returns its flags. */
-static int decide(search *s, rl_interval *x, bool clean, double t0, double t1)
+ * the whole zone, to ends where h has a sign.  Opposite signs of a
+ * continuous h: a root.  Equal signs with h' of opposite signs: an
+ * extremum, located to the precision of h'; the zone around it where h
+ * cannot be told from 0 is a multiple root if it is under 2^-38 of the
+ * searched span (g^2 at a crossing of g = 0: a few hundred ulps), undecided
+ * if it is wider (about sqrt(DBL_EPSILON) of the surface's size: a grazing
+ * ray whose h may as well stay above 0, a near miss).  This is the one
+ * judgement within precision: a near miss by less than the evaluation's
+ * rounding, on a surface under 1e-3 of its box, can pass for a tangent
+ * (flagged so).  Ends clear of 0 on the same side with h' not turning: halved
+ * on (the enclosure overestimates), down to the precision of t.  Anything
+ * else: undecided.  *x becomes the zone; returns its
+ * flags, or DECIDE_SPLIT when h at the extremum is clear of 0: the two
+ * sides of it, sides[0] and sides[1], are to be searched. */
+static int decide(search *s, rl_interval *x, bool clean, double t0, double t1, rl_interval *sides)
 {
     if (!clean)
         return RL_ROOT_UNRESOLVED;
-    rl_interval da, db;
-    int fa, fb;
+    rl_interval x0 = *x, da, db, dz;
+    int fa, fb, fz;
     double w = fmax(rl_iv_width(*x), fmax(fabs(x->lo), fabs(x->hi)) * 0x1p-52);
     int sa = widen(s, &x->lo, -1, w, t0, t1, &da, &fa), sb = widen(s, &x->hi, 1, w, t0, t1, &db, &fb);
-    int fz;
-    rl_interval dz;
-    hiv(s, *x, &dz, &fz);  /* the zone may have grown over a pole */
+    rl_interval hz = hiv(s, *x, &dz, &fz);  /* the zone may have grown over a pole */
     if (fa || fb || fz)
         return RL_ROOT_UNRESOLVED;
     if (sa * sb < 0)
         return 0;  /* continuous, opposite signs: a root inside */
-    if (sa != 0 && sa == sb && sign_of(da) * sign_of(db) < 0)
-        return RL_ROOT_MULTIPLE;
-    return RL_ROOT_UNRESOLVED;
+    bool grown = x->lo != x0.lo || x->hi != x0.hi;
+    if (sa != 0 && sa == sb && sign_of(da) * sign_of(db) >= 0 && !grown) {
+        /* Both ends clear of 0, h' not turning at the ends: H(x) holds 0
+         * only by overestimation (g^2 beside a root of g), which halving
+         * removes; x is no zone of precision yet. */
+        double m = rl_iv_mid(x0);
+        if (!(x0.lo < m && m < x0.hi))
+            return RL_ROOT_UNRESOLVED;
+        sides[0] = rl_iv(x0.lo, m);
+        sides[1] = rl_iv(m, x0.hi);
+        return DECIDE_SPLIT;
+    }
+    if (sa == 0 || sa != sb || sign_of(da) * sign_of(db) >= 0 || rl_iv_is_empty(hz))
+        return RL_ROOT_UNRESOLVED;
+    rl_interval e = extremum(s, *x, sign_of(da));
+    hz = hiv(s, e, NULL, &fz);
+    if (!fz && !rl_iv_contains(hz, 0)) {
+        /* Not a root there; but with no h'' nothing says this extremum is
+         * the only one (two roots of g^2 hide a maximum between them), so
+         * the sides are searched on their own. */
+        if (!(x->lo < e.lo && e.hi < x->hi))
+            return RL_ROOT_UNRESOLVED;
+        sides[0] = rl_iv(x->lo, e.lo);
+        sides[1] = rl_iv(e.hi, x->hi);
+        return DECIDE_SPLIT;
+    }
+    double m = rl_iv_mid(e), u = fmax(fabs(m), DBL_MIN) * DBL_EPSILON;
+    rl_interval z = e;
+    int za = widen(s, &z.lo, -1, u, x->lo, x->hi, &da, &fa), zb = widen(s, &z.hi, 1, u, x->lo, x->hi, &db, &fb);
+    double tight = 0x1p-38 * (t1 - t0);
+    if (fa || fb || za != sa || zb != sa || rl_iv_width(z) > tight)
+        return RL_ROOT_UNRESOLVED;
+    *x = z;
+    return RL_ROOT_MULTIPLE;
 }
 
 /* Newton on a continuous box whose D excludes 0.  Returns true when x is
@@ -236,8 +301,14 @@ static int solve_interval(const rl_root_fn *fn, double t0, double t1, const rl_r
         }
         double m = rl_iv_mid(x);
         if (rl_iv_width(x) <= s.o.eps || !(x.lo < m && m < x.hi)) {
-            int flags = decide(&s, &x, fl == 0, t0, t1);
-            emit(&s, x, flags);
+            rl_interval sides[2];
+            int flags = decide(&s, &x, fl == 0, t0, t1, sides);
+            if (flags == DECIDE_SPLIT && sp + 2 <= STACK_MAX) {
+                stack[sp++] = sides[1];
+                stack[sp++] = sides[0];
+                continue;
+            }
+            emit(&s, x, flags == DECIDE_SPLIT ? RL_ROOT_UNRESOLVED : flags);
             if (stop_now(&s, n_before))
                 break;
             continue;

@@ -28,6 +28,8 @@ static void refine_falsi(const rl_root_fn *fn, double a, double b, double ha, do
     for (int k = 0; k <= o->max_iter; k++) {
         double prev = tau;
         tau = (fabs(hb) * a + fabs(ha) * b) / (fabs(ha) + fabs(hb));
+        if (!isfinite(tau))  /* |h| = inf at a pole: inf / inf; halve instead */
+            tau = 0.5 * a + 0.5 * b;
         htau = fn->h(fn->ctx, tau);
         st->evals++;
         if (k > 0)

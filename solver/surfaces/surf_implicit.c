@@ -137,6 +137,18 @@ static void root_to_hit(const hctx *c, const rl_object *o, const rl_root *rt, rl
     }
 }
 
+/* march and bisect read a sign change as a root; across a pole (1/x) or a
+ * jump that is false.  Their bracket [t - err, t + err] is checked with the
+ * interval evaluation: continuous there and 0 in the enclosure, the root
+ * stands; otherwise the bracket is reported undecided. */
+static void verify_root(hctx *c, rl_root *rt)
+{
+    int flags = 0;
+    rl_interval h = h_iv_flags(c, rl_iv(rt->t - rt->err, rt->t + rt->err), NULL, &flags);
+    if (flags || !rl_iv_contains(h, 0) || !isfinite(rt->t))
+        rt->flags |= RL_ROOT_UNRESOLVED;
+}
+
 /* More roots than the list holds: the last slot becomes the undecided rest
  * of the span, so the cap is reported, never silent. */
 static void cap_rest(rl_root *last, double t1)
@@ -170,8 +182,11 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, 
     rl_root_opts ro = {0};
     ro.dt = cfg->dt;
     /* Default: 1e-12 in distance along the ray (interval Newton converges
-     * quadratically, so the last digits are cheap). */
-    ro.eps = cfg->eps > 0 ? cfg->eps : 1e-12 / fmax(rl_v3_len(r.v), 1e-300);
+     * quadratically, so the last digits are cheap), relative to the box
+     * when it is smaller than 1: a surface of size 1e-30 is resolved too. */
+    rl_vec3 ext = rl_v3_sub(o->bounds.hi, o->bounds.lo);
+    double size = fmin(1, fmax(ext.x, fmax(ext.y, ext.z)));
+    ro.eps = cfg->eps > 0 ? cfg->eps : 1e-12 * size / fmax(rl_v3_len(r.v), 1e-300);
     ro.stop = cfg->stop;
     ro.first_only = opts && opts->first_only;
     rl_root roots[RL_MAX_HITS];
@@ -185,8 +200,11 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, 
             break;
         if (rs.truncated)
             cap_rest(&roots[n + k - 1], t1);
-        for (int i = n; i < n + k; i++)
+        for (int i = n; i < n + k; i++) {
+            if (!m->needs_interval)
+                verify_root(&c, &roots[i]);
             root_to_hit(&c, o, &roots[i], &hits[i], st);
+        }
         n += k;
         if (rs.truncated)
             break;

@@ -65,6 +65,28 @@ static double shift_of(rl_ray r, rl_vec3 *q2)
     return s;
 }
 
+/* The moved origin q' is on the line up to its rounding, dq (half an ulp
+ * per component): a line that far off moves a root by N o dq / (N o u)
+ * (first order; near a tangency that is large, as it should be) and the
+ * point by that plus |dq|.  Where the first order does not hold (a tangent
+ * or multiple root, no normal) the hit becomes an undecided span. */
+static void shift_error(rl_hit *h, rl_vec3 u, rl_vec3 dq)
+{
+    if (h->flags & RL_HIT_UNRESOLVED)
+        return;
+    double nu = fabs(rl_v3_dot(h->N, u));
+    double ndq = fabs(h->N.x) * dq.x + fabs(h->N.y) * dq.y + fabs(h->N.z) * dq.z;
+    if ((h->flags & (RL_HIT_TANGENT | RL_HIT_NORMAL_UNDEFINED)) || !(nu > 0)) {
+        h->flags |= RL_HIT_UNRESOLVED;
+        return;
+    }
+    double dt = 2 * ndq / nu;  /* 2: the first order, with margin */
+    h->err_t += dt;
+    h->err += rl_v3_len(dq) + dt * rl_v3_len_safe(u);
+}
+
+static double half_ulp(double x) { return 0.5 * (nextafter(fabs(x), INFINITY) - fabs(x)); }
+
 /* t' = t 2^e - s mapped back: t = (s + t') 2^-e, with the rounding of the
  * sum in err_t; rounded up where it lands among the subnormals. */
 static void map_back(rl_hit *h, int e, double s)
@@ -96,8 +118,12 @@ int rl_trace_scaled(const rl_surface_type *type, const rl_object *o, rl_ray r, r
         cfg->dt = ldexp(cfg->dt, e);
         cfg->eps = ldexp(cfg->eps, e);
         n = type->line_hits(o, u, cfg, &so, hits, max, st);
-        for (int i = 0; i < n; i++)
+        rl_vec3 dq = rl_v3(half_ulp(u.q.x), half_ulp(u.q.y), half_ulp(u.q.z));
+        for (int i = 0; i < n; i++) {
+            if (s != 0)
+                shift_error(&hits[i], u.v, dq);
             map_back(&hits[i], e, s);
+        }
     }
     for (int i = 0; i < n; i++)
         sanitize(&hits[i]);
