@@ -4,7 +4,9 @@
 #   make test         deps, then every cmocka test in tests/
 #   make test SANITIZE=1   the same under ASan + UBSan (build-san/)
 #   make validate     deps, then the main job over scenes/
-#   make bench        benchmarks (not part of test)
+#   make bench        benchmarks (not part of test), then make stress
+#   make stress       the stress families at full size (STRESS_SIZE=1000;
+#                     make test runs them at 20)
 #   make docs         POV-Ray gallery in docs/gallery/
 #   make install PREFIX=/usr/local DESTDIR=
 #
@@ -62,7 +64,7 @@ LIB   := $(BUILD)/libraylab.a
 TLIB  := $(BUILD)/libraylab_tools.a
 RAYLAB := $(BUILD)/raylab
 
-.PHONY: all test validate bench docs deps install clean baseline
+.PHONY: all test validate bench stress docs deps install clean baseline
 all: $(RAYLAB) $(LIB)
 
 $(BUILD)/%.o: %.c
@@ -109,6 +111,11 @@ bench:
 	@sh .ci/deps.sh bench
 	@$(MAKE) --no-print-directory $(RAYLAB) $(BENCH_BIN)
 	@RAYLAB=$(RAYLAB) BUILD=$(BUILD) sh bench/run.sh
+	@$(MAKE) --no-print-directory stress
+
+STRESS_SIZE ?= 1000
+stress: $(BUILD)/tests/test_stress
+	@STRESS_SIZE=$(STRESS_SIZE) $(BUILD)/tests/test_stress
 
 docs: deps $(RAYLAB)
 	@RAYLAB=$(RAYLAB) sh docs/make-gallery.sh
