@@ -38,6 +38,7 @@
  * 2e300 down to the ulp of 1e-300 takes under 2100 steps. */
 #define STACK_MAX 2200
 #define VISIT_MAX 1000000  /* box visits per call */
+#define SPLIT_MAX 256      /* halvings decide() may ask for per call (tangent zones of g^2) */
 
 typedef struct search {
     const rl_root_fn *fn;
@@ -47,6 +48,7 @@ typedef struct search {
     int max, n;
     rl_interval last;      /* the box of the last root kept, for merging */
     bool have_last;
+    int splits;            /* DECIDE_SPLIT answers so far */
 } search;
 
 static bool certified(int flags) { return flags & RL_ROOT_CERTIFIED; }
@@ -259,6 +261,23 @@ static bool newton_box(search *s, rl_interval *x, rl_interval d, rl_interval *st
     return false;
 }
 
+/* The mean-value form h(m) + D(x) (x - m) of a continuous h: where the
+ * natural enclosure holds 0 only by overestimation (beside a tangency, g^2
+ * beside a root of g) it is far tighter, and a box it clears needs no
+ * halving. */
+static bool mean_value_excludes(search *s, rl_interval x, rl_interval d)
+{
+    if (rl_iv_is_empty(d) || !isfinite(d.lo) || !isfinite(d.hi))
+        return false;
+    double m = rl_iv_mid(x);
+    int fl;
+    rl_interval hm = hiv(s, rl_iv_point(m), NULL, &fl);
+    if (fl || rl_iv_is_empty(hm))
+        return false;
+    rl_interval mv = rl_iv_add(hm, rl_iv_mul(d, rl_iv_sub(x, rl_iv_point(m))));
+    return !rl_iv_contains(mv, 0);
+}
+
 static bool stop_now(const search *s, int n_before)
 {
     return s->o.first_only && s->n > n_before && is_root(s->roots[s->n - 1].flags);
@@ -269,7 +288,7 @@ static int solve_interval(const rl_root_fn *fn, double t0, double t1, const rl_r
 {
     rl_root_stats dummy;
     search s = {fn, rl_root_opts_resolve(opts, t0, t1), stats ? stats : &dummy, roots, max, 0,
-                rl_iv_empty(), false};
+                rl_iv_empty(), false, 0};
     memset(s.st, 0, sizeof *s.st);
     if (!(t0 <= t1) || !(fn->hiv || fn->hiv_flags))
         return 0;
@@ -292,7 +311,7 @@ static int solve_interval(const rl_root_fn *fn, double t0, double t1, const rl_r
         rl_interval d;
         int fl;
         rl_interval h = hiv(&s, x, &d, &fl);
-        if (rl_iv_is_empty(h) || !rl_iv_contains(h, 0))
+        if (rl_iv_is_empty(h) || !rl_iv_contains(h, 0) || (!fl && mean_value_excludes(&s, x, d)))
             continue;
         if (!fl && !rl_iv_contains(d, 0) && !rl_iv_is_empty(d) && newton_box(&s, &x, d, stack, &sp)) {
             if (stop_now(&s, n_before))
@@ -303,7 +322,7 @@ static int solve_interval(const rl_root_fn *fn, double t0, double t1, const rl_r
         if (rl_iv_width(x) <= s.o.eps || !(x.lo < m && m < x.hi)) {
             rl_interval sides[2];
             int flags = decide(&s, &x, fl == 0, t0, t1, sides);
-            if (flags == DECIDE_SPLIT && sp + 2 <= STACK_MAX) {
+            if (flags == DECIDE_SPLIT && sp + 2 <= STACK_MAX && ++s.splits <= SPLIT_MAX) {
                 stack[sp++] = sides[1];
                 stack[sp++] = sides[0];
                 continue;
