@@ -18,13 +18,36 @@ static double max_abs_a(const rl_quadric *Q)
     return m;
 }
 
+/* The roots with the direction scaled by 2^k so that |F11| |V|^2 ~ 1: a
+ * sphere of radius 1e-147 (|F11| = 1e294) or 1e150 would otherwise
+ * overflow or underflow a = V F11 V and b^2 inside the double-double
+ * arithmetic.  Exact (a power of two), so the roots are those of the ray
+ * itself, t = t' 2^k; left alone within 2^+-16. */
+static int balanced_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
+{
+    double ma = max_abs_a(Q), mv = fmax(fabs(r.v.x), fmax(fabs(r.v.y), fabs(r.v.z)));
+    int ea, ev, k = 0;
+    if (ma > 0 && mv > 0) {
+        frexp(ma, &ea);
+        frexp(mv, &ev);
+        k = -(ea + 2 * ev) / 2;
+    }
+    if (k <= 16 && k >= -16)
+        return rl_quadric_roots(Q, r, t, err, tangent);
+    rl_ray u = {r.q, rl_v3(ldexp(r.v.x, k), ldexp(r.v.y, k), ldexp(r.v.z, k))};
+    int n = rl_quadric_roots(Q, u, t, err, tangent);
+    for (int i = 0; i < n; i++)
+        t[i] = ldexp(t[i], k), err[i] = ldexp(err[i], k);
+    return n;
+}
+
 static int quadric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
                         rl_hit *hits, int max, rl_trace_stats *st)
 {
     (void)cfg, (void)opts;
     double t[2], err[2];
     bool tangent;
-    int n = rl_quadric_roots(&o->quad, r, t, err, &tangent);
+    int n = balanced_roots(&o->quad, r, t, err, &tangent);
     if (st)
         st->evals++;
     if (n == 0 && max > 0 && !rl_quadric_line_finite(&o->quad, r)) {

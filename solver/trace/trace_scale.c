@@ -34,11 +34,11 @@ static double max_abs(rl_vec3 a) { return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a
 /* Results the caller can print: never NaN or Inf. */
 static void sanitize(rl_hit *h)
 {
-    if (!isfinite(h->t) || !finite3(h->p) || isnan(h->err_t)) {
+    if (!isfinite(h->t) || !finite3(h->p) || !isfinite(h->err_t) || !isfinite(h->err)) {
         h->flags |= RL_HIT_UNRESOLVED;
         /* t overflowed: the roots lie beyond the double range, in that
-         * direction; t NaN: anywhere. */
-        h->err_t = isnan(h->t) || isnan(h->err_t) ? DBL_MAX : 0;
+         * direction; t NaN or no finite error bound: anywhere. */
+        h->err_t = isfinite(h->t) || isnan(h->t) || isnan(h->err_t) ? DBL_MAX : 0;
         h->t = isnan(h->t) ? 0 : h->t > 0 ? DBL_MAX : -DBL_MAX;
         h->p = rl_v3(0, 0, 0);
     }
