@@ -9,6 +9,7 @@
  *       point.  Returns the index of the hit matched to each root in
  *       match[] (-1: in a span).
  *   stress_scene(fmt, ...)             a scene from printf-style text
+ *   stress_unit_random()               a uniformly random unit vector
  */
 #ifndef RL_TEST_STRESS_IMPL_H
 #define RL_TEST_STRESS_IMPL_H
@@ -22,5 +23,6 @@ bool stress_finite_hit(stress_run *run, int i, const rl_hit *h);
 void stress_check_roots(stress_run *run, int i, rl_ray r, const rl_hit *h, int n, const ref_roots *ref,
                         int match[2]);
 rl_scene *stress_scene(const char *fmt, ...);
+rl_vec3 stress_unit_random(void);
 
 #endif

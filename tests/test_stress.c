@@ -16,14 +16,9 @@
 #include <stdint.h>
 #include <cmocka.h>
 
-#include <float.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "ref.h"
-#include "rl_optics.h"
-#include "rl_trace.h"
 #include "stress.h"
 #include "util.h"
 
@@ -34,118 +29,46 @@ static int size_of(int dflt)
     return n > 0 ? n : dflt;
 }
 
-/* Quadric (ellipsoid) roots against the reference, any scale. */
-static void test_quadric_family(void **st)
-{
-    (void)st;
-    stress_run run = {"quadric", test_seed("stress quadric"), 0, {0}};
-    int n = size_of(20) * 10;
-    for (int i = 0; i < n; i++)
-        stress_ellipsoid_case(&run, i, false, false);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
+static void quadric_case(stress_run *r, int i) { stress_ellipsoid_case(r, i, false, false); }
+static void implicit_case(stress_run *r, int i) { stress_ellipsoid_case(r, i, true, false); }
+static void multiple_case(stress_run *r, int i) { stress_ellipsoid_case(r, i, true, true); }
+static void spawn_case(stress_run *r, int i) { stress_spawn_case(r, i, i % 5 == 4); }
 
-/* The same ellipsoids as implicit surfaces (interval method). */
-static void test_implicit_family(void **st)
-{
-    (void)st;
-    stress_run run = {"implicit", test_seed("stress implicit"), 0, {0}};
-    int n = size_of(20);
-    for (int i = 0; i < n; i++)
-        stress_ellipsoid_case(&run, i, true, false);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
+/* One family: its cases per unit of STRESS_SIZE (a negative count divides:
+ * tangent rays on g^2 run into the work cap, about 2 s each, reported
+ * undecided), and its generator. */
+typedef struct family {
+    const char *name;
+    int per_size;
+    void (*run_case)(stress_run *run, int i);
+} family;
 
-/* g^2 = 0: double roots everywhere, normals from the next derivative. */
-static void test_multiple_root_family(void **st)
-{
-    (void)st;
-    stress_run run = {"multiple", test_seed("stress multiple"), 0, {0}};
-    /* A fourth: tangent rays on g^2 run into the work cap (about 2 s each,
-     * reported undecided). */
-    int n = size_of(20) / 4;
-    for (int i = 0; i < n; i++)
-        stress_ellipsoid_case(&run, i, true, true);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
+static const family families[] = {
+    {"quadric", 10, quadric_case}, {"implicit", 1, implicit_case}, {"multiple", -4, multiple_case},
+    {"plane", 10, stress_plane_case}, {"tir", 25, stress_tir_case}, {"spawn", 5, spawn_case},
+    {"pole", 1, stress_pole_case}, {"thin", 1, stress_thin_case}, {"many", -10, stress_many_roots_case},
+};
 
-static void test_plane_family(void **st)
+static void test_family(void **st)
 {
-    (void)st;
-    stress_run run = {"plane", test_seed("stress plane"), 0, {0}};
-    int n = size_of(20) * 10;
+    const family *f = *st;
+    char label[64];
+    snprintf(label, sizeof label, "stress %s", f->name);
+    stress_run run = {f->name, test_seed(label), 0, {0}};
+    int size = size_of(20), n = f->per_size > 0 ? size * f->per_size : size / -f->per_size + 1;
     for (int i = 0; i < n; i++)
-        stress_plane_case(&run, i);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
-
-static void test_tir_family(void **st)
-{
-    (void)st;
-    stress_run run = {"tir", test_seed("stress tir"), 0, {0}};
-    int n = size_of(20) * 25;
-    for (int i = 0; i < n; i++)
-        stress_tir_case(&run, i);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
-
-static void test_spawn_family(void **st)
-{
-    (void)st;
-    stress_run run = {"spawn", test_seed("stress spawn"), 0, {0}};
-    int n = size_of(20) * 5;
-    for (int i = 0; i < n; i++)
-        stress_spawn_case(&run, i, i % 5 == 4);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
-
-static void test_pole_family(void **st)
-{
-    (void)st;
-    stress_run run = {"pole", test_seed("stress pole"), 0, {0}};
-    int n = size_of(20);
-    for (int i = 0; i < n; i++)
-        stress_pole_case(&run, i);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
-
-static void test_thin_family(void **st)
-{
-    (void)st;
-    stress_run run = {"thin", test_seed("stress thin"), 0, {0}};
-    int n = size_of(20);
-    for (int i = 0; i < n; i++)
-        stress_thin_case(&run, i);
-    stress_report(&run);
-    assert_int_equal(run.fails, 0);
-}
-
-static void test_many_roots(void **st)
-{
-    (void)st;
-    stress_run run = {"many", test_seed("stress many"), 0, {0}};
-    int n = size_of(20) / 10 + 2;
-    for (int i = 0; i < n; i++)
-        stress_many_roots_case(&run, i);
+        f->run_case(&run, i);
     stress_report(&run);
     assert_int_equal(run.fails, 0);
 }
 
 int main(void)
 {
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_quadric_family), cmocka_unit_test(test_implicit_family),
-        cmocka_unit_test(test_multiple_root_family), cmocka_unit_test(test_plane_family),
-        cmocka_unit_test(test_tir_family), cmocka_unit_test(test_spawn_family),
-        cmocka_unit_test(test_pole_family), cmocka_unit_test(test_thin_family),
-        cmocka_unit_test(test_many_roots),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    enum { N = sizeof families / sizeof families[0] };
+    struct CMUnitTest tests[N];
+    for (int k = 0; k < N; k++) {
+        struct CMUnitTest t = {families[k].name, test_family, NULL, NULL, (void *)&families[k]};
+        tests[k] = t;
+    }
+    return _cmocka_run_group_tests("test_stress", tests, N, NULL, NULL);
 }

@@ -28,6 +28,16 @@ void stress_report(const stress_run *run)
            c->undefined_normals, c->capped, run->fails);
 }
 
+rl_vec3 stress_unit_random(void)
+{
+    for (;;) {
+        rl_vec3 v = rl_v3(test_range(-1, 1), test_range(-1, 1), test_range(-1, 1));
+        double l = rl_v3_len(v);
+        if (l > 0.1 && l <= 1)
+            return rl_v3_scale(v, 1 / l);
+    }
+}
+
 static bool fin3(rl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
 
 bool stress_finite_hit(stress_run *run, int i, const rl_hit *h)

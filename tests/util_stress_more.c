@@ -8,27 +8,17 @@
 #include "stress_impl.h"
 #include "util.h"
 
-static rl_vec3 unit_random(void)
-{
-    for (;;) {
-        rl_vec3 v = rl_v3(test_range(-1, 1), test_range(-1, 1), test_range(-1, 1));
-        double l = rl_v3_len(v);
-        if (l > 0.1 && l <= 1)
-            return rl_v3_scale(v, 1 / l);
-    }
-}
-
 static double scale_of(int i) { return i % 10 == 9 ? test_log_range(1e-150, 1e150) : test_log_range(1e-6, 1e6); }
 
 /* Rays within 1e-15..1 of parallel to a plane. */
 void stress_plane_case(stress_run *run, int i)
 {
     double S = scale_of(i);
-    rl_vec3 N = unit_random(), p0 = rl_v3_scale(unit_random(), S * test_uniform());
-    rl_vec3 T = rl_v3_norm(rl_v3_cross(N, unit_random()));
+    rl_vec3 N = stress_unit_random(), p0 = rl_v3_scale(stress_unit_random(), S * test_uniform());
+    rl_vec3 T = rl_v3_norm(rl_v3_cross(N, stress_unit_random()));
     double eps = (test_uniform() < 0.5 ? -1 : 1) * pow(10, -test_range(0, 15));
     double L = i % 10 == 8 ? test_log_range(1e-300, 1e300) : test_log_range(1e-6, 1e6);
-    rl_ray r = {rl_v3_madd(p0, unit_random(), S * test_range(0.1, 10)), rl_v3_scale(rl_v3_madd(T, N, eps), L)};
+    rl_ray r = {rl_v3_madd(p0, stress_unit_random(), S * test_range(0.1, 10)), rl_v3_scale(rl_v3_madd(T, N, eps), L)};
     rl_scene *s = stress_scene("object p {\n plane point %.17g %.17g %.17g normal %.17g %.17g %.17g\n}\n", p0.x, p0.y,
                                p0.z, N.x, N.y, N.z);
     rl_trace_opts o = {{0}, -INFINITY, false};
@@ -50,8 +40,8 @@ void stress_plane_case(stress_run *run, int i)
 /* Refraction within 1e-15..1e-1 of the critical angle. */
 void stress_tir_case(stress_run *run, int i)
 {
-    rl_vec3 N = rl_v3_scale(unit_random(), test_log_range(1e-3, 1e3));
-    rl_vec3 V = rl_v3_scale(unit_random(), i % 10 == 9 ? test_log_range(1e-150, 1e150) : test_log_range(1e-3, 1e3));
+    rl_vec3 N = rl_v3_scale(stress_unit_random(), test_log_range(1e-3, 1e3));
+    rl_vec3 V = rl_v3_scale(stress_unit_random(), i % 10 == 9 ? test_log_range(1e-150, 1e150) : test_log_range(1e-3, 1e3));
     rl_vec3 nh = rl_v3_norm(N);
     double sina = rl_v3_len(rl_v3_cross(V, nh)) / rl_v3_len(V);
     if (!(sina > 1e-3))
@@ -82,16 +72,16 @@ void stress_tir_case(stress_run *run, int i)
 void stress_spawn_case(stress_run *run, int i, bool implicit)
 {
     double S = implicit ? test_log_range(1e-3, 1e3) : scale_of(i);
-    rl_vec3 c = rl_v3_scale(unit_random(), S * test_uniform());
+    rl_vec3 c = rl_v3_scale(stress_unit_random(), S * test_uniform());
     rl_scene *s = implicit ? stress_scene("object s {\n implicit (x-%.17g)^2+(y-%.17g)^2+(z-%.17g)^2-%.17g\n"
                                           " box %.17g %.17g %.17g %.17g %.17g %.17g\n}\n",
                                           c.x, c.y, c.z, S * S, c.x - 2 * S, c.y - 2 * S, c.z - 2 * S, c.x + 2 * S,
                                           c.y + 2 * S, c.z + 2 * S)
                            : stress_scene("object s {\n sphere center %.17g %.17g %.17g radius %.17g\n}\n", c.x, c.y,
                                           c.z, S);
-    rl_vec3 d = unit_random();
+    rl_vec3 d = stress_unit_random();
     double off = i % 3 == 0 ? 1 - pow(10, -test_range(1, 12)) : test_uniform();
-    rl_vec3 side = rl_v3_norm(rl_v3_cross(d, unit_random()));
+    rl_vec3 side = rl_v3_norm(rl_v3_cross(d, stress_unit_random()));
     rl_ray r = {rl_v3_madd(rl_v3_madd(c, side, off * S), d, -3 * S), rl_v3_scale(d, test_log_range(1e-3, 1e3))};
     rl_trace_opts o = {{0}, 0, true};
     rl_hit h, h2;

@@ -9,16 +9,6 @@
 
 typedef struct ellipsoid { rl_vec3 c, r; double k[10]; } ellipsoid;
 
-static rl_vec3 unit_random(void)
-{
-    for (;;) {
-        rl_vec3 v = rl_v3(test_range(-1, 1), test_range(-1, 1), test_range(-1, 1));
-        double l = rl_v3_len(v);
-        if (l > 0.1 && l <= 1)
-            return rl_v3_scale(v, 1 / l);
-    }
-}
-
 static ellipsoid make_ellipsoid(int i)
 {
     ellipsoid e;
@@ -43,10 +33,10 @@ static ellipsoid make_ellipsoid(int i)
  * point of the surface. */
 static rl_ray make_ray(const ellipsoid *e, int i)
 {
-    rl_vec3 w = unit_random();
+    rl_vec3 w = stress_unit_random();
     rl_vec3 P = rl_v3(e->c.x + e->r.x * w.x, e->c.y + e->r.y * w.y, e->c.z + e->r.z * w.z);
     rl_vec3 N = rl_v3_norm(rl_v3(w.x / e->r.x, w.y / e->r.y, w.z / e->r.z));
-    rl_vec3 d = unit_random();
+    rl_vec3 d = stress_unit_random();
     double rmin = fmin(e->r.x, fmin(e->r.y, e->r.z)), rmax = fmax(e->r.x, fmax(e->r.y, e->r.z));
     int mode = (i / 3) % 4;
     rl_vec3 target = P;
