@@ -12,6 +12,7 @@
 #define RL_VEC_H
 
 #include <math.h>
+#include <stdbool.h>
 
 #define RL_PI 3.14159265358979323846
 
@@ -45,13 +46,29 @@ static inline int rl_v3_exp_(rl_vec3 a)
     return e;
 }
 static inline rl_vec3 rl_v3_ldexp_(rl_vec3 a, int e) { return rl_v3(ldexp(a.x, e), ldexp(a.y, e), ldexp(a.z, e)); }
+/* Squares of components within 1e+-150 neither overflow nor underflow: the
+ * plain forms, with no library call (the common case stays as fast). */
+static inline double rl_v3_max_abs_(rl_vec3 a)
+{
+    double x = fabs(a.x), y = fabs(a.y), z = fabs(a.z), m = x > y ? x : y;  /* not fmax: a call */
+    return m > z ? m : z;
+}
+static inline bool rl_v3_plain_(rl_vec3 a)
+{
+    double m = rl_v3_max_abs_(a);
+    return m > 1e-150 && m < 1e150;
+}
 static inline double rl_v3_len_safe(rl_vec3 a)
 {
+    if (rl_v3_plain_(a))
+        return rl_v3_len(a);
     int e = rl_v3_exp_(a);
     return ldexp(rl_v3_len(rl_v3_ldexp_(a, -e)), e);
 }
 static inline rl_vec3 rl_v3_norm_safe(rl_vec3 a)
 {
+    if (rl_v3_plain_(a))
+        return rl_v3_norm(a);
     if (!(isfinite(a.x) && isfinite(a.y) && isfinite(a.z)))
         return rl_v3(0, 0, 0);
     return rl_v3_norm(rl_v3_ldexp_(a, -rl_v3_exp_(a)));

@@ -14,7 +14,7 @@ static double max_abs_a(const rl_quadric *Q)
     double m = 0;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
-            m = fmax(m, fabs(Q->A[i][j]));
+            m = fabs(Q->A[i][j]) > m ? fabs(Q->A[i][j]) : m;  /* not fmax: a call */
     return m;
 }
 
@@ -23,10 +23,12 @@ static double max_abs_a(const rl_quadric *Q)
  * overflow or underflow a = V F11 V and b^2 inside the double-double
  * arithmetic.  Exact (a power of two), so the roots are those of the ray
  * itself, t = t' 2^k; left alone within 2^+-16. */
-static int balanced_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
+static int balanced_roots(const rl_quadric *Q, double ma, rl_ray r, double t[2], double err[2], bool *tangent)
 {
-    double ma = max_abs_a(Q), mv = fmax(fabs(r.v.x), fmax(fabs(r.v.y), fabs(r.v.z)));
+    double mv = rl_v3_max_abs_(r.v), mag = ma * mv * mv;
     int ea, ev, k = 0;
+    if (mag >= 0x1p-32 && mag < 0x1p32)  /* the common case: no library call */
+        return rl_quadric_roots(Q, r, t, err, tangent);
     if (ma > 0 && mv > 0) {
         frexp(ma, &ea);
         frexp(mv, &ev);
@@ -47,23 +49,27 @@ static int quadric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, c
     (void)cfg, (void)opts;
     double t[2], err[2];
     bool tangent;
-    int n = balanced_roots(&o->quad, r, t, err, &tangent);
+    double ma = max_abs_a(&o->quad);
+    int n = balanced_roots(&o->quad, ma, r, t, err, &tangent);
     if (st)
         st->evals++;
-    if (n == 0 && max > 0 && !rl_quadric_line_finite(&o->quad, r)) {
+    /* c = q F11 q + 2 F21 o q - D is the first to overflow (the direction is
+     * balanced); with its terms below 1e300 nothing can: no second look. */
+    double mq = rl_v3_max_abs_(r.q), mb = rl_v3_max_abs_(o->quad.b);
+    bool small = ma * mq * mq < 1e300 && mb * mq < 1e300 && fabs(o->quad.D) < 1e300 && mq < 1e300;
+    if (n == 0 && max > 0 && !small && !rl_quadric_line_finite(&o->quad, r)) {
         rl_hit_fill(&hits[0], o, r, 0, DBL_MAX, rl_v3(0, 0, 0));
         hits[0].flags |= RL_HIT_UNRESOLVED;
         return 1;
     }
     if (n > max)
         n = max;
-    double ma = max_abs_a(&o->quad);
     for (int i = 0; i < n; i++) {
         rl_vec3 p = rl_v3_at(r.q, r.v, t[i]);
         rl_hit_fill(&hits[i], o, r, t[i], err[i], rl_quadric_grad(&o->quad, p));
         if (tangent)
             hits[i].flags |= RL_HIT_TANGENT;
-        if (rl_v3_len_safe(hits[i].N) <= 2 * 3 * ma * hits[i].err)
+        if (rl_v3_len(hits[i].N) <= 2 * 3 * ma * hits[i].err)  /* an overflow to inf: defined */
             hits[i].flags |= RL_HIT_NORMAL_UNDEFINED;
     }
     return n;

@@ -16,8 +16,9 @@
  * in t' = t - s and the hit points come out of q' + V t'.  t = s + t' keeps
  * its rounding in err_t.
  *
- * Within 2^+-32 of a unit direction and for origins not 2^20 times farther
- * out than the line passes, nothing moves: the results are those of the
+ * Within 2^+-32 of a unit direction and for origins within 2^16 of the
+ * coordinate origin or not 2^20 times farther out than the line passes,
+ * nothing moves: the results are those of the
  * plain ray bit for bit (the book's dt in units of t included).
  */
 #include "trace_impl.h"
@@ -27,13 +28,20 @@
 
 #define SCALE_LIMIT 32
 #define SHIFT_RATIO 0x1p20
+#define SHIFT_FROM 0x1p16   /* origins nearer than this stay put */
 
 static bool finite3(rl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfinite(a.z); }
-static double max_abs(rl_vec3 a) { return fmax(fabs(a.x), fmax(fabs(a.y), fabs(a.z))); }
+static double max_abs(rl_vec3 a) { return rl_v3_max_abs_(a); }
 
 /* Results the caller can print: never NaN or Inf. */
 static void sanitize(rl_hit *h)
 {
+    /* One test for the common case: a sum of finite numbers that is finite
+     * (a NaN or Inf anywhere makes it so; an overflow only sends a finite
+     * hit the long way), and a normal that is not zero. */
+    double sum = h->t + h->err_t + h->err + h->residual + h->p.x + h->p.y + h->p.z + h->N.x + h->N.y + h->N.z;
+    if (isfinite(sum) && (h->n.x != 0 || h->n.y != 0 || h->n.z != 0) && !(h->flags & RL_HIT_NORMAL_UNDEFINED))
+        return;
     if (!isfinite(h->t) || !finite3(h->p) || !isfinite(h->err_t) || !isfinite(h->err)) {
         h->flags |= RL_HIT_UNRESOLVED;
         /* t overflowed: the roots lie beyond the double range, in that
@@ -57,6 +65,8 @@ static void sanitize(rl_hit *h)
 /* The shift s of the origin (0: none) for a ray whose direction is ~unit. */
 static double shift_of(rl_ray r, rl_vec3 *q2)
 {
+    if (max_abs(r.q) < SHIFT_FROM)
+        return 0;  /* the point's rounding is under 2^-36 anyway: no work */
     double s = -rl_v3_dot(r.q, r.v) / rl_v3_dot(r.v, r.v);
     rl_vec3 q = rl_v3(fma(r.v.x, s, r.q.x), fma(r.v.y, s, r.q.y), fma(r.v.z, s, r.q.z));
     if (!isfinite(s) || !finite3(q) || !(max_abs(r.q) > SHIFT_RATIO * fmax(max_abs(q), DBL_MIN)))
@@ -101,11 +111,13 @@ static void map_back(rl_hit *h, int e, double s)
 int rl_trace_scaled(const rl_surface_type *type, const rl_object *o, rl_ray r, rl_solve_cfg *cfg,
                     const rl_trace_opts *opts, rl_hit *hits, int max, rl_trace_stats *st)
 {
-    int e;
-    frexp(max_abs(r.v), &e);
-    if (e <= SCALE_LIMIT && e >= -SCALE_LIMIT)
-        e = 0;
-    rl_ray u = {r.q, e ? rl_v3(ldexp(r.v.x, -e), ldexp(r.v.y, -e), ldexp(r.v.z, -e)) : r.v};
+    int e = 0;
+    double mv = max_abs(r.v);
+    if (!(mv >= 0x1p-32 && mv < 0x1p32))  /* compared first: frexp is a call */
+        frexp(mv, &e);
+    rl_ray u = r;
+    if (e)
+        u.v = rl_v3(ldexp(r.v.x, -e), ldexp(r.v.y, -e), ldexp(r.v.z, -e));
     double s = shift_of(u, &u.q);
     int n;
     if (e == 0 && s == 0) {
