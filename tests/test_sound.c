@@ -59,35 +59,42 @@ static void check_sphere_hits(const rl_hit *h, int n, double scale)
     }
 }
 
+/* Every hit of the ray -2,0.5,0 + t (1,0,0) on the scene's one object,
+ * checked against the unit sphere's; the spans reported go to *nspans. */
+static int unit_sphere_hits(const char *text, rl_hit *h, int *nspans)
+{
+    rl_scene *s = test_scene(text);
+    rl_ray r = {rl_v3(-2, 0.5, 0), rl_v3(1, 0, 0)};
+    rl_trace_opts o = {{0}, 0, false};
+    rl_spans sp;
+    int n = rl_scene_all_hits_spans(s, r, &o, h, RL_MAX_HITS, &sp, NULL);
+    check_sphere_hits(h, n, 1);
+    *nspans = sp.n;
+    rl_scene_free(s);
+    return n;
+}
+
 static void test_huge_box(void **st)
 {
     (void)st;
-    rl_scene *s = test_scene("object s {\n implicit x^2+y^2+z^2-1\n box -1e100 -1e100 -1e100 1e100 1e100 1e100\n}\n");
-    rl_ray r = {rl_v3(-2, 0.5, 0), rl_v3(1, 0, 0)};
-    rl_trace_opts o = {{0}, 0, false};
     rl_hit h[RL_MAX_HITS];
-    rl_spans sp;
-    check_sphere_hits(h, rl_scene_all_hits_spans(s, r, &o, h, RL_MAX_HITS, &sp, NULL), 1);
-    assert_int_equal(sp.n, 0);
-    rl_scene_free(s);
+    int nspans;
+    unit_sphere_hits("object s {\n implicit x^2+y^2+z^2-1\n box -1e100 -1e100 -1e100 1e100 1e100 1e100\n}\n", h,
+                     &nspans);
+    assert_int_equal(nspans, 0);
 }
 
 /* g^2 = 0: the normal of g = 0, +-p (the unit sphere), never 0 0 0. */
 static void test_squared_normals(void **st)
 {
     (void)st;
-    rl_scene *s = test_scene("object s {\n implicit (x^2+y^2+z^2-1)^2\n box -2 -2 -2 2 2 2\n}\n");
-    rl_ray r = {rl_v3(-2, 0.5, 0), rl_v3(1, 0, 0)};
-    rl_trace_opts o = {{0}, 0, false};
     rl_hit h[RL_MAX_HITS];
-    rl_spans sp;
-    int n = rl_scene_all_hits_spans(s, r, &o, h, RL_MAX_HITS, &sp, NULL);
-    check_sphere_hits(h, n, 1);
+    int nspans;
+    int n = unit_sphere_hits("object s {\n implicit (x^2+y^2+z^2-1)^2\n box -2 -2 -2 2 2 2\n}\n", h, &nspans);
     for (int i = 0; i < n; i++) {
         assert_true(h[i].flags & RL_HIT_TANGENT);
         assert_true(fabs(fabs(rl_v3_dot(h[i].n, rl_v3_norm(h[i].p))) - 1) <= 1e-9);
     }
-    rl_scene_free(s);
 }
 
 /* The same sphere, implicit and quadric, along directions of any length. */
