@@ -101,11 +101,12 @@ missing:
 
 void cli_print_hit(FILE *out, const rl_scene *s, const rl_hit *h)
 {
-    fprintf(out, "%s %.17g %.17g %.17g %.17g", s->objects[h->obj].name, h->t, h->p.x, h->p.y, h->p.z);
     if (h->flags & RL_HIT_NORMAL_UNDEFINED)
-        fputs(" undefined undefined undefined", out);
-    else
-        fprintf(out, " %.17g %.17g %.17g", h->n.x, h->n.y, h->n.z);
+        fprintf(out, "%s %.17g %.17g %.17g %.17g undefined undefined undefined", s->objects[h->obj].name, h->t,
+                h->p.x, h->p.y, h->p.z);
+    else  /* one call: the line format costs most of a ray's time */
+        fprintf(out, "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g", s->objects[h->obj].name, h->t, h->p.x, h->p.y,
+                h->p.z, h->n.x, h->n.y, h->n.z);
 }
 
 void cli_print_spans(FILE *out, const rl_scene *s, const rl_spans *sp)

@@ -43,6 +43,12 @@ static int balanced_roots(const rl_quadric *Q, double ma, rl_ray r, double t[2],
     return n;
 }
 
+static bool small_terms(const rl_quadric *Q, double ma, rl_ray r)
+{
+    double mq = rl_v3_max_abs_(r.q), mb = rl_v3_max_abs_(Q->b);
+    return ma * mq * mq < 1e300 && mb * mq < 1e300 && fabs(Q->D) < 1e300 && mq < 1e300;
+}
+
 static int quadric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, const rl_trace_opts *opts,
                         rl_hit *hits, int max, rl_trace_stats *st)
 {
@@ -55,9 +61,7 @@ static int quadric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, c
         st->evals++;
     /* c = q F11 q + 2 F21 o q - D is the first to overflow (the direction is
      * balanced); with its terms below 1e300 nothing can: no second look. */
-    double mq = rl_v3_max_abs_(r.q), mb = rl_v3_max_abs_(o->quad.b);
-    bool small = ma * mq * mq < 1e300 && mb * mq < 1e300 && fabs(o->quad.D) < 1e300 && mq < 1e300;
-    if (n == 0 && max > 0 && !small && !rl_quadric_line_finite(&o->quad, r)) {
+    if (n == 0 && max > 0 && !small_terms(&o->quad, ma, r) && !rl_quadric_line_finite(&o->quad, r)) {
         rl_hit_fill(&hits[0], o, r, 0, DBL_MAX, rl_v3(0, 0, 0));
         hits[0].flags |= RL_HIT_UNRESOLVED;
         return 1;
@@ -69,7 +73,8 @@ static int quadric_hits(const rl_object *o, rl_ray r, const rl_solve_cfg *cfg, c
         rl_hit_fill(&hits[i], o, r, t[i], err[i], rl_quadric_grad(&o->quad, p));
         if (tangent)
             hits[i].flags |= RL_HIT_TANGENT;
-        if (rl_v3_len(hits[i].N) <= 2 * 3 * ma * hits[i].err)  /* an overflow to inf: defined */
+        double lim = 6 * ma * hits[i].err;  /* squared: no sqrt; an overflow to inf is defined */
+        if (rl_v3_len2(hits[i].N) <= lim * lim)
             hits[i].flags |= RL_HIT_NORMAL_UNDEFINED;
     }
     return n;

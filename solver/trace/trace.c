@@ -20,7 +20,7 @@ void rl_hit_fill(rl_hit *h, const rl_object *o, rl_ray r, double t, double err_t
     h->n = rl_v3_norm_safe(N);
     h->err_t = err_t;
     double pm = fabs(h->p.x) + fabs(h->p.y) + fabs(h->p.z);
-    h->err = err_t * rl_v3_len_safe(r.v) + 4 * DBL_EPSILON * pm;
+    h->err = err_t * rl_v3_len(r.v) + 4 * DBL_EPSILON * pm;  /* |V| < 2^33: the tracer rescales longer ones */
     (void)o;
 }
 

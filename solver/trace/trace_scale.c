@@ -34,7 +34,7 @@ static bool finite3(rl_vec3 a) { return isfinite(a.x) && isfinite(a.y) && isfini
 static double max_abs(rl_vec3 a) { return rl_v3_max_abs_(a); }
 
 /* Results the caller can print: never NaN or Inf. */
-static void sanitize(rl_hit *h)
+static inline void sanitize(rl_hit *h)
 {
     /* One test for the common case: a sum of finite numbers that is finite
      * (a NaN or Inf anywhere makes it so; an overflow only sends a finite
@@ -111,15 +111,20 @@ static void map_back(rl_hit *h, int e, double s)
 int rl_trace_scaled(const rl_surface_type *type, const rl_object *o, rl_ray r, rl_solve_cfg *cfg,
                     const rl_trace_opts *opts, rl_hit *hits, int max, rl_trace_stats *st)
 {
-    int e = 0;
+    int e = 0, n;
     double mv = max_abs(r.v);
+    if (mv >= 0x1p-32 && mv < 0x1p32 && max_abs(r.q) < SHIFT_FROM) {  /* the common case, first */
+        n = type->line_hits(o, r, cfg, opts, hits, max, st);
+        for (int i = 0; i < n; i++)
+            sanitize(&hits[i]);
+        return n;
+    }
     if (!(mv >= 0x1p-32 && mv < 0x1p32))  /* compared first: frexp is a call */
         frexp(mv, &e);
     rl_ray u = r;
     if (e)
         u.v = rl_v3(ldexp(r.v.x, -e), ldexp(r.v.y, -e), ldexp(r.v.z, -e));
     double s = shift_of(u, &u.q);
-    int n;
     if (e == 0 && s == 0) {
         n = type->line_hits(o, r, cfg, opts, hits, max, st);
     } else {
