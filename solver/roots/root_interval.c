@@ -224,7 +224,9 @@ static int decide(search *s, rl_interval *x, bool clean, double t0, double t1, r
     rl_interval z = e;
     int za = widen(s, &z.lo, -1, u, x->lo, x->hi, &da, &fa), zb = widen(s, &z.hi, 1, u, x->lo, x->hi, &db, &fb);
     double tight = 0x1p-38 * (t1 - t0);
-    if (fa || fb || za != sa || zb != sa || rl_iv_width(z) > tight)
+    /* h' must still turn inside z: where the evaluation's uncertainty is
+     * patchy, e may lie beside the true extremum and z miss it. */
+    if (fa || fb || za != sa || zb != sa || rl_iv_width(z) > tight || sign_of(da) * sign_of(db) >= 0)
         return RL_ROOT_UNRESOLVED;
     *x = z;
     return RL_ROOT_MULTIPLE;
