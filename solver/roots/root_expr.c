@@ -52,29 +52,45 @@ static rl_interval dot_iv(const rl_interval *g, const double *w, int n)
     return s;
 }
 
-static rl_interval h_iv(void *ctx, rl_interval t, rl_interval *dh)
+/* flags (may be NULL) gets the RL_IV_* bits: where h may be discontinuous
+ * or unbounded on t, a sign change proves nothing. */
+static rl_interval h_iv_impl(const rl_expr_ray *c, rl_interval t, rl_interval *dh, int *flags)
 {
-    const rl_expr_ray *c = ctx;
     rl_vec3 q = c->r.q, V = c->r.v;
     rl_interval x[3], g[3];
     if (c->is_explicit) {
         x[0] = lin(q.x, V.x, t), x[1] = lin(q.z, V.z, t);
-        rl_interval f = rl_expr_eval_iv(c->f, x, dh ? g : NULL);
+        rl_interval f = rl_expr_eval_iv_flags(c->f, x, dh ? g : NULL, flags);
         const double w[2] = {V.x, V.z};
         if (dh)
             *dh = rl_iv_sub(rl_iv_point(V.y), dot_iv(g, w, 2));
         return rl_iv_sub(lin(q.y, V.y, t), f);
     }
     x[0] = lin(q.x, V.x, t), x[1] = lin(q.y, V.y, t), x[2] = lin(q.z, V.z, t);
-    rl_interval f = rl_expr_eval_iv(c->f, x, dh ? g : NULL);
+    rl_interval f = rl_expr_eval_iv_flags(c->f, x, dh ? g : NULL, flags);
     const double w[3] = {V.x, V.y, V.z};
     if (dh)
         *dh = dot_iv(g, w, 3);
     return f;
 }
 
+static rl_interval h_iv(void *ctx, rl_interval t, rl_interval *dh)
+{
+    return h_iv_impl(ctx, t, dh, NULL);
+}
+
+static rl_interval h_iv_flags(void *ctx, rl_interval t, rl_interval *dh, int *flags)
+{
+    return h_iv_impl(ctx, t, dh, flags);
+}
+
+rl_interval rl_expr_ray_iv(const rl_expr_ray *c, rl_interval t, int *flags)
+{
+    return h_iv_impl(c, t, NULL, flags);
+}
+
 rl_root_fn rl_expr_ray_fn(const rl_expr_ray *c)
 {
-    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c};
+    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c, h_iv_flags};
     return fn;
 }

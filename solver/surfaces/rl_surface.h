@@ -48,8 +48,10 @@ enum {
     RL_HIT_BEHIND = 1,      /* t < tmin */
     RL_HIT_OUTSIDE = 2,     /* outside the object's bounds (psi < 0) */
     RL_HIT_TANGENT = 4,     /* double root within error (grazing) */
-    RL_HIT_UNRESOLVED = 8,  /* numeric: a root could not be excluded nor proven */
-    RL_HIT_CERTIFIED = 16   /* numeric: a unique root proven in [t-err, t+err] */
+    RL_HIT_UNRESOLVED = 8,  /* undecided: a root could not be excluded nor proven in
+                               [t - err_t, t + err_t]; a span, never a hit */
+    RL_HIT_CERTIFIED = 16,  /* numeric: a unique root proven in [t-err, t+err] */
+    RL_HIT_NORMAL_UNDEFINED = 32  /* singular point: no normal (N and n are 0) */
 };
 
 typedef struct rl_hit {
@@ -79,6 +81,7 @@ typedef struct rl_trace_stats {
     long evals, iv_evals, iters, steps, divisions;
     long starts, rejected;    /* parametric multi-start */
     long unresolved;
+    long undecided;           /* spans reported by the *_spans queries */
 } rl_trace_stats;
 
 typedef struct rl_surface_type {
@@ -98,5 +101,7 @@ typedef struct rl_surface_type {
 
 const rl_surface_type *rl_surface_type_of(rl_surface_kind kind);
 bool rl_object_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi);
+/* A root a hit list may hold: not behind, not outside, not undecided. */
+bool rl_hit_valid(const rl_hit *h);
 
 #endif

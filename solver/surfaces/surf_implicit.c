@@ -9,6 +9,7 @@
 #include "rl_geom.h"
 #include "rl_root.h"
 #include "surf_bound.h"
+#include "surf_singular.h"
 #include "surface_impl.h"
 
 /* Raw normal (1.61a): grad f, or [-df/dx, 1, -df/dz] for y = f(x,z). */
@@ -39,18 +40,72 @@ static void add_stats(rl_trace_stats *st, const rl_root_stats *rs)
     st->divisions += rs->divisions;
 }
 
+static rl_vec3 grad_cb(const void *ctx, rl_vec3 p)
+{
+    return normal_at(ctx, p, NULL);
+}
+
+static bool usable(rl_vec3 N)
+{
+    return isfinite(N.x) && isfinite(N.y) && isfinite(N.z) && (N.x != 0 || N.y != 0 || N.z != 0);
+}
+
+/* One root to one hit.  An undecided span keeps no normal; at a multiple
+ * root (or where grad f vanishes) the normal comes from the next derivative
+ * (surf_singular.h), or is flagged undefined. */
 static void fill(const rl_object *o, const rl_expr_ray *c, const rl_root *root, rl_hit *h, rl_trace_stats *st)
 {
-    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, root->t);
-    rl_hit_fill(h, c->r, root->t, root->err, normal_at(o, p, NULL));
-    h->residual = fabs(rl_expr_ray_h(c, root->t));
-    if (root->flags & RL_ROOT_CERTIFIED)
-        h->flags |= RL_HIT_CERTIFIED;
     if (root->flags & RL_ROOT_UNRESOLVED) {
+        rl_hit_fill(h, c->r, root->t, root->err, rl_v3(0, 0, 0));
         h->flags |= RL_HIT_UNRESOLVED;
         if (st)
             st->unresolved++;
+        return;
     }
+    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, root->t), N = normal_at(o, p, NULL);
+    rl_hit_fill(h, c->r, root->t, root->err, N);
+    h->residual = fabs(rl_expr_ray_h(c, root->t));
+    if (root->flags & RL_ROOT_CERTIFIED)
+        h->flags |= RL_HIT_CERTIFIED;
+    if (root->flags & RL_ROOT_MULTIPLE)
+        h->flags |= RL_HIT_TANGENT;
+    if (!c->is_explicit && ((root->flags & RL_ROOT_MULTIPLE) || !usable(N))) {
+        h->N = h->n = rl_singular_normal(grad_cb, o, p, c->r.v, 4 * h->err);
+        if (!usable(h->n))
+            h->flags |= RL_HIT_NORMAL_UNDEFINED;
+    }
+}
+
+/* march and bisect read a sign change as a root; across a pole (1/x) or a
+ * jump that is false.  Their bracket [t - err, t + err] is checked with the
+ * interval evaluation: continuous there and 0 in the enclosure, the root
+ * stands; otherwise the bracket is reported undecided. */
+static void verify_root(const rl_expr_ray *c, rl_root *rt)
+{
+    int flags = 0;
+    rl_interval h = rl_expr_ray_iv(c, rl_iv(rt->t - rt->err, rt->t + rt->err), &flags);
+    if (flags || !rl_iv_contains(h, 0) || !isfinite(rt->t))
+        rt->flags |= RL_ROOT_UNRESOLVED;
+}
+
+/* More roots than the list holds: the last slot becomes the undecided rest
+ * of the span, so the cap is reported, never silent. */
+static void cap_rest(rl_root *last, double t1)
+{
+    double lo = last->t - last->err;
+    last->t = 0.5 * lo + 0.5 * t1;
+    last->err = fmax(last->t - lo, t1 - last->t);
+    last->flags = RL_ROOT_UNRESOLVED;
+}
+
+/* Default: 1e-12 in distance along the ray (interval Newton converges
+ * quadratically, so the last digits are cheap), relative to the box when it
+ * is smaller than 1: a surface of size 1e-30 is resolved too. */
+static double default_eps(const rl_object *o, rl_ray r)
+{
+    rl_vec3 ext = rl_v3_sub(o->bounds.hi, o->bounds.lo);
+    double size = fmin(1, fmax(ext.x, fmax(ext.y, ext.z)));
+    return 1e-12 * size / fmax(rl_v3_len(r.v), 1e-300);
 }
 
 static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, const rl_trace_opts *opts,
@@ -70,9 +125,7 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg,
     rl_root_fn fn = rl_expr_ray_fn(&c);
     rl_root_opts ro = {0};
     ro.dt = cfg->dt;
-    /* Default: 1e-12 in distance along the ray (interval Newton converges
-     * quadratically, so the last digits are cheap). */
-    ro.eps = cfg->eps > 0 ? cfg->eps : 1e-12 / fmax(rl_v3_len(r.v), 1e-300);
+    ro.eps = cfg->eps > 0 ? cfg->eps : default_eps(o, r);
     ro.stop = (int)cfg->stop;
     ro.first_only = opts && opts->first_only;
     rl_root roots[RL_MAX_HITS];
@@ -84,10 +137,15 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg,
         int k = m->solve(&fn, t0, t1, &ro, roots + n, cap - n, &rs);
         if (k <= 0)
             break;
-        for (int i = n; i < n + k; i++)
+        if (rs.truncated)
+            cap_rest(&roots[n + k - 1], t1);
+        for (int i = n; i < n + k; i++) {
+            if (!m->needs_interval)
+                verify_root(&c, &roots[i]);
             fill(o, &c, &roots[i], &hits[i], st);
+        }
         n += k;
-        if (!ro.first_only || n >= cap || rl_bounds_contains(&o->bounds, hits[n - 1].p, 0))
+        if (rs.truncated || !ro.first_only || n >= cap || rl_bounds_contains(&o->bounds, hits[n - 1].p, 0))
             break;
         double next = roots[n - 1].t + roots[n - 1].err + ro.eps;
         if (!(next < t1))

@@ -48,7 +48,7 @@ void rl_hit_fill(rl_hit *h, rl_ray r, double t, double err_t, rl_vec3 N)
     h->t = t;
     h->p = rl_v3_at(r.q, r.v, t);
     h->N = N;
-    h->n = rl_v3_norm(N);
+    h->n = rl_v3_norm_safe(N);
     h->err_t = err_t;
     double pm = fabs(h->p.x) + fabs(h->p.y) + fabs(h->p.z);
     h->err = err_t * rl_v3_len(r.v) + 4 * DBL_EPSILON * pm;
@@ -78,6 +78,11 @@ void rl_hits_flag(const rl_object *o, rl_hit *hits, int n, double tmin)
     }
 }
 
+bool rl_hit_valid(const rl_hit *h)
+{
+    return !(h->flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE | RL_HIT_UNRESOLVED));
+}
+
 bool rl_surface_any_hit(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, double tmin, double tmax,
                         rl_trace_stats *st)
 {
@@ -86,7 +91,7 @@ bool rl_surface_any_hit(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, 
     int n = rl_surface_type_of(o->kind)->line_hits(o, r, cfg, &q, buf, RL_MAX_HITS, st);
     rl_hits_flag(o, buf, n, tmin);
     for (int i = 0; i < n; i++)
-        if (!(buf[i].flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE)))
+        if (rl_hit_valid(&buf[i]))
             return buf[i].t < tmax;
     return false;
 }

@@ -29,6 +29,22 @@
  *       --method newton for its parametric objects and keeps the default
  *       for the rest), and an unset method is the default (interval)
  *
+ * A direction whose length is far from 1 (beyond 2^+-32) is rescaled by a
+ * power of two (exact) for the solvers and t mapped back, so any finite
+ * nonzero direction is solved as well as a unit one; a result that is not
+ * finite becomes RL_HIT_UNRESOLVED, a normal that is zero or not finite
+ * RL_HIT_NORMAL_UNDEFINED (N = n = 0): never NaN.
+ *
+ *   rl_scene_first_hit_spans(s, ray, opts, &hit, &spans, st)
+ *   rl_scene_all_hits_spans(s, ray, opts, hits, max, &spans, st)
+ *       the same as first_hit / all_hits, and every span of t the solvers
+ *       could not decide (a pole, a jump, a box beyond the precision of its
+ *       evaluation, a work or list cap: RL_HIT_UNRESOLVED roots) goes to
+ *       *spans (may be NULL): for a first hit those that begin before it (a
+ *       root may hide there), on a miss all.  Such a span is never a hit.  A
+ *       full list grows its last span rather than drop one.  st->undecided
+ *       counts the spans.
+ *
  * Hits, queries and the surface table are in rl_surface.h.
  */
 #ifndef RL_TRACE_H
@@ -48,6 +64,15 @@ bool rl_scene_first_hit_in(const rl_scene *s, rl_ray r, const rl_trace_opts *opt
                            rl_hit *hit, rl_trace_stats *st);
 int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
                       rl_trace_stats *st);
+/* Spans of t on one ray where no solver could decide whether a root is. */
+#define RL_MAX_SPANS 16
+typedef struct rl_span { int obj; double t0, t1; } rl_span;
+typedef struct rl_spans { rl_span s[RL_MAX_SPANS]; int n; } rl_spans;
+
+bool rl_scene_first_hit_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit,
+                              rl_spans *spans, rl_trace_stats *st);
+int rl_scene_all_hits_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
+                            rl_spans *spans, rl_trace_stats *st);
 int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
                         rl_trace_stats *st);
 bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st);

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "surface_impl.h"
+#include "trace_impl.h"
 
 static const rl_method *method_for(const rl_method *m, rl_family fam)
 {
@@ -55,73 +56,11 @@ int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts 
     const rl_object *o = &s->objects[k];
     rl_solve_opts cfg;
     rl_trace_resolve_opts(s, o, opts, &cfg);
-    int n = rl_surface_type_of(o->kind)->line_hits(o, r, &cfg, opts, hits, max, st);
+    int n = rl_trace_scaled(rl_surface_type_of(o->kind), o, r, &cfg, opts, hits, max, st);
     rl_hits_flag(o, hits, n, opts ? opts->tmin : 0);
     for (int i = 0; i < n; i++)
         hits[i].obj = k;
     return n;
-}
-
-static bool valid(const rl_hit *h)
-{
-    return !(h->flags & (RL_HIT_BEHIND | RL_HIT_OUTSIDE));
-}
-
-/* The first valid root of object k (its roots come sorted). */
-static bool object_first(const rl_scene *s, int k, rl_ray r, const rl_trace_opts *opts, rl_hit *hit,
-                         rl_trace_stats *st)
-{
-    rl_hit buf[RL_MAX_HITS];
-    int n = rl_object_line_hits(s, k, r, opts, buf, RL_MAX_HITS, st);
-    for (int i = 0; i < n; i++)
-        if (valid(&buf[i])) {
-            *hit = buf[i];
-            return true;
-        }
-    return false;
-}
-
-bool rl_scene_first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hit, rl_trace_stats *st)
-{
-    return rl_scene_first_hit_in(s, r, opts, NULL, hit, st);
-}
-
-bool rl_scene_first_hit_in(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, const unsigned char *set,
-                           rl_hit *hit, rl_trace_stats *st)
-{
-    assert(s && hit);
-    bool found = false;
-    for (int k = 0; k < s->nobjects; k++) {
-        if (set && !set[k])
-            continue;
-        rl_hit h;
-        if (object_first(s, k, r, opts, &h, st) && (!found || h.t < hit->t)) {
-            *hit = h;
-            found = true;
-        }
-    }
-    return found;
-}
-
-int rl_scene_all_hits(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
-                      rl_trace_stats *st)
-{
-    assert(s && hits && max >= 0);
-    rl_hit buf[RL_MAX_HITS];
-    int m = 0;
-    /* Every hit: a first-hit shortcut would drop the later ones. */
-    rl_trace_opts all = {{0}, 0, false};
-    if (opts)
-        all = *opts;
-    all.first_only = false;
-    for (int k = 0; k < s->nobjects; k++) {
-        int n = rl_object_line_hits(s, k, r, &all, buf, RL_MAX_HITS, st);
-        for (int i = 0; i < n && m < max; i++)
-            if (valid(&buf[i]))
-                hits[m++] = buf[i];
-    }
-    rl_hits_sort(hits, m);
-    return m;
 }
 
 int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, rl_hit *hits, int max,
