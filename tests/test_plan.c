@@ -27,6 +27,7 @@ static const char *const two_lights =
     "object dots { points\n vertex 3 3 3\n}\n"
     "light first { point 11 12 13 }\n"
     "light second { point -21 22 23 }\n"
+    "light third { point 31 -32 33 }\n"
     "camera { position 0 2 8 look_at 0 0 0 fov 40 size 64 48 }\n";
 
 static rl_pass_plan plan_of(const rl_scene *s, rl_pov_pass pass, const char *effect)
@@ -62,8 +63,9 @@ static void test_roles_by_material(void **state)
     rl_scene_free(s);
 }
 
-/* A shadow effect names the second light: the plan takes it, and the SDL
- * of the shadow pass holds that light and not the first. */
+/* A shadow effect names the middle one of three lights (neither the
+ * default index 0 nor the last): the plan takes it, and the SDL of the
+ * shadow pass holds that light and no other. */
 static void test_effect_light(void **state)
 {
     (void)state;
@@ -88,6 +90,7 @@ static void test_effect_light(void **state)
     fclose(f);
     assert_non_null(strstr(sdl, "<-21, 22, 23>"));
     assert_null(strstr(sdl, "<11, 12, 13>"));
+    assert_null(strstr(sdl, "<31, -32, 33>"));
     free(sdl);
     /* by name, and the wrong kind is an error */
     p = plan_of(s, RL_PASS_MIRROR, "mi");
