@@ -16,12 +16,30 @@
 #include "rl_interval.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 static const double PI_D = 3.141592653589793;        /* the double below pi */
 #define BIG_ARG 1e15 /* beyond this x/pi has no fractional digits to trust */
 
-static double dn(double x) { return x == INFINITY || isnan(x) ? x : nextafter(x, -INFINITY); }
-static double up(double x) { return x == -INFINITY || isnan(x) ? x : nextafter(x, INFINITY); }
+/* The next double towards +inf (x not NaN, not -inf): nextafter's
+ * result bit for bit, by stepping the IEEE 754 pattern, because the libm
+ * call was a fifth of an interval evaluation's time. */
+static double step_up(double x)
+{
+    if (x == 0)
+        return 4.9406564584124654e-324;
+    if (x == INFINITY)
+        return x;  /* the least subnormal, as nextafter(+-0, inf) */
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    b += x > 0 ? 1 : -1;  /* the magnitude grows above 0 and shrinks below */
+    memcpy(&x, &b, sizeof b);
+    return x;
+}
+
+static double dn(double x) { return x == INFINITY || isnan(x) ? x : -step_up(-x); }
+static double up(double x) { return x == -INFINITY || isnan(x) ? x : step_up(x); }
 static double dn2(double x) { return dn(dn(x)); }
 static double up2(double x) { return up(up(x)); }
 static double fmin_d(double a, double b) { return a < b ? a : b; }
