@@ -107,6 +107,7 @@ typedef struct rl_solve_opts {
     double dt, eps;
     int nu, nv;                 /* multi-start grid */
     rl_stop stop;
+    int accel;                  /* `accel on|off`: 1, -1; 0 unset (on) */
 } rl_solve_opts;
 
 /* Refractive indices of an expect's `with n1 N n2 N`: 0 means from the
@@ -128,6 +129,7 @@ typedef struct rl_object {
     rl_bounds bounds;
     rl_solve_opts solve;        /* per-object settings; unset: scene default */
     rl_pov_hints pov;
+    void *accel;                /* solver/accel's structure, built at the first query; freed with the object */
     union {
         rl_plane_geom plane;        /* RL_SURF_PLANE, RL_SURF_POLYGON */
         rl_quadric_geom quadric;    /* RL_SURF_QUADRIC */

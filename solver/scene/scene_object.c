@@ -522,6 +522,7 @@ static const struct { const char *key; key_fn *fn; } keys[] = {
     {"rotate", key_transform},    {"box", key_box},            {"halfspace", key_halfspace},
     {"material", key_material},   {"method", key_solver},      {"dt", key_solver},
     {"eps", key_solver},          {"accuracy", key_solver},    {"starts", key_solver},
+    {"accel", key_solver},
 };
 
 static void parse_key(parser *p, obj_spec *sp, token t)
@@ -576,6 +577,7 @@ void parse_object(parser *p, rl_object *o)
 
 void object_free(rl_object *o)
 {
+    free(o->accel);
     switch (o->kind) {
     case RL_SURF_POLYGON: free(o->plane.verts); break;
     case RL_SURF_IMPLICIT:

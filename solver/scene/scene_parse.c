@@ -39,6 +39,11 @@ bool parse_solve_option(parser *p, token t, rl_solve_opts *o, rl_media *media)
         if (k < 0)
             parse_fail(p, w.line, w.col, "stop is delta, residual or both");
         o->stop = (rl_stop)k;
+    } else if (tok_is(t, "accel")) {
+        token w = expect_word(p, "on or off");
+        if (!tok_is(w, "on") && !tok_is(w, "off"))
+            parse_fail(p, w.line, w.col, "accel is on or off");
+        o->accel = tok_is(w, "on") ? 1 : -1;
     } else if (tok_is(t, "starts")) {
         o->nu = parse_int(p);
         o->nv = parse_int(p);
@@ -80,7 +85,7 @@ static void parse_solver(parser *p)
     token t;
     while (block_key(p, &t, 0, 0, "solver", NULL))
         if (!parse_solve_option(p, t, &p->scene->defaults, &p->scene->media))
-            parse_fail(p, t.line, t.col, "unknown solver key (method, dt, eps, starts, n1, n2)");
+            parse_fail(p, t.line, t.col, "unknown solver key (method, dt, eps, starts, accel, n1, n2)");
 }
 
 static double unit_number(parser *p, const char *what)

@@ -6,6 +6,7 @@
 #include <assert.h>
 #include <math.h>
 
+#include "rl_accel.h"
 #include "rl_geom.h"
 #include "rl_root.h"
 #include "surf_bound.h"
@@ -81,7 +82,7 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg,
     /* A first-hit query stops at the first root the method finds; if the
      * bounds reject it, search on past it. */
     for (;;) {
-        int k = m->solve(&fn, t0, t1, &ro, roots + n, cap - n, &rs);
+        int k = rl_accel_root_solve(o, cfg, r, m, &fn, t0, t1, &ro, roots + n, cap - n, &rs);
         if (k <= 0)
             break;
         for (int i = n; i < n + k; i++)

@@ -46,6 +46,7 @@ void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace
     c->nu = first_posi(u->nu, ob->nu, d->nu);
     c->nv = first_posi(u->nv, ob->nv, d->nv);
     c->stop = u->stop ? u->stop : d->stop;
+    c->accel = u->accel ? u->accel : ob->accel ? ob->accel : d->accel;
 }
 
 int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts *opts, rl_hit *hits,

@@ -1,0 +1,211 @@
+/* accel.c: the structure of an object (built at its first query), the
+ * span list and slab arithmetic the traversals share, and the root solve
+ * over the spans (contracts in rl_accel.h and accel_impl.h). */
+#include "accel_impl.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Always a block, so that "no structure" is remembered too. */
+static void *build(const rl_object *o)
+{
+    rl_accel_info info = {0};
+    double t = now_s();
+    void *a = NULL;
+    if (o->kind == RL_SURF_EXPLICIT)
+        a = accel_height_build(o, &info);
+    else if (o->kind == RL_SURF_IMPLICIT)
+        a = accel_octree_build(o, &info);
+    if (!a) {
+        accel_hdr *h = calloc(1, sizeof *h);
+        if (h)
+            h->type = ACCEL_NONE;
+        return h;
+    }
+    accel_hdr *h = a;
+    h->info = info;
+    h->info.build_s = now_s() - t;
+    const char *env = getenv("RAYLAB_ACCEL_STATS");
+    if (env && *env == '1')
+        fprintf(stderr, "accel: %s %s: %s depth %d, %ld cells, %zu bytes, built in %.3g s\n",
+                o->kind == RL_SURF_EXPLICIT ? "explicit" : "implicit", o->name, h->info.type, h->info.depth, h->info.cells,
+                h->info.bytes, h->info.build_s);
+    return a;
+}
+
+static const accel_hdr *get(const rl_object *o)
+{
+    rl_object *w = (rl_object *)o;  /* a cache of the model, not part of it */
+    void *a;
+#pragma omp atomic read
+    a = w->accel;
+    if (!a) {
+        /* One build per object even when render threads meet it at once. */
+#pragma omp critical(rl_accel_build)
+        {
+            if (!w->accel) {
+                void *b = build(o);
+#pragma omp atomic write
+                w->accel = b;
+                (void)b;  /* gcc counts the atomic store as no use */
+            }
+            a = w->accel;
+        }
+    }
+    const accel_hdr *h = a;
+    return h && h->type != ACCEL_NONE ? h : NULL;
+}
+
+bool rl_accel_info_of(const rl_object *o, rl_accel_info *info)
+{
+    const accel_hdr *h = get(o);
+    if (h && info)
+        *info = h->info;
+    return h != NULL;
+}
+
+void span_add(span_list *l, double a, double b)
+{
+    if (a < l->t0)
+        a = l->t0;
+    if (b > l->t1)
+        b = l->t1;
+    if (!(a <= b))
+        return;
+    rl_accel_span *last = l->n > 0 ? &l->s[l->n - 1] : NULL;
+    if (last && a <= last->t1) {
+        if (b <= last->t1)
+            return;  /* inside the last one */
+        double c = 0.5 * a + 0.5 * last->t1;
+        if (c <= last->t0 || l->n >= l->max) {
+            last->t1 = b;
+            return;
+        }
+        last->t1 = c;
+        a = c;
+    }
+    if (l->n < l->max) {
+        l->s[l->n].t0 = a;
+        l->s[l->n++].t1 = b;
+    } else {
+        last->t1 = l->t1;  /* full: the last span takes the rest, which is safe */
+    }
+}
+
+bool slab_span(const ray_ctx *c, const double *lo, const double *hi, const int *axes, int dims, double *a,
+               double *b)
+{
+    double ta = c->t0, tb = c->t1;
+    for (int d = 0; d < dims; d++) {
+        int k = axes[d];
+        double q = c->q[k], v = c->v[k];
+        if (v == 0) {
+            if (q < lo[k] || q > hi[k])
+                return false;
+            continue;
+        }
+        double e0 = (lo[k] - q) / v, e1 = (hi[k] - q) / v;
+        if (e0 > e1) {
+            double s = e0;
+            e0 = e1;
+            e1 = s;
+        }
+        /* Two roundings (the difference and the quotient) move each end by
+         * at most 2 ulps of its magnitude; 8 ulps plus an absolute floor keep
+         * the true span inside. */
+        e0 -= 8 * DBL_EPSILON * fabs(e0) + 1e-300;
+        e1 += 8 * DBL_EPSILON * fabs(e1) + 1e-300;
+        if (e0 > ta)
+            ta = e0;
+        if (e1 < tb)
+            tb = e1;
+    }
+    *a = ta;
+    *b = tb;
+    return ta <= tb;
+}
+
+rl_interval ray_coord_iv(const ray_ctx *c, int k, double a, double b)
+{
+    return rl_iv_add(rl_iv_point(c->q[k]), rl_iv_mul(rl_iv_point(c->v[k]), rl_iv(a, b)));
+}
+
+static void (*const spans_of[])(const void *, const ray_ctx *, double, double, span_list *) = {
+    NULL, accel_height_spans, accel_octree_spans};
+
+int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_span *spans, int max)
+{
+    const accel_hdr *h = get(o);
+    if (!h)
+        return -1;
+    ray_ctx c = {{r.q.x, r.q.y, r.q.z}, {r.v.x, r.v.y, r.v.z}, t0, t1};
+    span_list l = {spans, 0, max, t0, t1};
+    if (max <= 0 || !(t0 <= t1))
+        return 0;
+    double a, b;
+    /* Outside the cells (slivers left by the rounding of the box span) the
+     * structure knows nothing: searched as before. */
+    if (!slab_span(&c, h->lo, h->hi, h->axes, h->dims, &a, &b)) {
+        span_add(&l, t0, t1);
+        return l.n;
+    }
+    if (a > t0)
+        span_add(&l, t0, a);
+    spans_of[h->type](h, &c, a, b, &l);
+    if (b < t1)
+        span_add(&l, b, t1);
+    return l.n;
+}
+
+/* A root on the end two spans share is found by both: keep one, the
+ * certified one if either is. */
+static int drop_repeat(rl_root *roots, int n, int k)
+{
+    if (n == 0 || k == 0)
+        return k;
+    rl_root *prev = &roots[n - 1], *next = &roots[n];
+    if (next->t - next->err > prev->t + prev->err)
+        return k;
+    if (!(prev->flags & RL_ROOT_CERTIFIED) && (next->flags & RL_ROOT_CERTIFIED))
+        *prev = *next;
+    for (int i = 1; i < k; i++)
+        roots[n + i - 1] = roots[n + i];
+    return k - 1;
+}
+
+int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, const rl_root_method *m,
+                        const rl_root_fn *fn, double t0, double t1, const rl_root_opts *ro, rl_root *roots,
+                        int max, rl_root_stats *rs)
+{
+    rl_accel_span sp[RL_ACCEL_MAX_SPANS];
+    int ns = -1;
+    if (m == &rl_root_interval && !(cfg && cfg->accel < 0))
+        ns = rl_accel_spans(o, r, t0, t1, sp, RL_ACCEL_MAX_SPANS);
+    if (ns < 0)
+        return m->solve(fn, t0, t1, ro, roots, max, rs);
+    rl_root_stats tot = {0};
+    int n = 0;
+    for (int i = 0; i < ns; i++) {
+        if (n >= max) {
+            tot.truncated = true;  /* the spans left may hold more */
+            break;
+        }
+        int k = accel_leaf_solve(m, fn, sp[i].t0, sp[i].t1, ro, roots + n, max - n, &tot);
+        n += drop_repeat(roots, n, k);
+        if (k > 0 && ro && ro->first_only)
+            break;
+    }
+    if (rs)
+        *rs = tot;
+    return n;
+}

@@ -1,0 +1,63 @@
+/* accel_impl.h: what the structures share (private to solver/accel/).
+ *
+ * A structure is one malloc'd block that opens with accel_hdr; its arrays
+ * follow in the same block, so free() of the block frees everything.
+ *   span_add(l, a, b)        append [a, b] clipped to [l->t0, l->t1]; where
+ *                            it overlaps the last span (the widening of
+ *                            neighbouring cells) the two are cut at the
+ *                            overlap's middle, so spans stay cell-sized
+ *                            (a tight enclosure each) and disjoint but
+ *                            for a shared end
+ *   slab_span(c, lo, hi, dims, &a, &b)   the ray's t over the cell lo..hi
+ *                            (dims coordinates of the ray's q and v), within
+ *                            [c->t0, c->t1], widened outward by more than
+ *                            the rounding of the divisions: false when the
+ *                            ray cannot be in the cell
+ *   accel_*_build(o, info)   the block, or NULL (not applicable, no memory)
+ *   accel_*_spans(a, c, a0, b0, l)  the cells' spans the ray must still
+ *                            search, given its span a0..b0 in the root cell
+ */
+#ifndef ACCEL_IMPL_H
+#define ACCEL_IMPL_H
+
+#include "rl_accel.h"
+#include "rl_interval.h"
+
+typedef enum { ACCEL_NONE, ACCEL_HEIGHT, ACCEL_OCTREE } accel_type;
+
+typedef struct accel_hdr {
+    accel_type type;
+    rl_accel_info info;
+    double lo[3], hi[3];   /* the cells' union: the object's box */
+    int axes[3], dims;     /* the coordinates the cells divide */
+} accel_hdr;
+
+typedef struct span_list {
+    rl_accel_span *s;
+    int n, max;
+    double t0, t1;     /* the query's span: nothing outside it is kept */
+} span_list;
+
+/* The ray as the traversals read it: coordinates by index. */
+typedef struct ray_ctx {
+    double q[3], v[3];
+    double t0, t1;
+} ray_ctx;
+
+void span_add(span_list *l, double a, double b);
+bool slab_span(const ray_ctx *c, const double *lo, const double *hi, const int *axes, int dims, double *a,
+               double *b);
+/* The interval of q + v [a, b] (outward rounded). */
+rl_interval ray_coord_iv(const ray_ctx *c, int k, double a, double b);
+
+/* The root solve of one kept span (accel_leaf.c): proven by one enclosure
+ * where h is monotone there, else m->solve; stats added to *st. */
+int accel_leaf_solve(const rl_root_method *m, const rl_root_fn *fn, double a, double b, const rl_root_opts *ro,
+                     rl_root *roots, int max, rl_root_stats *st);
+
+void *accel_height_build(const rl_object *o, rl_accel_info *info);
+void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l);
+void *accel_octree_build(const rl_object *o, rl_accel_info *info);
+void accel_octree_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l);
+
+#endif

@@ -1,0 +1,95 @@
+/* accel_leaf.c: one span the structure kept, solved with the fewest
+ * interval evaluations that still prove the answer.
+ *
+ * One enclosure H(S), D(S) over the span S decides most spans: 0 not in H
+ * means no root; 0 not in D means h is strictly monotone on S, so at most
+ * one root, and the signs of h at the ends (point enclosures, so the signs
+ * are certain) say whether there is one.  That root is found with point
+ * Newton safeguarded by its bracket (cheap double evaluations), then
+ * proven: the point enclosures at t - w and t + w have strictly opposite
+ * signs, and monotonicity on S makes it the only one.  It is reported
+ * RL_ROOT_CERTIFIED with err = w <= eps, as the interval method reports
+ * it.  Anything else (0 in D: a tangency, a cluster, a turn) goes to the
+ * interval method unchanged, so nothing is decided on samples.
+ */
+#include "accel_impl.h"
+
+#include <float.h>
+#include <math.h>
+
+static int sign_of(rl_interval h)
+{
+    return h.lo > 0 ? 1 : h.hi < 0 ? -1 : 0;
+}
+
+static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
+{
+    st->iv_evals++;
+    return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
+}
+
+/* The root in (a, b), where h(a) = ha has sign sa and h(b) = hb the other;
+ * the first guess is the chord's (regula falsi), which saves Newton steps. */
+static double newton_bracket(const rl_root_fn *fn, double a, double b, double ha, double hb, int sa, double eps,
+                             rl_root_stats *st)
+{
+    double t = a + (b - a) * (ha / (ha - hb));
+    if (!(t > a && t < b))
+        t = 0.5 * a + 0.5 * b;
+    for (int k = 0; k < 100; k++) {
+        double dh, h = fn->hd(fn->ctx, t, &dh);
+        st->evals++;
+        if (h == 0)
+            return t;
+        if ((h > 0) == (sa > 0))
+            a = t;
+        else
+            b = t;
+        double tn = t - h / dh;
+        if (!(tn > a && tn < b))
+            tn = 0.5 * a + 0.5 * b;
+        bool done = fabs(tn - t) <= 0.25 * eps || !(a < tn && tn < b);
+        t = tn;
+        if (done || b - a <= 0.5 * eps)
+            break;
+    }
+    return t;
+}
+
+/* 1: one certified root in *r; 0: none; -1: undecided here. */
+static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, rl_root *r, rl_root_stats *st)
+{
+    rl_interval ha = at(fn, a, st), hb = at(fn, b, st);
+    int sa = sign_of(ha), sb = sign_of(hb);
+    if (sa != 0 && sa == sb)
+        return 0;
+    if (sa == 0 || sb == 0)
+        return -1;
+    double t = newton_bracket(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), sa, eps, st);
+    double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
+    if (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa)
+        return -1;
+    double m = 0.5 * lo + 0.5 * hi;
+    r->t = m, r->err = fmax(m - lo, hi - m), r->flags = RL_ROOT_CERTIFIED;
+    return 1;
+}
+
+int accel_leaf_solve(const rl_root_method *m, const rl_root_fn *fn, double a, double b, const rl_root_opts *ro,
+                     rl_root *roots, int max, rl_root_stats *st)
+{
+    rl_interval d, h = fn->hiv(fn->ctx, rl_iv(a, b), &d);
+    st->iv_evals++;
+    if (rl_iv_is_empty(h) || !rl_iv_contains(h, 0))
+        return 0;
+    if (max > 0 && fn->hd && !rl_iv_is_empty(d) && !rl_iv_contains(d, 0)) {
+        double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
+        int k = monotone_root(fn, a, b, eps, &roots[0], st);
+        if (k >= 0)
+            return k;
+    }
+    rl_root_stats one = {0};
+    int k = m->solve(fn, a, b, ro, roots, max, &one);
+    st->evals += one.evals, st->iv_evals += one.iv_evals, st->steps += one.steps;
+    st->divisions += one.divisions, st->truncated |= one.truncated;
+    return k;
+}

@@ -1,0 +1,154 @@
+/* test_accel.c: the acceleration structures (rl_accel.h) never lose a root.
+ *
+ * Seeded random rays (aimed at points of the box, grazing along its floor
+ * and top, starting inside) through the explicit Example 1.7 surface
+ * (height pyramid) and the implicit glass torus (octree), each traced twice:
+ * with the structure and with `accel off`.  Every root of one run must be a
+ * root of the other within the two error bounds, first hits must agree the
+ * same way, and every root must lie in a span the structure kept.  The
+ * structure must also skip a real share of the rays' spans, or the test
+ * would prove nothing.  The scene switch parses and refuses other words.
+ */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rl_accel.h"
+#include "rl_geom.h"
+#include "rl_trace.h"
+#include "util.h"
+
+static uint64_t seed;
+
+static rl_ray random_ray(const rl_object *o, int k)
+{
+    rl_vec3 lo = o->bounds.lo, hi = o->bounds.hi, c = rl_v3_scale(rl_v3_add(lo, hi), 0.5);
+    double R = rl_v3_len(rl_v3_sub(hi, lo));
+    rl_vec3 p = rl_v3(test_range(lo.x, hi.x), test_range(lo.y, hi.y), test_range(lo.z, hi.z));
+    rl_vec3 q;
+    if (k % 3 == 0)  /* inside the box */
+        q = rl_v3(test_range(lo.x, hi.x), test_range(lo.y, hi.y), test_range(lo.z, hi.z));
+    else
+        q = rl_v3_add(c, rl_v3(test_range(-R, R), test_range(-R, R), test_range(-R, R)));
+    if (k % 5 == 1)  /* nearly level: long footprints, many cells */
+        q.y = p.y + test_range(-1e-3, 1e-3) * R;
+    rl_ray r = {q, rl_v3_scale(rl_v3_sub(p, q), test_log_range(1e-2, 1e2))};
+    return r;
+}
+
+static bool same_root(const rl_hit *a, const rl_hit *b)
+{
+    return fabs(a->t - b->t) <= a->err_t + b->err_t + 1e-15 * fabs(a->t);
+}
+
+/* Every certified root of `a` is a root of `b`, and b's roots are a's. */
+static void check_roots(const rl_hit *a, int na, const rl_hit *b, int nb, int ray)
+{
+    for (int i = 0; i < na; i++) {
+        if (!(a[i].flags & RL_HIT_CERTIFIED))
+            continue;
+        bool found = false;
+        for (int j = 0; j < nb && !found; j++)
+            found = same_root(&a[i], &b[j]);
+        if (!found)
+            fail_msg("ray %d: root t = %.17g (err %.3g) lost (seed %llu)", ray, a[i].t, a[i].err_t,
+                     (unsigned long long)seed);
+    }
+}
+
+static bool in_spans(const rl_accel_span *s, int n, double t)
+{
+    for (int i = 0; i < n; i++)
+        if (s[i].t0 <= t && t <= s[i].t1)
+            return true;
+    return false;
+}
+
+/* max_kept: the share of the rays' spans the structure may keep at most. */
+static void run_scene(const char *path, int nrays, double max_kept)
+{
+    rl_scene *on, *off;
+    rl_diag d;
+    assert_int_equal(rl_scene_load(path, &on, &d), RL_OK);
+    assert_int_equal(rl_scene_load(path, &off, &d), RL_OK);
+    off->defaults.accel = -1;
+    const rl_object *o = &on->objects[0];
+    rl_accel_info info;
+    assert_true(rl_accel_info_of(o, &info));
+    double kept = 0, total = 0;
+    for (int k = 0; k < nrays; k++) {
+        rl_ray r = random_ray(o, k);
+        rl_hit a[RL_MAX_HITS], b[RL_MAX_HITS], ha, hb;
+        int na = rl_scene_line_roots(on, r, NULL, a, RL_MAX_HITS, NULL);
+        int nb = rl_scene_line_roots(off, r, NULL, b, RL_MAX_HITS, NULL);
+        check_roots(b, nb, a, na, k);  /* nothing lost */
+        check_roots(a, na, b, nb, k);  /* nothing made up */
+        rl_trace_opts first = {{0}, 0, true};
+        bool fa = rl_scene_first_hit(on, r, &first, &ha, NULL), fb = rl_scene_first_hit(off, r, &first, &hb, NULL);
+        if (fa != fb || (fa && !same_root(&ha, &hb)))
+            fail_msg("ray %d: first hits differ (%d %.17g, %d %.17g; seed %llu)", k, fa, fa ? ha.t : 0, fb,
+                     fb ? hb.t : 0, (unsigned long long)seed);
+        double t0, t1;
+        if (!rl_bounds_box_span(o->bounds.lo, o->bounds.hi, r, &t0, &t1) || t1 < 0)
+            continue;
+        t0 = fmax(t0, 0);
+        rl_accel_span sp[RL_ACCEL_MAX_SPANS];
+        int ns = rl_accel_spans(o, r, t0, t1, sp, RL_ACCEL_MAX_SPANS);
+        assert_true(ns >= 0);
+        for (int j = 0; j < nb; j++)
+            if (b[j].obj == 0 && b[j].t >= t0 && !in_spans(sp, ns, b[j].t))
+                fail_msg("ray %d: root t = %.17g outside the kept spans (seed %llu)", k, b[j].t,
+                         (unsigned long long)seed);
+        for (int j = 0; j < ns; j++)
+            kept += sp[j].t1 - sp[j].t0;
+        total += t1 - t0;
+    }
+    printf("%s: %s, %ld cells, %zu bytes, built in %.3g s; kept %.1f%% of the spans\n", path, info.type,
+           info.cells, info.bytes, info.build_s, 100 * kept / total);
+    assert_true(kept < max_kept * total);
+    rl_scene_free(on);
+    rl_scene_free(off);
+}
+
+static void test_height_keeps_roots(void **state)
+{
+    (void)state;
+    run_scene("scenes/example-1.7.rl", 1500, 0.5);
+}
+
+static void test_octree_keeps_roots(void **state)
+{
+    (void)state;
+    run_scene("scenes/glass-torus.rl", 1500, 0.9);  /* the tube fills much of its box */
+}
+
+static void test_accel_switch(void **state)
+{
+    (void)state;
+    rl_scene *s = test_scene("solver { accel off }\n"
+                             "object a {\n  implicit x^2 + y^2 + z^2 - 1\n  box -2 -2 -2 2 2 2\n  accel on\n}\n");
+    assert_int_equal(s->defaults.accel, -1);
+    assert_int_equal(s->objects[0].solve.accel, 1);
+    rl_scene_free(s);
+    rl_diag d;
+    rl_scene *bad = NULL;
+    assert_int_not_equal(rl_scene_parse("solver { accel maybe }\n", "bad.rl", &bad, &d), RL_OK);
+    assert_null(bad);
+}
+
+int main(void)
+{
+    seed = test_seed("test_accel");
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_height_keeps_roots),
+        cmocka_unit_test(test_octree_keeps_roots),
+        cmocka_unit_test(test_accel_switch),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
