@@ -28,32 +28,30 @@ static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
     return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
 }
 
-/* The root in (a, b), where h(a) = ha has sign sa and h(b) = hb the other;
- * the first guess is the chord's (regula falsi), which saves Newton steps. */
-static double newton_bracket(const rl_root_fn *fn, double a, double b, double ha, double hb, int sa, double eps,
-                             rl_root_stats *st)
+/* The root in (a, b), where h(a) = ha and h(b) = hb differ in sign, by
+ * regula falsi with the Illinois halving (superlinear, and it needs only
+ * values: a value costs a quarter of a value with derivative). */
+static double illinois(const rl_root_fn *fn, double a, double b, double ha, double hb, double eps,
+                       rl_root_stats *st)
 {
-    double t = a + (b - a) * (ha / (ha - hb));
-    if (!(t > a && t < b))
-        t = 0.5 * a + 0.5 * b;
-    for (int k = 0; k < 100; k++) {
-        double dh, h = fn->hd(fn->ctx, t, &dh);
+    int side = 0;
+    for (int k = 0; k < 100 && fabs(b - a) > 0.25 * eps; k++) {
+        double c = b - hb * (b - a) / (hb - ha);
+        if (!(c > fmin(a, b) && c < fmax(a, b)))
+            c = 0.5 * a + 0.5 * b;
+        double hc = fn->h(fn->ctx, c);
         st->evals++;
-        if (h == 0)
-            return t;
-        if ((h > 0) == (sa > 0))
-            a = t;
-        else
-            b = t;
-        double tn = t - h / dh;
-        if (!(tn > a && tn < b))
-            tn = 0.5 * a + 0.5 * b;
-        bool done = fabs(tn - t) <= 0.25 * eps || !(a < tn && tn < b);
-        t = tn;
-        if (done || b - a <= 0.5 * eps)
-            break;
+        if (hc == 0)
+            return c;
+        if ((hc > 0) != (hb > 0)) {
+            a = b, ha = hb;
+            side = 0;
+        } else if (++side > 1) {
+            ha *= 0.5;  /* the same end kept twice: halve its weight */
+        }
+        b = c, hb = hc;
     }
-    return t;
+    return 0.5 * a + 0.5 * b;
 }
 
 /* 1: one certified root in *r; 0: none; -1: undecided here. */
@@ -65,7 +63,7 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
         return 0;
     if (sa == 0 || sb == 0)
         return -1;
-    double t = newton_bracket(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), sa, eps, st);
+    double t = illinois(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), eps, st);
     double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
     if (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa)
         return -1;
@@ -81,7 +79,7 @@ int accel_leaf_solve(const rl_root_method *m, const rl_root_fn *fn, double a, do
     st->iv_evals++;
     if (rl_iv_is_empty(h) || !rl_iv_contains(h, 0))
         return 0;
-    if (max > 0 && fn->hd && !rl_iv_is_empty(d) && !rl_iv_contains(d, 0)) {
+    if (max > 0 && fn->h && !rl_iv_is_empty(d) && !rl_iv_contains(d, 0)) {
         double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
         int k = monotone_root(fn, a, b, eps, &roots[0], st);
         if (k >= 0)
