@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "rl_optics.h"
 #include "rl_rayio.h"
+#include "rays_batch.h"
 
 static void print_result(FILE *out, const rl_scene *s, rl_ray r, const rl_trace_opts *o, bool all,
                          rl_trace_stats *st)
@@ -113,28 +114,8 @@ int rl_cmd_rays(int argc, char **argv)
     setvbuf(stdout, obuf, _IOFBF, sizeof obuf);
     rl_trace_opts o = {a.solve, 0, !a.all};
     rl_trace_stats st = {0};
-    char *line = NULL;
-    size_t cap = 0;
-    long lineno = 0, rays = 0;
-    rc = CLI_EXIT_OK;
-    while (getline(&line, &cap, stdin) > 0) {
-        lineno++;
-        rl_ray r;
-        int col;
-        const char *why;
-        int k = rl_ray_parse_line(line, &r, &col, &why);
-        if (k == 0)
-            continue;
-        if (k < 0) { /* syntax, or a zero direction */
-            fflush(stdout);
-            fprintf(stderr, "<stdin>:%ld:%d: %s\n", lineno, col, why);
-            rc = CLI_EXIT_USAGE;
-            break;
-        }
-        print_result(stdout, s, r, &o, a.all, &st);
-        rays++;
-    }
-    free(line);
+    long rays = 0;
+    rc = rays_batch_run(s, &o, a.all, print_result, stdout, &st, &rays);  /* OpenMP, order kept */
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, "raylab rays: write error\n");
         rc = CLI_EXIT_USAGE;
