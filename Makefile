@@ -4,6 +4,9 @@
 #   make test         deps, then every cmocka test in tests/
 #   make test SANITIZE=1   the same under ASan + UBSan (build-san/)
 #   make validate     deps, then the main job over scenes/
+#   make validate SHARD=i/N   the i-th of N shares of the scenes (a job array);
+#                     make validate-merge SHARDS="report-shard-1-of-N ..." joins them;
+#                     make validate-shards checks 2 merged shards = one run
 #   make bench        benchmarks (not part of test)
 #   make docs         POV-Ray gallery in docs/gallery/
 #   make install PREFIX=/usr/local DESTDIR=
@@ -63,7 +66,7 @@ LIB   := $(BUILD)/libraylab.a
 TLIB  := $(BUILD)/libraylab_tools.a
 RAYLAB := $(BUILD)/raylab
 
-.PHONY: all test validate bench docs deps install clean baseline
+.PHONY: all test validate validate-merge validate-shards bench docs deps install clean baseline
 all: $(RAYLAB) $(LIB)
 
 $(BUILD)/%.o: %.c
@@ -100,7 +103,15 @@ test: deps
 	@RAYLAB=$(RAYLAB) sh tests/run.sh $(TEST_BIN)
 
 validate: deps $(RAYLAB)
-	@RAYLAB=$(RAYLAB) sh tests/validate.sh
+	@RAYLAB=$(RAYLAB) SHARD=$(SHARD) sh tests/validate.sh
+
+# Join the reports of `make validate SHARD=i/N` runs into report/.
+validate-merge: $(RAYLAB)
+	@RAYLAB=$(RAYLAB) sh tests/validate-merge.sh $(SHARDS)
+
+# Two shards merged must give the unsharded report (tests/validate-shards.sh).
+validate-shards: deps $(RAYLAB)
+	@RAYLAB=$(RAYLAB) sh tests/validate-shards.sh
 
 # Keep the last validation's results as the baseline the report compares with.
 baseline:

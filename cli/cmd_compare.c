@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "compare_merge.h"
 #include "rl_compare.h"
 
 static const char help[] =
@@ -13,7 +14,7 @@ static const char help[] =
     "                      [--expects] [--json FILE] [--out-dir DIR [--rel PREFIX]]\n"
     "                      [--xfail PASS:METRIC]...\n"
     "       raylab compare SCENE --needs\n"
-    "       raylab compare --report DIR [--baseline FILE] RESULTS.json...\n"
+    "       raylab compare --report DIR [--merge] [--baseline FILE] RESULTS.json...\n"
     "\n"
     "Compares POV-Ray's outputs for SCENE with the solver's own predictions:\n"
     "  probes      the probe pass's hits for the scene's rays, in order: hit/miss,\n"
@@ -44,7 +45,9 @@ static const char help[] =
     "  --xfail PASS:METRIC  that check is expected to fail: FAIL shows XFAIL and\n"
     "                     counts as a pass, PASS shows XPASS and counts as a failure\n"
     "  --report DIR       write DIR/results.json, summary.md, index.html from the\n"
-    "                     results files; --baseline: results.json of a former run\n"
+    "                     results files, in scene order; --baseline: results.json\n"
+    "                     of a former run; --merge: the results of the shards of\n"
+    "                     `make validate SHARD=i/N`, each scene in one shard only\n"
     "Exit 0 when every check passes, 1 on warnings only, 2 on any failure or bad\n"
     "usage or input.\n";
 
@@ -73,9 +76,12 @@ static int report(int argc, char **argv)
     const char *dir = NULL, *base = NULL;
     rl_cmp_result *all = NULL;
     int n = 0, rc = CLI_EXIT_OK;
+    bool merge = false;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--report") && i + 1 < argc)
             dir = argv[++i];
+        else if (!strcmp(argv[i], "--merge"))
+            merge = true;
         else if (!strcmp(argv[i], "--baseline") && i + 1 < argc)
             base = argv[++i];
         else if (argv[i][0] == '-') {
@@ -103,6 +109,8 @@ static int report(int argc, char **argv)
             free(rs);
         }
     }
+    if (!cli_results_order(all, n, merge))
+        rc = CLI_EXIT_USAGE;
     rl_cmp_result *bs = NULL;
     int nb = 0;
     if (dir && base) {
@@ -148,7 +156,7 @@ int rl_cmd_compare(int argc, char **argv)
             fputs(help, stdout);
             return CLI_EXIT_OK;
         }
-        if (!strcmp(a, "--report"))
+        if (!strcmp(a, "--report") || !strcmp(a, "--merge"))
             return report(argc, argv);
     }
     for (int i = 1; i < argc; i++) {

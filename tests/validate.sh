@@ -18,6 +18,16 @@ CACHE=${POV_CACHE:-.cache/pov}
 REPORT=${REPORT:-report}
 BASELINE=${BASELINE:-.cache/baseline.json}
 SCENES=${SCENES:-$(ls scenes/*.rl)}
+# SHARD=i/N (1 <= i <= N): the i-th of N shares of the sorted scenes, round
+# robin, so shards are deterministic and even; its report goes to
+# report-shard-i-of-N unless REPORT is set.  raylab compare --merge joins
+# them (tests/validate-merge.sh, docs/validate.md).
+if [ -n "${SHARD:-}" ]; then
+  SCENES=$(printf '%s\n' $SCENES | LC_ALL=C sort | awk -v s="$SHARD" 'BEGIN { split(s, a, "/");
+    if (!(a[1] >= 1 && a[1] <= a[2])) { print "bad SHARD " s > "/dev/stderr"; exit 1 } }
+    (NR - 1) % a[2] == a[1] - 1') || { echo "validate: SHARD is i/N with 1 <= i <= N" >&2; exit 1; }
+  [ "$REPORT" = report ] && REPORT="report-shard-$(echo "$SHARD" | sed 's|/|-of-|')"
+fi
 
 if [ "${1:-}" = "--baseline" ]; then
   [ -f "$REPORT/results.json" ] || { echo "baseline: no $REPORT/results.json; run make validate first" >&2; exit 1; }
