@@ -51,6 +51,8 @@
  *
  *   usage: bench_accuracy [N]    (N rays for 1.7 and 1.8, 4N for 1.9;
  *                                 default 3000)
+ *          bench_accuracy --sweep DIR [N]   time against error (acc_pareto.c;
+ *                                 N rays a surface, default 400)
  *   RAYLAB (binary, default build/raylab), RAYLAB_SEED (default: from the
  *   clock; always printed), RAYLAB_SCENES (default scenes); ACC_SHOW (how
  *   many failures to print per scene, default 8) and ACC_KIND (print only
@@ -64,6 +66,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -131,10 +134,18 @@ typedef struct cli_hit { bool hit; double t, p[3], n[3]; } cli_hit;
 
 static ray mkray(v3 q, v3 v, int kind) { return (ray){{q.x, q.y, q.z}, {v.x, v.y, v.z}, kind}; }
 
-/* Run `$RAYLAB rays SCENE` on the rays; fill out[] from its lines.  Returns
- * false (with a message) unless it printed exactly one valid line per ray and
+static double child_cpu(void)
+{
+    struct rusage u;
+    getrusage(RUSAGE_CHILDREN, &u);
+    return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
+
+/* Run `$RAYLAB rays SCENE ARGS` on the rays; fill out[] from its lines and
+ * *cpu (may be NULL) with the CPU seconds of the process.  Returns false
+ * (with a message) unless it printed exactly one valid line per ray and
  * exited 0. */
-static bool run_raylab(const char *scene, const ray *r, int n, cli_hit *out)
+static bool run_raylab_with(const char *scene, const char *args, const ray *r, int n, cli_hit *out, double *cpu)
 {
     const char *bin = getenv("RAYLAB");
     const char *tmp = getenv("TMPDIR");
@@ -154,8 +165,9 @@ static bool run_raylab(const char *scene, const ray *r, int n, cli_hit *out)
         remove(path);
         return false;
     }
-    snprintf(cmd, sizeof cmd, "'%s' rays '%s' < '%s'", bin && *bin ? bin : "build/raylab", scene,
+    snprintf(cmd, sizeof cmd, "'%s' rays '%s' %s < '%s'", bin && *bin ? bin : "build/raylab", scene, args,
              path);
+    double c0 = child_cpu();
     FILE *p = popen(cmd, "r");
     if (!p) {
         perror("bench_accuracy: popen");
@@ -200,12 +212,19 @@ static bool run_raylab(const char *scene, const ray *r, int n, cli_hit *out)
     }
     free(line);
     int st = pclose(p);
+    if (cpu)
+        *cpu = child_cpu() - c0;
     remove(path);
     if (st != 0 || k != n) {
         fprintf(stderr, "bench_accuracy: '%s' exited %d after %d of %d lines\n", cmd, st, k, n);
         return false;
     }
     return ok;
+}
+
+static bool run_raylab(const char *scene, const ray *r, int n, cli_hit *out)
+{
+    return run_raylab_with(scene, "", r, n, out, NULL);
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -1075,9 +1094,14 @@ static int check_numeric(const char *dir, int which, int n)
     return which == 2 ? 0 : fails;
 }
 
+/* The time-against-error sweep shares the references above, so it is one
+ * program with them. */
+#include "acc_pareto.c"
+
 int main(int argc, char **argv)
 {
-    int n = argc > 1 ? atoi(argv[1]) : 3000;
+    bool sweep = argc > 2 && !strcmp(argv[1], "--sweep");
+    int n = sweep ? (argc > 3 ? atoi(argv[3]) : 400) : argc > 1 ? atoi(argv[1]) : 3000;
     if (n < 2) {
         fprintf(stderr, "usage: bench_accuracy [rays]   (at least 2)\n");
         return 2;
@@ -1101,6 +1125,10 @@ int main(int argc, char **argv)
     printf("bench_accuracy: seed %llu (RAYLAB_SEED=%llu reproduces), long double %d bits, "
            "__float128 %d bits\n",
            (unsigned long long)seed, (unsigned long long)seed, LDBL_MANT_DIG, 113);
+    if (sweep) {
+        rng = seed;
+        return sweep_main(argv[2], dir, n);
+    }
     int fails = 0;
     rng = seed;
     fails += check_ellipsoid(dir, 4 * n);

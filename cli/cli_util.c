@@ -61,6 +61,17 @@ bool cli_solve_option(int argc, char **argv, int *i, rl_solve_opts *o, bool *ok)
             o->eps = v;
         return true;
     }
+    if (!strcmp(a, "--accel")) {  /* as a scene's `accel on|off`: for benchmarks */
+        if (!has_arg)
+            goto missing;
+        const char *w = argv[++*i];
+        o->accel = !strcmp(w, "on") ? 1 : !strcmp(w, "off") ? -1 : 0;
+        if (!o->accel) {
+            fprintf(stderr, "raylab: --accel is on or off\n");
+            *ok = false;
+        }
+        return true;
+    }
     if (!strcmp(a, "--stop")) {
         if (!has_arg)
             goto missing;

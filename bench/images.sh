@@ -1,0 +1,50 @@
+#!/bin/sh
+# Whole images, raylab render against POV-Ray's beauty pass of the same
+# scene, size and camera (shadows on), CPU seconds (user + sys, all threads)
+# of one run each; POV-Ray at accuracy 1e-3, 1e-6 and 1e-9 for the numeric
+# surfaces.  Writes OUT/images.csv: scene,size,program,setting,cpu_s,peak_kb
+#   RAYLAB=build/raylab sh bench/images.sh OUT
+# Example 1.8 is rendered at 160x120 (its POV-Ray render takes about a
+# minute there, so 640x480 would take a quarter of an hour per accuracy).
+# The raylab image is rendered with the structures on and off.
+set -u
+RAYLAB=${RAYLAB:-build/raylab}
+OUT=${1:-bench}
+mkdir -p "$OUT"
+csv="$OUT/images.csv"
+echo "scene,size,program,setting,cpu_s,peak_kb" > "$csv"
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/bench_images.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+
+# cpu CMD...: run it, print "user+sys peak_kb" (GNU time), else wall seconds.
+cpu() {
+  if [ -x /usr/bin/time ]; then
+    /usr/bin/time -f "%U %S %M" -o "$tmp/time" "$@" > "$tmp/log" 2>&1 || { echo "fail"; return; }
+    awk '{ printf "%.3f %d\n", $1 + $2, $3 }' "$tmp/time"
+  else
+    s=$(date +%s.%N); "$@" > "$tmp/log" 2>&1 || { echo "fail"; return; }
+    e=$(date +%s.%N); echo "$s $e" | awk '{ printf "%.3f 0\n", $2 - $1 }'
+  fi
+}
+
+for spec in example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics:640x480; do
+  name=${spec%%:*} size=${spec#*:} w=${spec#*:} h=${spec#*x}
+  w=${w%x*}
+  scene=scenes/$name.rl
+  [ -f "$scene" ] || continue
+  "$RAYLAB" povgen "$scene" --pass beauty --size "$size" -o "$tmp/in.pov" > /dev/null || continue
+  if grep -q "accuracy " "$tmp/in.pov"; then accs="0.001 0.000001 0.000000001"; else accs="closed"; fi
+  for a in $accs; do
+    if [ "$a" = closed ]; then cp "$tmp/in.pov" "$tmp/a.pov"
+    else sed "s/accuracy [0-9.e+-]*/accuracy $a/" "$tmp/in.pov" > "$tmp/a.pov"; fi
+    r=$(cd "$tmp" && cpu povray +Ia.pov +Oa.png -D -A +FN16 File_Gamma=1.0 -GA +W"$w" +H"$h")
+    echo "$name,$size,povray,accuracy $a,$(echo "$r" | tr ' ' ',')" >> "$csv"
+    echo "images: $name $size povray accuracy $a: $r"
+  done
+  for acc in on off; do
+    printf '%s\nsolver { accel %s }\n' "$(cat "$scene")" "$acc" > "$tmp/s.rl"
+    r=$(cpu "$RAYLAB" render "$tmp/s.rl" -o "$tmp/r.png" --width "$w" --height "$h" --quiet)
+    echo "$name,$size,raylab,accel $acc,$(echo "$r" | tr ' ' ',')" >> "$csv"
+    echo "images: $name $size raylab accel $acc: $r"
+  done
+done
