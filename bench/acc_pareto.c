@@ -6,7 +6,8 @@
  * same seeded rays: every method of `raylab rays` over its accuracy
  * settings (eps, dt, starts; the structures on and off), POV-Ray's trace()
  * on the first POV_RAYS of the same rays (the probe pass) at accuracy
- * 1e-3, 1e-6 and 1e-9 (a run longer than POV_TIMEOUT is left out), and
+ * 1e-3, 1e-6 and 1e-9 (a run longer than POV_TIMEOUT is left out, one
+ * longer than POV_SLOW is timed once), and
  * for the closed form a hand-written kernel in this process.  Time: CPU
  * seconds of the process (POV-Ray: user + sys of its children), median of
  * REPS_SWEEP runs, less the same program on one ray (start-up and parse),
@@ -17,7 +18,8 @@
  * line).
  */
 #define REPS_SWEEP 5
-#define POV_TIMEOUT 60   /* seconds a POV-Ray run may take */
+#define POV_TIMEOUT 30   /* seconds a POV-Ray run may take */
+#define POV_SLOW 5       /* CPU seconds beyond which a setting is timed once */
 #define POV_RAYS 100     /* POV-Ray traces the first POV_RAYS of the rays */
 #define MAXPTS 64
 
@@ -181,13 +183,19 @@ static void sweep_pov(const char *kind, const char *scene, double acc, const ray
     cli_hit *h = malloc(sizeof *h * (size_t)n), one;
     double t[REPS_SWEEP], t1[REPS_SWEEP];
     bool ok = true;
-    for (int k = 0; k < REPS_SWEEP && ok; k++)
+    int reps = REPS_SWEEP;
+    for (int k = 0; k < reps && ok; k++) {
         ok = pov_probe(scene, r, n, acc, h, &t[k]) && pov_probe(scene, r, 1, acc, &one, &t1[k]);
+        if (k == 0 && t[0] > POV_SLOW)
+            reps = 1;  /* a slow setting is timed once, and says so */
+    }
     char setting[48];
-    snprintf(setting, sizeof setting, acc > 0 ? "accuracy %g" : "closed form", acc);
+    if (acc > 0)
+        snprintf(setting, sizeof setting, "accuracy %g%s", acc, reps == 1 ? " (1 run)" : "");
+    else
+        snprintf(setting, sizeof setting, "closed form");
     if (ok)
-        add_point(kind, "povray", setting, 1e9 * fmax(median_of(t, REPS_SWEEP) - median_of(t1, REPS_SWEEP), 0) / n,
-                  e, h, n);
+        add_point(kind, "povray", setting, 1e9 * fmax(median_of(t, reps) - median_of(t1, reps), 0) / n, e, h, n);
     else
         printf("  %-10s povray   %s: POV-Ray failed or is not installed\n", kind, setting);
     free(h);
