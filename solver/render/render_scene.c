@@ -154,8 +154,22 @@ rl_vec3 rl_render_sky(rl_vec3 dir, int *cell)
     return rl_v3(c[0], c[1], c[2]);
 }
 
+/* The capped cylinder lies inside the sphere about its middle of radius
+ * len / 2 + r (its rims are sqrt(len^2 / 4 + r^2) from the middle): a line
+ * farther than that from the middle cannot meet it.  Every pixel tests
+ * every mark, so this cheap test was most of a closed-form scene's render. */
+static bool misses_sphere(const rl_render_mark *m, rl_ray r)
+{
+    rl_vec3 w = rl_v3_sub(rl_v3_scale(rl_v3_add(m->a, m->b), 0.5), r.q);
+    double R = (0.5 * rl_v3_len(rl_v3_sub(m->b, m->a)) + m->r) * (1 + 1e-6);
+    double wv = rl_v3_dot(w, r.v), vv = rl_v3_dot(r.v, r.v);
+    return vv > 0 && rl_v3_dot(w, w) - wv * (wv / vv) > R * R;
+}
+
 static bool cyl_hit(const rl_render_mark *m, rl_ray r, double tmin, double *best)
 {
+    if (misses_sphere(m, r))
+        return false;
     rl_vec3 ax = rl_v3_sub(m->b, m->a);
     double len = rl_v3_len(ax);
     rl_vec3 u = rl_v3_scale(ax, 1 / len), oc = rl_v3_sub(r.q, m->a);
