@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "surface_impl.h"
+#include "trace_box.h"
 
 static const rl_method *method_for(const rl_method *m, rl_family fam)
 {
@@ -93,7 +94,7 @@ bool rl_scene_first_hit_in(const rl_scene *s, rl_ray r, const rl_trace_opts *opt
     assert(s && hit);
     bool found = false;
     for (int k = 0; k < s->nobjects; k++) {
-        if (set && !set[k])
+        if ((set && !set[k]) || rl_trace_box_skip(&s->objects[k], r, opts ? opts->tmin : 0, found ? hit->t : INFINITY))
             continue;
         rl_hit h;
         if (object_first(s, k, r, opts, &h, st) && (!found || h.t < hit->t)) {
@@ -143,6 +144,8 @@ bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, do
     for (int k = 0; k < s->nobjects; k++) {
         const rl_object *o = &s->objects[k];
         rl_solve_opts cfg;
+        if (rl_trace_box_skip(o, r, tmin, tmax))
+            continue;
         rl_trace_resolve_opts(s, o, opts, &cfg);
         if (rl_surface_type_of(o->kind)->any_hit(o, r, &cfg, tmin, tmax, st))
             return true;
