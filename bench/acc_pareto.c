@@ -309,6 +309,7 @@ static void write_csv(const char *dir, int n)
 
 static int sweep_main(const char *out, const char *dir, int n)
 {
+    setvbuf(stdout, NULL, _IOLBF, 0);  /* progress, when make bench is watched */
     static const char *args17[] = {"", "--accel off", "--eps 1e-6", "--eps 1e-9",
                                    "--method march --dt 0.5 --eps 1e-9", "--method march --dt 0.1 --eps 1e-9",
                                    "--method march --dt 0.02 --eps 1e-12", "--method bisect --dt 0.1 --eps 1e-9"};

@@ -6,10 +6,12 @@
 #   RAYLAB=build/raylab sh bench/images.sh OUT
 # Example 1.8 is rendered at 160x120 (its POV-Ray render takes about a
 # minute there, so 640x480 would take a quarter of an hour per accuracy).
-# The raylab image is rendered with the structures on and off.
+# The raylab image is rendered with the structures on and off.  A render
+# that fails or outlasts POV_TIMEOUT is written as "fail".
 set -u
 RAYLAB=${RAYLAB:-build/raylab}
 OUT=${1:-bench}
+POV_TIMEOUT=${POV_TIMEOUT:-240}  # seconds a POV-Ray render may take ("fail" past it)
 mkdir -p "$OUT"
 csv="$OUT/images.csv"
 echo "scene,size,program,setting,cpu_s,peak_kb" > "$csv"
@@ -28,8 +30,8 @@ cpu() {
 }
 
 for spec in example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics:640x480; do
-  name=${spec%%:*} size=${spec#*:} w=${spec#*:} h=${spec#*x}
-  w=${w%x*}
+  name=${spec%%:*} size=${spec#*:}
+  w=${size%x*} h=${size#*x}
   scene=scenes/$name.rl
   [ -f "$scene" ] || continue
   "$RAYLAB" povgen "$scene" --pass beauty --size "$size" -o "$tmp/in.pov" > /dev/null || continue
@@ -37,7 +39,7 @@ for spec in example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics
   for a in $accs; do
     if [ "$a" = closed ]; then cp "$tmp/in.pov" "$tmp/a.pov"
     else sed "s/accuracy [0-9.e+-]*/accuracy $a/" "$tmp/in.pov" > "$tmp/a.pov"; fi
-    r=$(cd "$tmp" && cpu povray +Ia.pov +Oa.png -D -A +FN16 File_Gamma=1.0 -GA +W"$w" +H"$h")
+    r=$(cd "$tmp" && cpu timeout "$POV_TIMEOUT" povray +Ia.pov +Oa.png -D -A +FN16 File_Gamma=1.0 -GA +W"$w" +H"$h")
     echo "$name,$size,povray,accuracy $a,$(echo "$r" | tr ' ' ',')" >> "$csv"
     echo "images: $name $size povray accuracy $a: $r"
   done
