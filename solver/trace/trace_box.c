@@ -14,6 +14,10 @@
 bool rl_trace_box_skip(const rl_object *o, rl_ray r, double tmin, double tmax)
 {
     rl_vec3 lo, hi;
+    /* A parametric surface's own box is an interval enclosure over its
+     * domain, computed per call: dearer than the solve it would save. */
+    if (o->kind == RL_SURF_PARAMETRIC && !o->bounds.has_box)
+        return false;
     if (!rl_object_box(o, &lo, &hi))
         return false;
     double m = 1e-9 * (fabs(lo.x) + fabs(lo.y) + fabs(lo.z) + fabs(hi.x) + fabs(hi.y) + fabs(hi.z)) + 1e-300;
