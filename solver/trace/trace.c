@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "surface_impl.h"
+#include "trace_box.h"
 #include "trace_impl.h"
 
 static const rl_method *method_for(const rl_method *m, rl_family fam)
@@ -47,6 +48,7 @@ void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace
     c->nu = first_posi(u->nu, ob->nu, d->nu);
     c->nv = first_posi(u->nv, ob->nv, d->nv);
     c->stop = u->stop ? u->stop : d->stop;
+    c->accel = u->accel ? u->accel : ob->accel ? ob->accel : d->accel;
 }
 
 int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts *opts, rl_hit *hits,
@@ -81,6 +83,8 @@ bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, do
     for (int k = 0; k < s->nobjects; k++) {
         const rl_object *o = &s->objects[k];
         rl_solve_opts cfg;
+        if (rl_trace_box_skip(o, r, tmin, tmax))
+            continue;
         rl_trace_resolve_opts(s, o, opts, &cfg);
         if (rl_surface_type_of(o->kind)->any_hit(o, r, &cfg, tmin, tmax, st))
             return true;

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 
 #include "surface_impl.h"
+#include "trace_box.h"
 
 static bool valid(const rl_hit *h)
 {
@@ -63,7 +64,9 @@ static bool first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, co
     if (spans)
         spans->n = 0;
     for (int k = 0; k < s->nobjects; k++) {
-        if (set && !set[k])
+        /* an object whose box the ray meets only past the best hit so far
+         * cannot come first, nor hide a span before it */
+        if ((set && !set[k]) || rl_trace_box_skip(&s->objects[k], r, tmin, found ? hit->t : INFINITY))
             continue;
         int n = rl_object_line_hits(s, k, r, opts, buf, RL_MAX_HITS, st);
         for (int i = 0; i < n; i++) {
