@@ -32,6 +32,14 @@
 
 #define RL_NAME_MAX 64
 
+/* Resource caps, refused by the parser with a message (docs/scene-format.md):
+ * rays per scene (named and probes together: each is a POV-Ray trace() and
+ * a solver query in validate), and multi-start counts (each start is one
+ * Newton run per ray and object). */
+#define RL_MAX_RAYS 100000
+#define RL_MAX_STARTS_1D 10000
+#define RL_MAX_STARTS 1000000
+
 /* The kinds; what each one is (hits, bounds, residual, parameters) is its
  * entry in the surface table (rl_surface.h), one file per kind. */
 typedef enum rl_surface_kind {

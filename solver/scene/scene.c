@@ -47,13 +47,14 @@ rl_status rl_scene_load(const char *path, rl_scene **out, rl_diag *diag)
     buf[n] = 0;
     if (memchr(buf, 0, n)) {
         size_t at = (size_t)((char *)memchr(buf, 0, n) - buf);
-        int line = 1;
-        for (size_t i = 0; i < at; i++)
-            line += buf[i] == '\n';
+        int line = 1, col = 1;
+        for (size_t i = 0; i < at; i++, col++)
+            if (buf[i] == '\n')
+                line++, col = 0;
         free(buf);
         if (diag)
             diag->file = path;
-        rl_diag_set(diag, line, 1, "NUL byte in scene file");
+        rl_diag_set(diag, line, col, "NUL byte in scene file");
         return RL_ESYNTAX;
     }
     rl_status st = rl_scene_parse(buf, path, out, diag);

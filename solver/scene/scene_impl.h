@@ -36,8 +36,12 @@ typedef struct parser {
     rl_status status;
     char *pending;    /* text owned by nobody yet: freed on failure */
     obj_spec *spec;   /* likewise, the object block being read */
+    char defining[RL_NAME_MAX];   /* the constant being defined, or "" */
+    char key[24];     /* the key whose value is being read, named in messages
+                         about that value ("radius: '1e400' is not finite") */
 } parser;
 
+void lex_check_utf8(parser *p);        /* fails at the first byte not UTF-8, or a control */
 token lex_next(parser *p);
 token lex_peek(parser *p);
 bool lex_at_eol(parser *p);             /* nothing but blanks/comment left on this line */
@@ -53,6 +57,7 @@ __attribute__((noreturn, format(printf, 5, 6)))
 void parse_fail_status(parser *p, rl_status st, int line, int col, const char *fmt, ...);
 
 bool tok_is(token t, const char *word);
+void set_key(parser *p, const char *key, token t);  /* p->key = key, or t's text when key is NULL */
 void tok_name(parser *p, token t, char out[RL_NAME_MAX]);   /* checks identifier syntax */
 token expect_word(parser *p, const char *what);
 void expect_kind(parser *p, tk_kind k, const char *what);

@@ -3,6 +3,8 @@
  * file:line:col in the diagnostic; nothing is returned half-built. */
 #include <ctype.h>
 #include <stdarg.h>
+#include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -48,6 +50,42 @@ void *xrealloc(parser *p, void *ptr, size_t n, size_t size)
 static int col_of(parser *p, const char *s)
 {
     return (int)(s - p->line_start) + 1;
+}
+
+/* Length of the well-formed UTF-8 sequence at s (RFC 3629: no overlong
+ * forms, no surrogates, nothing past U+10FFFF), or 0. */
+static int utf8_len(const unsigned char *s)
+{
+    if (s[0] < 0x80)
+        return 1;
+    int n = s[0] >= 0xc2 && s[0] <= 0xdf ? 2 : s[0] >= 0xe0 && s[0] <= 0xef ? 3 : s[0] >= 0xf0 && s[0] <= 0xf4 ? 4 : 0;
+    for (int i = 1; i < n; i++)
+        if ((s[i] & 0xc0) != 0x80)
+            return 0;
+    if ((s[0] == 0xe0 && s[1] < 0xa0) || (s[0] == 0xed && s[1] > 0x9f) || (s[0] == 0xf0 && s[1] < 0x90) ||
+        (s[0] == 0xf4 && s[1] > 0x8f))
+        return 0;
+    return n;
+}
+
+/* The whole text first, so that comments and strings are checked too: a
+ * scene is UTF-8 text without control characters (but tab, CR, LF), and
+ * other bytes would reach messages, the report's HTML and the terminal. */
+void lex_check_utf8(parser *p)
+{
+    int line = 1;
+    const char *start = p->text;
+    for (const unsigned char *s = (const unsigned char *)p->text; *s;) {
+        int n = utf8_len(s);
+        if ((*s < 0x20 && *s != '\t' && *s != '\n' && *s != '\r') || *s == 0x7f)
+            parse_fail(p, line, (int)((const char *)s - start) + 1, "control character 0x%02x in scene text", *s);
+        if (n == 0)
+            parse_fail(p, line, (int)((const char *)s - start) + 1, "byte 0x%02x is not UTF-8 (a scene is UTF-8 text)",
+                       *s);
+        if (*s == '\n')
+            line++, start = (const char *)s + 1;
+        s += n;
+    }
 }
 
 static void skip_blanks(parser *p, bool newlines)
@@ -217,6 +255,12 @@ static rl_expr *parse_text_expr(parser *p, const char *text, int line, int col, 
     rl_status st = rl_expr_parse(text, &env, &e, &d);
     if (st != RL_OK) {
         int c = col + (d.col > 0 ? d.col - 1 : 0);
+        /* `const a = a + 1`: to the expression parser `a` is just unknown. */
+        char self[RL_NAME_MAX + 20];
+        snprintf(self, sizeof self, "unknown name '%s'", p->defining);
+        if (p->defining[0] && d.set && !strcmp(d.msg, self))
+            parse_fail_status(p, st, line, c, "constant '%s' refers to itself (a constant is made of earlier ones)",
+                              p->defining);
         parse_fail_status(p, st, line, c, "%s", d.set ? d.msg : rl_status_str(st));
     }
     return e;
@@ -235,24 +279,37 @@ double parse_number(parser *p)
     /* Plain numbers skip the expression parser (fast, and exact). */
     char *end;
     double v = strtod(buf, &end);
-    if (end != buf && *end == 0)
-        return v;
-    rl_expr *e = parse_text_expr(p, buf, t.line, t.col, NULL, 0);
-    bool ok = rl_expr_is_const(e, &v);
-    rl_expr_free(e);
-    if (!ok)
-        parse_fail(p, t.line, t.col, "expected a constant");
-    if (v != v)
-        parse_fail_status(p, RL_EINVAL, t.line, t.col, "the value is not a number");
+    if (!(end != buf && *end == 0)) {
+        rl_expr *e = parse_text_expr(p, buf, t.line, t.col, NULL, 0);
+        bool ok = rl_expr_is_const(e, &v);
+        rl_expr_free(e);
+        if (!ok)
+            parse_fail(p, t.line, t.col, "expected a constant");
+    }
+    /* strtod reads nan, inf and 1e400 (as infinity): none is a quantity,
+     * and a later test such as `radius > 0` would misname the fault. */
+    if (!isfinite(v))
+        parse_fail_status(p, RL_EINVAL, t.line, t.col, "%s%s'%s' is %s", p->key, p->key[0] ? ": " : "", buf,
+                          isnan(v) ? "not a number" : "not finite (beyond +-1.8e308)");
     return v;
+}
+
+void set_key(parser *p, const char *key, token t)
+{
+    if (key)
+        snprintf(p->key, sizeof p->key, "%s", key);
+    else
+        snprintf(p->key, sizeof p->key, "%.*s", (int)(t.len < sizeof p->key ? t.len : sizeof p->key - 1), t.s);
 }
 
 int parse_int(parser *p)
 {
     token t = lex_peek(p);
     double v = parse_number(p);
-    if (v != (double)(int)v)
-        parse_fail(p, t.line, t.col, "expected an integer");
+    /* The range test comes first: converting a double outside int is
+     * undefined behaviour (fuzzing found 1e41 here). */
+    if (!(v >= INT_MIN && v <= INT_MAX) || v != (double)(int)v)
+        parse_fail(p, t.line, t.col, "expected an integer (at most %d in size)", INT_MAX);
     return (int)v;
 }
 

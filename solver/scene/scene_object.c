@@ -155,6 +155,29 @@ static void quadric_transforms(parser *p, rl_quadric_geom *g, const quad_spec *q
         g->form = RL_QUAD_RAW;
 }
 
+/* Refused: coefficients that overflowed (huge sizes or scale factors make
+ * them infinite, and every solver step would then be NaN), and a quadric
+ * without an x, y or z term: `J = 0` is empty or all of space, no surface. */
+static void check_quadric(parser *p, const rl_object *o)
+{
+    const rl_quadric *Q = &o->quadric.Q;
+    double k[13] = {Q->b.x, Q->b.y, Q->b.z, Q->D};
+    bool any = false, finite = isfinite(Q->D);
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            k[4 + 3 * i + j] = Q->A[i][j];
+    for (int i = 0; i < 13; i++) {
+        finite = finite && isfinite(k[i]);
+        any = any || (i != 3 && k[i] != 0);
+    }
+    if (!finite)
+        parse_fail_status(p, RL_EINVAL, o->line, o->col, "quadric '%s': its coefficients overflow (a size or "
+                          "scale factor is too large)", o->name);
+    if (!any)
+        parse_fail_status(p, RL_EINVAL, o->line, o->col, "quadric '%s': every coefficient of x, y and z is zero "
+                          "(no surface; or scale factors so large that they underflow)", o->name);
+}
+
 static void build_quadric(parser *p, rl_object *o, const quad_spec *q)
 {
     rl_quadric_geom *g = &o->quadric;
@@ -198,6 +221,7 @@ static void build_quadric(parser *p, rl_object *o, const quad_spec *q)
         break;
     }
     quadric_transforms(p, g, q);
+    check_quadric(p, o);
 }
 
 static void build_plane(parser *p, rl_object *o, const plane_spec *s)
@@ -223,6 +247,10 @@ static void build_plane(parser *p, rl_object *o, const plane_spec *s)
         g->N = s->normal;
         g->form = RL_PLANE_NORMAL;
     }
+    /* V x W of huge vectors, or intercepts whose products overflow. */
+    if (!isfinite(g->N.x) || !isfinite(g->N.y) || !isfinite(g->N.z) || !isfinite(rl_v3_dot(g->N, g->p0)))
+        parse_fail_status(p, RL_EINVAL, o->line, o->col, "plane '%s': its normal or offset overflows (scale the "
+                          "vectors down)", o->name);
 }
 
 static void build_polygon(parser *p, rl_object *o, obj_spec *sp)
@@ -457,7 +485,7 @@ static void key_transform(parser *p, obj_spec *sp, token t)
     q->xline[q->nx] = t.line, q->xcol[q->nx] = t.col;
     rl_vec3 v = rl_v3(0, 0, 0);
     v.x = parse_number(p);
-    if (q->xkind[q->nx] == 's' && lex_at_eol(p))
+    if (q->xkind[q->nx] == 's' && (lex_at_eol(p) || lex_peek(p).kind == TK_RBRACE))
         v.y = v.z = v.x;
     else
         v.y = parse_number(p), v.z = parse_number(p);
@@ -499,11 +527,11 @@ static void key_solver(parser *p, obj_spec *sp, token t)
     if (tok_is(t, "accuracy")) {
         token at = lex_peek(p);
         o->pov.accuracy = parse_number(p);
-        positive(p, o->pov.accuracy, at, "must be positive");
+        positive(p, o->pov.accuracy, at, "accuracy must be positive");
     } else if (tok_is(t, "dt") || tok_is(t, "eps")) {
         token at = lex_peek(p);
         double v = parse_number(p);
-        positive(p, v, at, "must be positive");
+        positive(p, v, at, t.s[0] == 'd' ? "dt must be positive" : "eps must be positive");
         *(t.s[0] == 'd' ? &o->solve.dt : &o->solve.eps) = v;
     } else {
         parse_solve_option(p, t, &o->solve, NULL);
@@ -526,6 +554,7 @@ static const struct { const char *key; key_fn *fn; } keys[] = {
 
 static void parse_key(parser *p, obj_spec *sp, token t)
 {
+    set_key(p, NULL, t);
     const char *k = kind_of(t);
     if (k) {
         key_kind(p, sp, t, k);

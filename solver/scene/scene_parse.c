@@ -2,6 +2,7 @@
  * material, light, camera, object, ray, probes, expect, effect.  Every error
  * stops the parse with file:line:col; the half-built scene is freed, so the
  * caller gets either a whole scene or nothing. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,13 +19,14 @@ static void dup_check(parser *p, token t, const char *name, int found, const cha
 
 bool parse_solve_option(parser *p, token t, rl_solve_opts *o, rl_media *media)
 {
+    set_key(p, NULL, t);
     if (tok_is(t, "method")) {
         o->method = parse_method(p);
     } else if (tok_is(t, "dt") || tok_is(t, "eps") || (media && (tok_is(t, "n1") || tok_is(t, "n2")))) {
         token at = lex_peek(p);
         double v = parse_number(p);
         if (!(v > 0))
-            parse_fail_status(p, RL_EINVAL, at.line, at.col, "must be positive");
+            parse_fail_status(p, RL_EINVAL, at.line, at.col, "%.*s must be positive", (int)t.len, t.s);
         if (t.s[0] == 'd')
             o->dt = v;
         else if (t.s[0] == 'e')
@@ -44,6 +46,10 @@ bool parse_solve_option(parser *p, token t, rl_solve_opts *o, rl_media *media)
         o->nv = parse_int(p);
         if (o->nu < 1 || o->nv < 1)
             parse_fail_status(p, RL_EINVAL, t.line, t.col, "starts must be positive");
+        /* Every start is a Newton run on every ray: cap the work per query. */
+        if (o->nu > RL_MAX_STARTS_1D || o->nv > RL_MAX_STARTS_1D || (long)o->nu * o->nv > RL_MAX_STARTS)
+            parse_fail_status(p, RL_ELIMIT, t.line, t.col, "starts %d %d: at most %d each and %d in all (work per ray)",
+                              o->nu, o->nv, RL_MAX_STARTS_1D, RL_MAX_STARTS);
     } else {
         return false;
     }
@@ -62,7 +68,9 @@ static void parse_const(parser *p)
         if (!strcmp(p->scene->consts[i].name, name))
             parse_fail(p, t.line, t.col, "constant '%s' is defined twice", name);
     expect_kind(p, TK_EQUALS, "'='");
+    memcpy(p->defining, name, sizeof name);
     rl_expr *e = parse_expr_rest(p, NULL, 0);
+    p->defining[0] = 0;
     double v;
     bool ok = rl_expr_is_const(e, &v);
     rl_expr_free(e);
@@ -110,6 +118,7 @@ static void parse_material(parser *p)
         token t = lex_next(p);
         if (t.kind == TK_RBRACE)
             return;
+        set_key(p, NULL, t);
         if (tok_is(t, "color"))
             m->color = parse_vec(p);
         else if (tok_is(t, "diffuse"))
@@ -149,6 +158,7 @@ static void parse_light(parser *p)
         token t = lex_next(p);
         if (t.kind == TK_RBRACE)
             break;
+        set_key(p, NULL, t);
         if (tok_is(t, "point")) {
             l->pos = parse_vec(p), l->far = false, placed = true;
         } else if (tok_is(t, "far")) {
@@ -186,6 +196,7 @@ static void parse_camera(parser *p, token at)
         token t = lex_next(p);
         if (t.kind == TK_RBRACE)
             break;
+        set_key(p, NULL, t);
         if (tok_is(t, "position")) {
             c->pos = parse_vec(p), placed = true, far = false;
         } else if (tok_is(t, "far")) {
@@ -227,17 +238,33 @@ static void parse_camera(parser *p, token at)
     }
 }
 
+/* |v| overflows even when every component is finite (1e308 1e308 0). */
+static bool length_overflows(rl_vec3 v)
+{
+    double m = fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
+    return m > 0 && !isfinite(m * sqrt(rl_v3_len2(rl_v3_scale(v, 1 / m))));
+}
+
 static void add_ray(parser *p, const char *name, int line)
 {
+    if (p->scene->nrays == RL_MAX_RAYS)
+        parse_fail_status(p, RL_ELIMIT, line, 1, "more than %d rays (named and probes) in one scene", RL_MAX_RAYS);
     rl_ray_def *r = GROW(p, p->scene->rays, p->scene->nrays);
     if (name)
         snprintf(r->name, sizeof r->name, "%s", name);
     r->line = line;
+    set_key(p, "a ray's origin", (token){0});
     r->q = parse_vec(p);
     token at = lex_peek(p);
+    set_key(p, "a ray's direction", (token){0});
     r->v = parse_vec(p);
-    if (rl_v3_len2(r->v) == 0)
+    if (r->v.x == 0 && r->v.y == 0 && r->v.z == 0)
         parse_fail_status(p, RL_EINVAL, at.line, at.col, "a ray's direction must not be zero");
+    if (rl_v3_len2(r->v) == 0)
+        parse_fail_status(p, RL_EINVAL, at.line, at.col, "a ray's direction is too short: its length squared "
+                          "underflows (scale it up)");
+    if (length_overflows(r->v))
+        parse_fail_status(p, RL_EINVAL, at.line, at.col, "a ray's direction is too long: its length overflows");
 }
 
 static void parse_ray(parser *p)
@@ -407,6 +434,7 @@ static void effect_picture(parser *p, rl_effect *e)
 
 static void effect_key(parser *p, rl_effect *e, token t, bool *has_kind)
 {
+    set_key(p, NULL, t);
     if (tok_is(t, "kind")) {
         token k = expect_word(p, "shadow, mirror or refraction");
         int i = 0;
@@ -463,6 +491,7 @@ static void parse_effect(parser *p)
 
 static void parse_statement(parser *p, token t)
 {
+    set_key(p, "", t);
     if (tok_is(t, "const"))
         parse_const(p);
     else if (tok_is(t, "solver"))
@@ -521,8 +550,11 @@ rl_status rl_scene_parse(const char *text, const char *name, rl_scene **out, rl_
         rl_scene_free(s);
         return p.status ? p.status : RL_ESYNTAX;
     }
-    for (;;) {
+    lex_check_utf8(&p);
+    for (bool any = false;; any = true) {
         token t = lex_next(&p);
+        if (t.kind == TK_EOF && !any)
+            parse_fail(&p, t.line, t.col, "the scene is empty: no statement (docs/scene-format.md)");
         if (t.kind == TK_EOF)
             break;
         if (t.kind != TK_WORD)

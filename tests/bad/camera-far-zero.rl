@@ -1,0 +1,1 @@
+camera { far 0 0 0 }

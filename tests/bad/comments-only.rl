@@ -1,0 +1,3 @@
+# a scene with nothing in it
+
+   # still nothing

@@ -1,0 +1,1 @@
+const pi = 3

@@ -1,0 +1,1 @@
+solver { eps -1e-9 }

@@ -1,0 +1,1 @@
+light sun { far 0 0 0 }

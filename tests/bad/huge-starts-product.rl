@@ -1,0 +1,1 @@
+solver { starts 5000 5000 }

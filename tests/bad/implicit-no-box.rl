@@ -1,0 +1,1 @@
+object s { implicit x^2+y^2+z^2-1 }

@@ -1,0 +1,1 @@
+material glass { ior 1e400 }

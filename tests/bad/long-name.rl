@@ -1,0 +1,1 @@
+object nnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnnn { sphere center 0 0 0 radius 1 }

@@ -1,0 +1,2 @@
+# an overlong slash: À¯
+object s { sphere center 0 0 0 radius 1 }

@@ -1,0 +1,1 @@
+object p { plane intercepts 1 0 3 }

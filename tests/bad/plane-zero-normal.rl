@@ -1,0 +1,1 @@
+object p { plane point 0 0 0 normal 0 0 0 }

@@ -1,0 +1,1 @@
+object q { quadric coeffs 0 0 0 0 0 0 0 0 0 0 }

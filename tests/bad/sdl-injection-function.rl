@@ -1,0 +1,2 @@
+object s { implicit system("rm") + x
+  box -1 -1 -1 1 1 1 }

@@ -1,0 +1,1 @@
+material m"}#include"evil.inc { color 1 1 1 }

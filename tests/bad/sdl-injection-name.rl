@@ -1,0 +1,1 @@
+object s}#declare_X { sphere center 0 0 0 radius 1 }

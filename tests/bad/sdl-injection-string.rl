@@ -1,0 +1,3 @@
+object s { sphere center 0 0 0 radius 1 }
+ray r 0 0 -3 0 0 1
+expect r.t = 2 tol 1e-9 xfail "a" } #declare

@@ -1,0 +1,2 @@
+object s {
+  sphere center 0 0
