@@ -3,6 +3,7 @@
 #   make              library (build/libraylab.a) and CLI (build/raylab)
 #   make test         deps, then every cmocka test in tests/
 #   make test SANITIZE=1   the same under ASan + UBSan (build-san/)
+#   make fuzz         libFuzzer harnesses (clang, build-fuzz/), FUZZ_SECONDS each
 #   make validate     deps, then the main job over scenes/
 #   make bench        benchmarks (not part of test)
 #   make docs         POV-Ray gallery in docs/gallery/
@@ -19,7 +20,14 @@ PREFIX  ?= /usr/local
 DESTDIR ?=
 VERSION := 0.1.0
 
-ifeq ($(SANITIZE),1)
+ifeq ($(FUZZ),1)
+# libFuzzer: every object instrumented for coverage, ASan and UBSan; only the
+# harnesses link the fuzzer's main (tests/fuzz/).
+CC      := clang
+BUILD   ?= build-fuzz
+OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+LDSAN   := -fsanitize=address,undefined
+else ifeq ($(SANITIZE),1)
 BUILD   ?= build-san
 OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
 LDSAN   := -fsanitize=address,undefined
@@ -58,12 +66,16 @@ CLI_OBJ    := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_UTIL_OBJ := $(TEST_UTIL:%.c=$(BUILD)/%.o)
 TEST_BIN   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_BIN  := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+FUZZ_SRC   := $(wildcard tests/fuzz/fuzz_*.c)
+FUZZ_BIN   := $(patsubst tests/fuzz/fuzz_%.c,$(BUILD)/fuzz/fuzz_%,$(filter-out tests/fuzz/fuzz_targets.c,$(FUZZ_SRC)))
+FUZZ_TARGETS_OBJ := $(BUILD)/tests/fuzz/fuzz_targets.o
+FUZZ_SECONDS ?= 20
 
 LIB   := $(BUILD)/libraylab.a
 TLIB  := $(BUILD)/libraylab_tools.a
 RAYLAB := $(BUILD)/raylab
 
-.PHONY: all test validate bench docs deps install clean baseline
+.PHONY: all test validate bench docs deps install clean baseline fuzz fuzz-bins
 all: $(RAYLAB) $(LIB)
 
 $(BUILD)/%.o: %.c
@@ -83,6 +95,14 @@ $(RAYLAB): $(CLI_OBJ) $(TLIB) $(LIB)
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_UTIL_OBJ) $(TLIB) $(LIB)
 	$(CC) $(LDSAN) -o $@ $< $(TEST_UTIL_OBJ) $(TLIB) $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
+
+# The corpus replay feeds tests/fuzz/corpus/ to the fuzzers' entry points.
+$(BUILD)/tests/test_fuzz_replay: $(BUILD)/tests/test_fuzz_replay.o $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB)
+	$(CC) $(LDSAN) -o $@ $< $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB) $(LDLIBS)
+
+$(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB)
+	@mkdir -p $(dir $@)
+	$(CC) -fsanitize=fuzzer,address,undefined -o $@ $< $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB) $(LDLIBS)
 
 $(BUILD)/bench/%.o: bench/%.c
 	@mkdir -p $(dir $@)
@@ -106,6 +126,14 @@ validate: deps $(RAYLAB)
 baseline:
 	@sh tests/validate.sh --baseline
 
+# Each harness for FUZZ_SECONDS, one after the other (one core), from the corpus.
+fuzz:
+	@sh .ci/deps.sh fuzz
+	@$(MAKE) --no-print-directory FUZZ=1 fuzz-bins
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) sh tests/fuzz/run.sh build-fuzz/fuzz
+
+fuzz-bins: $(FUZZ_BIN)
+
 bench:
 	@sh .ci/deps.sh bench
 	@$(MAKE) --no-print-directory $(RAYLAB) $(BENCH_BIN)
@@ -124,6 +152,6 @@ install: $(RAYLAB) $(LIB)
 	  solver/raylab.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/raylab.pc
 
 clean:
-	rm -rf build build-san
+	rm -rf build build-san build-fuzz
 
--include $(SOLVER_OBJ:.o=.d) $(TOOLS_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d)
+-include $(SOLVER_OBJ:.o=.d) $(TOOLS_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d) $(FUZZ_TARGETS_OBJ:.o=.d)

@@ -1,6 +1,7 @@
 #!/bin/sh
 # Install what the build, the tests and validation need, from Debian only
-# (with the argument `bench`: what the benchmarks need too).
+# (with the argument `bench`: what the benchmarks need too; `fuzz`: clang
+# with its libFuzzer and sanitizer runtimes, for make fuzz).
 # As root: apt-get update once, then install what is missing.  Otherwise:
 # print the exact command and stop.
 set -e
@@ -12,6 +13,10 @@ command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 # `deps.sh bench`: also libmuparser, the anchor of the expression benchmark.
 if [ "${1:-}" = bench ]; then
   pkg-config --exists muparser 2>/dev/null || need="$need libmuparser-dev"
+fi
+# `deps.sh fuzz`: clang; Debian's clang package brings libFuzzer's runtime.
+if [ "${1:-}" = fuzz ]; then
+  command -v clang >/dev/null 2>&1 || need="$need clang"
 fi
 [ -z "$need" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then

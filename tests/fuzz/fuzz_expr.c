@@ -1,0 +1,9 @@
+/* fuzz_expr.c: libFuzzer harness for fz_expr (fuzz_targets.h); `make fuzz`. */
+#include "fuzz_targets.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t n)
+{
+    return fz_expr(data, n);
+}
