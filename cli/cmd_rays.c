@@ -4,6 +4,8 @@
  *   hits K OBJECT t x y z nx ny nz ...      (--all: every hit t >= 0, sorted)
  * Numbers %.17g, unit normal in the surface's own orientation (grad f or
  * p_u x p_v, as POV-Ray's trace() reports it: not flipped to face the ray). */
+#include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -111,6 +113,10 @@ int rl_cmd_rays(int argc, char **argv)
         return CLI_EXIT_USAGE;
     static char obuf[1 << 16];
     setvbuf(stdout, obuf, _IOFBF, sizeof obuf);
+    /* A reader that closed the pipe (`| head -1`) is an EPIPE write error,
+     * handled below: the run stops quietly instead of dying by SIGPIPE. */
+    signal(SIGPIPE, SIG_IGN);
+    int werr = 0;
     rl_trace_opts o = {a.solve, 0, !a.all};
     rl_trace_stats st = {0};
     char *line = NULL;
@@ -133,10 +139,16 @@ int rl_cmd_rays(int argc, char **argv)
         }
         print_result(stdout, s, r, &o, a.all, &st);
         rays++;
+        if (ferror(stdout)) {
+            werr = errno ? errno : EIO;
+            break;
+        }
     }
     free(line);
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "raylab rays: write error\n");
+    if (fflush(stdout) != 0 && !werr)
+        werr = errno ? errno : EIO;
+    if (werr && werr != EPIPE) {
+        fprintf(stderr, "raylab rays: write error: %s\n", strerror(werr));
         rc = CLI_EXIT_USAGE;
     }
     if (a.stats)

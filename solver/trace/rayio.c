@@ -1,5 +1,6 @@
 #include "rl_rayio.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 static int blank(char c)
@@ -36,9 +37,12 @@ int rl_ray_parse_line(const char *line, rl_ray *r, int *col, const char **why)
     }
     r->q = rl_v3(v[0], v[1], v[2]);
     r->v = rl_v3(v[3], v[4], v[5]);
-    if (rl_v3_len2(r->v) == 0) {
+    if (rl_v3_len2(r->v) == 0 || !isfinite(sqrt(rl_v3_len2(rl_v3_scale(r->v, 0x1p-600))) * 0x1p600)) {
+        /* |V|^2 under- or overflows: zero, too short or too long to trace */
         *col = 1;
-        *why = "the direction is zero";
+        *why = v[3] == 0 && v[4] == 0 && v[5] == 0 ? "the direction is zero"
+               : rl_v3_len2(r->v) == 0 ? "the direction is too short: its length squared underflows"
+                                       : "the direction is too long: its length overflows";
         return -2;
     }
     return 1;
