@@ -124,7 +124,7 @@ static int report(int argc, char **argv)
             rl_verdict v = RL_PASS;
             for (int i = 0; i < n; i++)
                 v = rl_verdict_worst(v, all[i].verdict);
-            rc = v == RL_FAIL ? 2 : v == RL_WARN ? 1 : 0;
+            rc = v >= RL_FAIL ? 2 : v == RL_WARN ? 1 : 0;
         }
     }
     for (int i = 0; i < n; i++)

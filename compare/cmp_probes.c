@@ -294,9 +294,14 @@ static rl_blame attribute(const rl_scene *s, int i, const ray_eval *ev, const rl
 rl_status rl_cmp_probes(const rl_scene *s, const rl_pov_hit *ph, int n, rl_cmp_result *r)
 {
     int nr = s->nrays;
-    if (n != nr)
-        rl_cmp_add_check(r, "probes", "ray count", fabs((double)(n - nr)), 0, 0, 0, 0,
-                         "%d lines for %d rays (must be equal)", n, nr);
+    if (n != nr) {
+        /* a truncated (or overlong) output is no evidence: ERROR, not FAIL */
+        rl_cmp_check *c = rl_cmp_add_check(r, "probes", "ray count", fabs((double)(n - nr)), 0, 0, 0, 0,
+                                           "%s, pass probes: POV-Ray wrote %d lines for %d rays (must be equal)",
+                                           r->scene, n, nr);
+        if (c)
+            c->verdict = RL_ERROR;
+    }
     int m = n < nr ? n : nr;
     double *ratio = calloc((size_t)m + 1, sizeof *ratio), *dist = calloc((size_t)m + 1, sizeof *dist);
     double *ang = calloc((size_t)m + 1, sizeof *ang), *aratio = calloc((size_t)m + 1, sizeof *aratio);

@@ -5,6 +5,7 @@
 #include "rl_compare.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -69,7 +70,7 @@ static void counts(const rl_cmp_result *r, int *np, int *nw, int *nf, int *nx, i
         rl_verdict v = rl_cmp_check_effective(c);
         *np += v == RL_PASS && !c->xfail;
         *nw += v == RL_WARN;
-        *nf += v == RL_FAIL;
+        *nf += v >= RL_FAIL;   /* an ERROR is a failure too; the verdict column says which */
         *nx += c->xfail && c->verdict == RL_FAIL;
         *nreg += c->regression;
     }
@@ -269,16 +270,27 @@ rl_status rl_cmp_report_write(const char *dir, rl_cmp_result *rs, int n, const r
 {
     if (base && nbase > 0)
         apply_baseline(rs, n, base, nbase);
-    char path[4096];
+    /* Each file is written whole under a temporary name, then all three are
+     * renamed: an interrupted or failed run leaves the former report (or
+     * none), never a truncated results.json for the baseline to copy. */
+    char path[3][4096], tmp[3][4112];
     const char *names[3] = {"results.json", "summary.md", "index.html"};
-    for (int k = 0; k < 3; k++) {
-        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
-        rl_status st = k == 0 ? write_json(path, rs, n) : k == 1 ? write_md(path, rs, n)
-                                                                 : write_html(path, rs, n, base && nbase > 0);
-        if (st != RL_OK) {
-            rl_diag_set(d, 0, 0, "%s: cannot write", path);
-            return st;
-        }
+    rl_status st = RL_OK;
+    int k = 0;
+    for (; k < 3 && st == RL_OK; k++) {
+        snprintf(path[k], sizeof path[k], "%s/%s", dir, names[k]);
+        snprintf(tmp[k], sizeof tmp[k], "%s.tmp", path[k]);
+        st = k == 0 ? write_json(tmp[k], rs, n) : k == 1 ? write_md(tmp[k], rs, n)
+                                                         : write_html(tmp[k], rs, n, base && nbase > 0);
+        if (st != RL_OK)
+            rl_diag_set(d, 0, 0, "%s: cannot write", path[k]);
     }
-    return RL_OK;
+    for (int i = 0; i < k && st == RL_OK; i++)
+        if (rename(tmp[i], path[i]) != 0) {
+            rl_diag_set(d, 0, 0, "%s: cannot rename into place", path[i]);
+            st = RL_EIO;
+        }
+    for (int i = 0; i < k && st != RL_OK; i++)
+        remove(tmp[i]);
+    return st;
 }

@@ -108,14 +108,14 @@ void rl_cmp_add_image(rl_cmp_result *r, const char *relpath)
 
 rl_verdict rl_cmp_check_effective(const rl_cmp_check *c)
 {
-    if (!c->xfail)
+    if (!c->xfail || c->verdict == RL_ERROR)
         return c->verdict;
     return c->verdict == RL_FAIL ? RL_PASS : RL_FAIL;
 }
 
 const char *rl_cmp_check_label(const rl_cmp_check *c)
 {
-    if (c->xfail)
+    if (c->xfail && c->verdict != RL_ERROR)
         return c->verdict == RL_FAIL ? "XFAIL" : "XPASS";
     return rl_verdict_str(c->verdict);
 }
@@ -131,7 +131,7 @@ rl_verdict rl_cmp_finish(rl_cmp_result *r)
 
 int rl_cmp_exit_code(const rl_cmp_result *r)
 {
-    return r->verdict == RL_FAIL ? 2 : r->verdict == RL_WARN ? 1 : 0;
+    return r->verdict >= RL_FAIL ? 2 : r->verdict == RL_WARN ? 1 : 0;
 }
 
 const char *rl_cmp_blame_str(rl_blame b)
@@ -314,7 +314,7 @@ static bool json_get_num(const char *line, const char *key, double *v)
 
 static rl_verdict verdict_parse(const char *s)
 {
-    return !strcmp(s, "PASS") ? RL_PASS : !strcmp(s, "WARN") ? RL_WARN : RL_FAIL;
+    return !strcmp(s, "PASS") ? RL_PASS : !strcmp(s, "WARN") ? RL_WARN : !strcmp(s, "ERROR") ? RL_ERROR : RL_FAIL;
 }
 
 rl_status rl_cmp_read_json(const char *path, rl_cmp_result **out, int *nout, rl_diag *d)

@@ -17,6 +17,46 @@ static bool file_exists(const char *p)
     return stat(p, &st) == 0;
 }
 
+/* POV-Ray's output for a pass is missing or unreadable: the check cannot be
+ * made, an ERROR naming the scene and the pass.  validate leaves the reason
+ * (exit status, signal, timeout, truncated or wrong-size output) in
+ * FILE.error next to the output it did not write. */
+static void pov_error(rl_cmp_result *r, const char *pass, const char *file, const char *what)
+{
+    char path[4200], why[300] = "";
+    snprintf(path, sizeof path, "%s.error", file);
+    FILE *f = fopen(path, "r");
+    if (f) {
+        if (!fgets(why, sizeof why, f))
+            why[0] = 0;
+        why[strcspn(why, "\n")] = 0;
+        fclose(f);
+    }
+    rl_cmp_check *c = rl_cmp_add_check(r, pass, "POV-Ray output", NAN, 0, 0, 0, 0, "%s, pass %s: %s%s%s", r->scene,
+                                       pass, why[0] ? why : what, why[0] ? "; " : "", why[0] ? what : "");
+    if (c)
+        c->verdict = RL_ERROR;
+}
+
+/* The pass's picture exists and reads as a PNG; otherwise its ERROR.  Read
+ * here, before the pass's own code, so that a failure there (writing the
+ * report's images, say) is never mistaken for POV-Ray's. */
+static bool pov_png_ok(rl_cmp_result *r, const char *pass, const char *file)
+{
+    int w, h;
+    unsigned short *rgb = NULL;
+    if (!file_exists(file)) {
+        pov_error(r, pass, file, "no picture from POV-Ray");
+        return false;
+    }
+    rl_diag d = {0};
+    bool ok = rl_image_read_rgb16(file, &w, &h, &rgb, &d) == RL_OK;
+    free(rgb);
+    if (!ok)
+        pov_error(r, pass, file, d.set ? d.msg : "not a PNG that can be read");
+    return ok;
+}
+
 /* The file of a pass: given with --image, else DIR/NAME.EXT when the scene
  * needs the pass and no explicit inputs were given; false: not compared. */
 static bool pass_file(const rl_scene *s, const rl_cmp_inputs *in, rl_pov_pass p, char *file, size_t n)
@@ -48,20 +88,20 @@ static rl_status probes_and_picture(const rl_scene *s, const rl_cmp_inputs *in, 
     if (probe) {
         rl_diag d = {0};
         if (rl_cmp_read_probes(probe, &ph, &nph, &d) != RL_OK)
-            rl_cmp_add_check(r, "probes", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : probe);
+            pov_error(r, "probes", probe, d.set ? d.msg : "cannot read");
         else
             st = rl_cmp_probes(s, ph, nph, r);
     }
     /* the picture of the scene, with the probe hits drawn over it */
     if (pass_file(s, in, RL_PASS_BEAUTY, file, sizeof file)) {
         rl_diag d = {0};
-        if (!file_exists(file))
-            rl_cmp_add_check(r, "beauty", "input", 1, 0, 0, 0, 0, "%s: missing", file);
-        else if (rl_cmp_beauty(s, file, ph, nph, in->out_dir, in->rel, r, &d) != RL_OK)
-            rl_cmp_add_check(r, "beauty", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
-        /* raylab render against the same picture (compare/cmp_render.c) */
-        if (file_exists(file) && rl_cmp_render(s, file, in->out_dir, in->rel, r, &d) != RL_OK)
-            rl_cmp_add_check(r, "render", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
+        if (pov_png_ok(r, "beauty", file)) {
+            if (rl_cmp_beauty(s, file, ph, nph, in->out_dir, in->rel, r, &d) != RL_OK)
+                rl_cmp_add_check(r, "beauty", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
+            /* raylab render against the same picture (compare/cmp_render.c) */
+            if (rl_cmp_render(s, file, in->out_dir, in->rel, r, &d) != RL_OK)
+                rl_cmp_add_check(r, "render", "input", 1, 0, 0, 0, 0, "%s", d.set ? d.msg : file);
+        }
     }
     free(ph);
     return st;
@@ -78,10 +118,8 @@ static void image_passes(const rl_scene *s, const rl_cmp_inputs *in, rl_cmp_resu
         char file[4096];
         if (!pass_file(s, in, p, file, sizeof file))
             continue;
-        if (!file_exists(file)) {
-            rl_cmp_add_check(r, pname, "input", 1, 0, 0, 0, 0, "%s: missing", file);
+        if (!pov_png_ok(r, pname, file))
             continue;
-        }
         if (p == RL_PASS_OBJECT)
             snprintf(obj_path, sizeof obj_path, "%s", file);
         rl_diag d = {0};

@@ -10,7 +10,7 @@
  *   rl_cmp_add_finding(r, pass, ray, px, py, blame, what, fmt..)
  *       append a disagreement with its attribution
  *   rl_cmp_finish(r)                    overall verdict: the worst check
- *   rl_cmp_exit_code(r)                 0 PASS, 1 WARN, 2 FAIL
+ *   rl_cmp_exit_code(r)                 0 PASS, 1 WARN, 2 FAIL or ERROR
  *   rl_cmp_print(out, r)                the text report compare prints
  *   rl_cmp_write_json(out, r)           one scene object, one check or
  *                                       finding per line (read back by

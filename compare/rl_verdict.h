@@ -1,4 +1,7 @@
-/* rl_verdict.h: PASS / WARN / FAIL against stated thresholds.
+/* rl_verdict.h: PASS / WARN / FAIL against stated thresholds, and ERROR
+ * when a check could not be made at all (POV-Ray failed, timed out or wrote
+ * a truncated or malformed output): worse than FAIL, never a pass, and not
+ * turned into one by an expected failure (xfail).
  *
  * Contract: two kinds of check.
  *  - A metric value against a warn and a fail limit (rl_limit).  For a
@@ -14,7 +17,7 @@
  *    counts as above every threshold.  Comparing no pixels at all gives WARN:
  *    an empty comparison is not evidence of agreement.
  *
- *   rl_verdict_str(v)                       "PASS", "WARN", "FAIL"
+ *   rl_verdict_str(v)                       "PASS", "WARN", "FAIL", "ERROR"
  *   rl_verdict_worst(a, b)                  the more severe of two verdicts
  *   rl_verdict_check_limit(lim, d)          RL_EINVAL if limits are NaN or
  *                                           warn is beyond fail
@@ -40,7 +43,8 @@
 typedef enum rl_verdict {
     RL_PASS = 0,
     RL_WARN = 1,
-    RL_FAIL = 2
+    RL_FAIL = 2,
+    RL_ERROR = 3    /* no evidence either way: the input to the check is missing */
 } rl_verdict;
 
 typedef struct rl_limit {

@@ -10,6 +10,7 @@ const char *rl_verdict_str(rl_verdict v)
     case RL_PASS: return "PASS";
     case RL_WARN: return "WARN";
     case RL_FAIL: return "FAIL";
+    case RL_ERROR: return "ERROR";
     }
     return "????";
 }

@@ -144,11 +144,12 @@ static void test_probes_doctored(void **state)
     ph[2].hit = false;
     assert_int_equal(run_probes(s, ph, &r), RL_FAIL);
     rl_cmp_result_free(&r);
-    /* a wrong line count */
+    /* a wrong line count (POV-Ray's output truncated): no evidence, ERROR */
     ph[2].hit = true;
     rl_cmp_result_init(&r, "t");
     assert_int_equal(rl_cmp_probes(s, ph, s->nrays - 1, &r), RL_OK);
-    assert_int_equal(rl_cmp_finish(&r), RL_FAIL);
+    assert_int_equal(rl_cmp_finish(&r), RL_ERROR);
+    assert_int_equal(rl_cmp_exit_code(&r), 2);
     rl_cmp_result_free(&r);
     free(ph);
     rl_scene_free(s);
@@ -371,6 +372,39 @@ static void test_xfail(void **state)
     rl_cmp_result_free(&r);
 }
 
+/* ERROR (POV-Ray gave nothing to compare): worse than FAIL, not turned into
+ * XFAIL by --xfail, exit 2, and it survives the results file. */
+static void test_error_verdict(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rl-test-compare-XXXXXX", path[600];
+    assert_non_null(mkdtemp(dir));
+    rl_cmp_result r;
+    rl_cmp_result_init(&r, "e");
+    rl_cmp_add_check(&r, "probes", "hit distance / tolerance", 2, 1, 1, 0, 0, "a FAIL");
+    rl_cmp_check *c = rl_cmp_add_check(&r, "beauty", "POV-Ray output", NAN, 0, 0, 0, 0, "no picture");
+    c->verdict = RL_ERROR;
+    c->xfail = true;
+    assert_int_equal(rl_cmp_finish(&r), RL_ERROR);
+    assert_string_equal(rl_cmp_check_label(c), "ERROR");
+    assert_int_equal(rl_cmp_exit_code(&r), 2);
+    assert_int_equal(rl_cmp_report_write(dir, &r, 1, NULL, 0, NULL), RL_OK);
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    rl_cmp_result *back;
+    int n;
+    assert_int_equal(rl_cmp_read_json(path, &back, &n, NULL), RL_OK);
+    assert_int_equal(back[0].verdict, RL_ERROR);
+    assert_int_equal(back[0].checks[1].verdict, RL_ERROR);
+    snprintf(path, sizeof path, "%s/results.json.tmp", dir);
+    assert_int_not_equal(access(path, F_OK), 0);   /* written under a temporary name, renamed */
+    rl_cmp_result_free(&back[0]);
+    free(back);
+    rl_cmp_result_free(&r);
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 static void test_json_and_baseline(void **state)
 {
     (void)state;
@@ -440,6 +474,7 @@ int main(void)
         cmocka_unit_test(test_probes_parametric_defects),
         cmocka_unit_test(test_shadow_mask),
         cmocka_unit_test(test_xfail),
+        cmocka_unit_test(test_error_verdict),
         cmocka_unit_test(test_json_and_baseline),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
