@@ -82,8 +82,13 @@ bool cli_solve_option(int argc, char **argv, int *i, rl_solve_opts *o, bool *ok)
         int n = sscanf(s, "%dx%d%c", &nu, &nv, &extra);
         if (n == 1)
             nv = nu;
-        if ((n != 1 && n != 2) || nu < 1 || nv < 1 || nu > 10000 || nv > 10000) {
+        if ((n != 1 && n != 2) || nu < 1 || nv < 1) {
             fprintf(stderr, "raylab: --starts takes N or NUxNV\n");
+            *ok = false;
+        } else if (nu > RL_MAX_STARTS_1D || nv > RL_MAX_STARTS_1D || (long)nu * nv > RL_MAX_STARTS) {
+            /* the scene format's cap (rl_scene.h): every start is a Newton run per ray */
+            fprintf(stderr, "raylab: --starts %dx%d: at most %d each and %d in all (work per ray)\n", nu, nv,
+                    RL_MAX_STARTS_1D, RL_MAX_STARTS);
             *ok = false;
         }
         o->nu = nu, o->nv = nv;

@@ -220,11 +220,23 @@ static void test_too_many_probes(void **state)
     assert_int_equal(bad_scene(path, expect), 0);
 }
 
+/* The command line meets the same work cap as the scene's `starts`. */
+static void test_cli_starts_cap(void **state)
+{
+    (void)state;
+    char got[1024];
+    long lines;
+    assert_int_equal(capture("rays scenes/example-1.8.rl --starts 10000x10000 < /dev/null", got, sizeof got, &lines), 2);
+    assert_string_equal(got, "raylab: --starts 10000x10000: at most 10000 each and 1000000 in all (work per ray)");
+    assert_int_equal(capture("rays scenes/example-1.8.rl --starts 1000x1000 < /dev/null", got, sizeof got, &lines), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_catalogue),
         cmocka_unit_test(test_too_many_probes),
+        cmocka_unit_test(test_cli_starts_cap),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
