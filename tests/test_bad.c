@@ -4,8 +4,8 @@
  * Each NAME.rl is a scene that must be refused: `raylab check NAME.rl`
  * exits 2 (not a crash, not a signal), writes nothing on stdout, and its
  * first line on stderr is exactly NAME.expect (`file:line:col: message`);
- * `raylab povgen -o` and `raylab effect --svg` on it exit 2 and leave no
- * output file behind.  Each NAME.rays is input for `raylab rays` on
+ * `raylab povgen -o`, `raylab effect --svg` and `raylab render -o` on it
+ * exit 2 and leave no output file behind.  Each NAME.rays is input for `raylab rays` on
  * scenes/example-1.9.rl: exit 2, the message of NAME.expect
  * (`<stdin>:line:col: message`), and one output line for every ray line
  * before the bad one (the run stops there).  A scene too large to keep in
@@ -104,8 +104,9 @@ static int bad_scene(const char *scene, const char *expect)
         printf("  %s: check exit %d, stderr \"%s\"\n    expected exit 2 and \"%s\"\n", scene, rc, got, want);
         bad = 1;
     }
-    const char *writers[] = {"povgen '%s' --pass beauty -o %s/out.pov", "effect shadow '%s' --svg %s/out.svg"};
-    for (int k = 0; k < 2; k++) {
+    const char *writers[] = {"povgen '%s' --pass beauty -o %s/out.pov", "effect shadow '%s' --svg %s/out.svg",
+                             "render '%s' --width 8 --height 6 -o %s/out.png"};
+    for (int k = 0; k < 3; k++) {
         char sub[1200];
         snprintf(sub, sizeof sub, writers[k], scene, files);
         snprintf(cmd, sizeof cmd, "%s %s > /dev/null 2>&1", raylab(), sub);

@@ -17,7 +17,7 @@ typedef struct target {
 } target;
 
 static const target targets[] = {
-    {"scene", fz_scene}, {"expr", fz_expr}, {"rays", fz_rays}, {"effect", fz_effect},
+    {"scene", fz_scene}, {"expr", fz_expr}, {"rays", fz_rays}, {"probes", fz_probes}, {"effect", fz_effect},
 };
 
 /* The whole file; NULL when it cannot be read. */

@@ -1,10 +1,12 @@
 /* fuzz_targets.c: see fuzz_targets.h. */
 #include "fuzz_targets.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "rl_compare.h"
 #include "rl_effect_eval.h"
 #include "rl_expr.h"
 #include "rl_rayio.h"
@@ -96,6 +98,25 @@ static void rays_text(char *t)
 int fz_rays(const uint8_t *data, size_t n)
 {
     return on_text(data, n, rays_text);
+}
+
+static void probes_text(char *t)
+{
+    for (char *line = t, *next; line; line = next) {
+        next = strchr(line, '\n');
+        if (next)
+            *next++ = 0;
+        rl_pov_hit h;
+        if (rl_cmp_parse_probe_line(line, &h) && h.hit &&
+            !(isfinite(h.p.x) && isfinite(h.p.y) && isfinite(h.p.z) && isfinite(h.n.x) && isfinite(h.n.y) &&
+              isfinite(h.n.z)))
+            abort();   /* compare would then judge NaN distances */
+    }
+}
+
+int fz_probes(const uint8_t *data, size_t n)
+{
+    return on_text(data, n, probes_text);
 }
 
 static void effect_text(char *t)

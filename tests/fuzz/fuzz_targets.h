@@ -10,6 +10,9 @@
  *                        which must be as long as rl_expr_print_pov says
  *   fz_rays(data, n)     rl_ray_parse_line on every line of the bytes; an
  *                        error must say why and point into its line
+ *   fz_probes(data, n)   rl_cmp_parse_probe_line (POV-Ray's probe output, as
+ *                        compare reads it) on every line; a hit it accepts
+ *                        must be finite
  *   fz_effect(data, n)   rl_scene_parse, then every run of every effect
  *                        (rl_fx_run_eval with the scene's own per_edge) and
  *                        its SVG, as `raylab effect` does
@@ -26,6 +29,7 @@
 int fz_scene(const uint8_t *data, size_t n);
 int fz_expr(const uint8_t *data, size_t n);
 int fz_rays(const uint8_t *data, size_t n);
+int fz_probes(const uint8_t *data, size_t n);
 int fz_effect(const uint8_t *data, size_t n);
 
 #endif
