@@ -372,12 +372,36 @@ static void test_xfail(void **state)
     rl_cmp_result_free(&r);
 }
 
+/* r written as a report in dir and read back from its results.json. */
+static rl_cmp_result *round_trip(const char *dir, rl_cmp_result *r, int *n)
+{
+    char path[600];
+    rl_cmp_result *back = NULL;
+    assert_int_equal(rl_cmp_report_write(dir, r, 1, NULL, 0, NULL), RL_OK);
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    assert_int_equal(rl_cmp_read_json(path, &back, n, NULL), RL_OK);
+    snprintf(path, sizeof path, "%s/results.json.tmp", dir);
+    assert_int_not_equal(access(path, F_OK), 0);   /* written under a temporary name, renamed */
+    return back;
+}
+
+/* Free both results and remove dir. */
+static void done(const char *dir, rl_cmp_result *r, rl_cmp_result *back)
+{
+    rl_cmp_result_free(&back[0]);
+    free(back);
+    rl_cmp_result_free(r);
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* ERROR (POV-Ray gave nothing to compare): worse than FAIL, not turned into
  * XFAIL by --xfail, exit 2, and it survives the results file. */
 static void test_error_verdict(void **state)
 {
     (void)state;
-    char dir[] = "/tmp/rl-test-compare-XXXXXX", path[600];
+    char dir[] = "/tmp/rl-test-compare-XXXXXX";
     assert_non_null(mkdtemp(dir));
     rl_cmp_result r;
     rl_cmp_result_init(&r, "e");
@@ -388,21 +412,11 @@ static void test_error_verdict(void **state)
     assert_int_equal(rl_cmp_finish(&r), RL_ERROR);
     assert_string_equal(rl_cmp_check_label(c), "ERROR");
     assert_int_equal(rl_cmp_exit_code(&r), 2);
-    assert_int_equal(rl_cmp_report_write(dir, &r, 1, NULL, 0, NULL), RL_OK);
-    snprintf(path, sizeof path, "%s/results.json", dir);
-    rl_cmp_result *back;
     int n;
-    assert_int_equal(rl_cmp_read_json(path, &back, &n, NULL), RL_OK);
+    rl_cmp_result *back = round_trip(dir, &r, &n);
     assert_int_equal(back[0].verdict, RL_ERROR);
     assert_int_equal(back[0].checks[1].verdict, RL_ERROR);
-    snprintf(path, sizeof path, "%s/results.json.tmp", dir);
-    assert_int_not_equal(access(path, F_OK), 0);   /* written under a temporary name, renamed */
-    rl_cmp_result_free(&back[0]);
-    free(back);
-    rl_cmp_result_free(&r);
-    char cmd[700];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(system(cmd), 0);
+    done(dir, &r, back);
 }
 
 static void test_json_and_baseline(void **state)
@@ -418,11 +432,8 @@ static void test_json_and_baseline(void **state)
     rl_cmp_add_finding(&r, "probes", 3, -1, -1, RL_BLAME_POVRAY, "skipped the first hit", "t=1.8");
     rl_cmp_add_image(&r, "img/a.png");
     rl_cmp_finish(&r);
-    assert_int_equal(rl_cmp_report_write(dir, &r, 1, NULL, 0, NULL), RL_OK);
-    snprintf(path, sizeof path, "%s/results.json", dir);
-    rl_cmp_result *back;
     int n;
-    assert_int_equal(rl_cmp_read_json(path, &back, &n, NULL), RL_OK);
+    rl_cmp_result *back = round_trip(dir, &r, &n);
     assert_int_equal(n, 1);
     assert_string_equal(back[0].scene, "scene \"one\"");
     assert_int_equal(back[0].nchecks, 3);
@@ -453,12 +464,7 @@ static void test_json_and_baseline(void **state)
     assert_non_null(strstr(buf, "REGRESSION"));
     assert_non_null(strstr(buf, "&lt;html&gt;"));
     assert_null(strstr(buf, "<html> &"));
-    rl_cmp_result_free(&back[0]);
-    free(back);
-    rl_cmp_result_free(&r);
-    char cmd[700];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(system(cmd), 0);
+    done(dir, &r, back);
 }
 
 int main(void)

@@ -80,19 +80,30 @@ int fz_expr(const uint8_t *data, size_t n)
     return on_text(data, n, expr_text);
 }
 
-static void rays_text(char *t)
+/* fn on each line of t, its newline replaced by a NUL. */
+static void each_line(char *t, void (*fn)(const char *line))
 {
     for (char *line = t, *next; line; line = next) {
         next = strchr(line, '\n');
         if (next)
             *next++ = 0;
-        rl_ray r;
-        int col = 0;
-        const char *why = NULL;
-        int k = rl_ray_parse_line(line, &r, &col, &why);
-        if (k < 0 && (!why || col < 1 || (size_t)col > strlen(line) + 1))
-            abort();   /* an error must say why and point into the line */
+        fn(line);
     }
+}
+
+static void ray_line(const char *line)
+{
+    rl_ray r;
+    int col = 0;
+    const char *why = NULL;
+    int k = rl_ray_parse_line(line, &r, &col, &why);
+    if (k < 0 && (!why || col < 1 || (size_t)col > strlen(line) + 1))
+        abort();   /* an error must say why and point into the line */
+}
+
+static void rays_text(char *t)
+{
+    each_line(t, ray_line);
 }
 
 int fz_rays(const uint8_t *data, size_t n)
@@ -100,18 +111,18 @@ int fz_rays(const uint8_t *data, size_t n)
     return on_text(data, n, rays_text);
 }
 
+static void probe_line(const char *line)
+{
+    rl_pov_hit h;
+    if (rl_cmp_parse_probe_line(line, &h) && h.hit &&
+        !(isfinite(h.p.x) && isfinite(h.p.y) && isfinite(h.p.z) && isfinite(h.n.x) && isfinite(h.n.y) &&
+          isfinite(h.n.z)))
+        abort();   /* compare would then judge NaN distances */
+}
+
 static void probes_text(char *t)
 {
-    for (char *line = t, *next; line; line = next) {
-        next = strchr(line, '\n');
-        if (next)
-            *next++ = 0;
-        rl_pov_hit h;
-        if (rl_cmp_parse_probe_line(line, &h) && h.hit &&
-            !(isfinite(h.p.x) && isfinite(h.p.y) && isfinite(h.p.z) && isfinite(h.n.x) && isfinite(h.n.y) &&
-              isfinite(h.n.z)))
-            abort();   /* compare would then judge NaN distances */
-    }
+    each_line(t, probe_line);
 }
 
 int fz_probes(const uint8_t *data, size_t n)
