@@ -67,6 +67,9 @@ rl_vec3 parse_vec(parser *p);
 const rl_method *parse_method(parser *p);              /* a method name, into rl_methods */
 rl_expr *parse_expr_rest(parser *p, const char *const *vars, int nvars);
 void *xrealloc(parser *p, void *ptr, size_t n, size_t size);
+/* Room for element n of an array grown only by xgrow, one element at a time
+ * from NULL and 0 (the capacity is implied: the next power of two). */
+void *xgrow(parser *p, void *ptr, size_t n, size_t size);
 
 /* One option of a `solver { }` block or an expect's `with` list; false if
  * `t` is not an option word.  media may be NULL (no n1, n2 there). */

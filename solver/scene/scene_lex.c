@@ -47,6 +47,16 @@ void *xrealloc(parser *p, void *ptr, size_t n, size_t size)
     return q;
 }
 
+void *xgrow(parser *p, void *ptr, size_t n, size_t size)
+{
+    /* Capacity doubles at each power of two: n + 1 slots one at a time
+     * cost O(n), where a realloc per element copied O(n^2) bytes (100000
+     * probe rays took minutes under ASan, whose realloc always moves). */
+    if (n != 0 && (n & (n - 1)) != 0)
+        return ptr;
+    return xrealloc(p, ptr, n ? 2 * n : 1, size);
+}
+
 static int col_of(parser *p, const char *s)
 {
     return (int)(s - p->line_start) + 1;

@@ -49,7 +49,7 @@ struct obj_spec {
 static void add_vertex(parser *p, obj_spec *sp, rl_vec3 v)
 {
     rl_mesh_geom *m = &sp->mesh;
-    m->verts = xrealloc(p, m->verts, (size_t)m->nverts + 1, sizeof *m->verts);
+    m->verts = xgrow(p, m->verts, (size_t)m->nverts, sizeof *m->verts);
     m->verts[m->nverts++] = v;
 }
 
@@ -64,13 +64,13 @@ static void add_face(parser *p, obj_spec *sp, token at)
         int k = parse_int(p);
         if (k < 1)
             parse_fail(p, t.line, t.col, "vertex numbers start at 1");
-        m->face_idx = xrealloc(p, m->face_idx, (size_t)start + len + 1, sizeof *m->face_idx);
+        m->face_idx = xgrow(p, m->face_idx, (size_t)start + len, sizeof *m->face_idx);
         m->face_idx[start + len++] = k - 1;
     }
     if (len < 3)
         parse_fail(p, at.line, at.col, "a face needs at least 3 vertices");
-    m->face_start = xrealloc(p, m->face_start, (size_t)m->nfaces + 1, sizeof *m->face_start);
-    m->face_len = xrealloc(p, m->face_len, (size_t)m->nfaces + 1, sizeof *m->face_len);
+    m->face_start = xgrow(p, m->face_start, (size_t)m->nfaces, sizeof *m->face_start);
+    m->face_len = xgrow(p, m->face_len, (size_t)m->nfaces, sizeof *m->face_len);
     m->face_start[m->nfaces] = start;
     m->face_len[m->nfaces++] = len;
 }

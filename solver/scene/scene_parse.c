@@ -9,7 +9,7 @@
 
 #include "scene_impl.h"
 
-#define GROW(p, arr, n) ((arr) = xrealloc((p), (arr), (size_t)(n) + 1, sizeof *(arr)), memset(&(arr)[n], 0, sizeof *(arr)), &(arr)[(n)++])
+#define GROW(p, arr, n) ((arr) = xgrow((p), (arr), (size_t)(n), sizeof *(arr)), memset(&(arr)[n], 0, sizeof *(arr)), &(arr)[(n)++])
 
 static void dup_check(parser *p, token t, const char *name, int found, const char *what)
 {
@@ -77,7 +77,7 @@ static void parse_const(parser *p)
     if (!ok)
         parse_fail(p, t.line, t.col, "constant '%s' is not constant", name);
     rl_scene *s = p->scene;
-    s->consts = xrealloc(p, s->consts, (size_t)s->nconsts + 1, sizeof *s->consts);
+    s->consts = xgrow(p, s->consts, (size_t)s->nconsts, sizeof *s->consts);
     memcpy(s->consts[s->nconsts].name, name, sizeof name);
     s->consts[s->nconsts++].value = v;
 }
