@@ -134,6 +134,9 @@ fuzz:
 
 fuzz-bins: $(FUZZ_BIN)
 
+# keep the harness objects between runs (make would delete them as intermediates)
+.SECONDARY: $(patsubst $(BUILD)/fuzz/%,$(BUILD)/tests/fuzz/%.o,$(FUZZ_BIN))
+
 bench:
 	@sh .ci/deps.sh bench
 	@$(MAKE) --no-print-directory $(RAYLAB) $(BENCH_BIN)
