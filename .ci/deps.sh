@@ -6,7 +6,14 @@
 # print the exact command and stop.
 set -e
 need=""
-command -v povray >/dev/null 2>&1 || need="$need povray"
+if ! command -v povray >/dev/null 2>&1; then
+  # installed but off PATH: apt-get cannot help, say so
+  if command -v dpkg >/dev/null 2>&1 && dpkg -s povray >/dev/null 2>&1; then
+    echo "deps: the povray package is installed, but no 'povray' command is on PATH ($PATH)" >&2
+    exit 1
+  fi
+  need="$need povray"
+fi
 pkg-config --exists libpng 2>/dev/null || need="$need libpng-dev"
 pkg-config --exists cmocka 2>/dev/null || need="$need libcmocka-dev"
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
