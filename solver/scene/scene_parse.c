@@ -11,6 +11,13 @@
 
 #define GROW(p, arr, n) ((arr) = xgrow((p), (arr), (size_t)(n), sizeof *(arr)), memset(&(arr)[n], 0, sizeof *(arr)), &(arr)[(n)++])
 
+/* |v| overflows even when every component is finite (1e308 1e308 0). */
+static bool length_overflows(rl_vec3 v)
+{
+    double m = fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
+    return m > 0 && !isfinite(m * sqrt(rl_v3_len2(rl_v3_scale(v, 1 / m))));
+}
+
 static void dup_check(parser *p, token t, const char *name, int found, const char *what)
 {
     if (found >= 0)
@@ -164,8 +171,9 @@ static void parse_light(parser *p)
         } else if (tok_is(t, "far")) {
             /* The book's far light L: rays travel along -L. */
             rl_vec3 L = parse_vec(p);
-            if (rl_v3_len2(L) == 0)
-                parse_fail_status(p, RL_EINVAL, t.line, t.col, "a far light needs a nonzero direction");
+            if (rl_v3_len2(L) == 0 || length_overflows(L))
+                parse_fail_status(p, RL_EINVAL, t.line, t.col, "a far light needs a nonzero direction whose "
+                                  "length does not overflow");
             l->pos = rl_v3_scale(L, -1), l->far = true, placed = true;
         } else if (tok_is(t, "color")) {
             l->color = parse_vec(p);
@@ -236,13 +244,12 @@ static void parse_camera(parser *p, token at)
         if (c->width == 0)
             c->width = 10;
     }
-}
-
-/* |v| overflows even when every component is finite (1e308 1e308 0). */
-static bool length_overflows(rl_vec3 v)
-{
-    double m = fmax(fabs(v.x), fmax(fabs(v.y), fabs(v.z)));
-    return m > 0 && !isfinite(m * sqrt(rl_v3_len2(rl_v3_scale(v, 1 / m))));
+    /* Refused here, not later by each command that needs the view. */
+    rl_view v;
+    if (rl_camera_view(c, 0, 0, 0, &v) != RL_OK || !isfinite(rl_v3_len2(v.direction)) ||
+        !isfinite(rl_v3_len2(v.right)) || !isfinite(rl_v3_len2(v.up)) || !isfinite(rl_v3_len2(v.location)))
+        parse_fail_status(p, RL_EINVAL, at.line, at.col, "the camera is degenerate: look_at at its position, up "
+                          "along the view, or a length that overflows");
 }
 
 static void add_ray(parser *p, const char *name, int line)

@@ -1,0 +1,1 @@
+camera { position 1 2 3 look_at 1 2 3 }

@@ -1,0 +1,1 @@
+camera { position 0 5 0 look_at 0 0 0 up 0 1 0 }
