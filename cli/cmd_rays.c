@@ -4,6 +4,8 @@
  *   hits K OBJECT t x y z nx ny nz ...      (--all: every hit t >= 0, sorted)
  * Numbers %.17g, unit normal in the surface's own orientation (grad f or
  * p_u x p_v, as POV-Ray's trace() reports it: not flipped to face the ray). */
+#include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -120,10 +122,20 @@ int rl_cmd_rays(int argc, char **argv)
     setvbuf(stdout, obuf, _IOFBF, sizeof obuf);
     rl_trace_opts o = {a.solve, 0, !a.all};
     rl_trace_stats st = {0};
+    /* A reader that closed the pipe (`| head -1`) is an EPIPE write error:
+     * the run stops quietly (exit 0) instead of dying by SIGPIPE; any other
+     * write error is reported, exit 2. */
+    signal(SIGPIPE, SIG_IGN);
     long rays = 0;
+    errno = 0;
     rc = rays_batch_run(s, &o, a.all, print_result, stdout, &st, &rays);  /* OpenMP, order kept */
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "raylab rays: write error\n");
+    int werr = ferror(stdout) ? (errno ? errno : EIO) : 0;
+    if (!werr && fflush(stdout) != 0)
+        werr = errno ? errno : EIO;
+    if (werr == EPIPE)
+        rc = CLI_EXIT_OK;
+    else if (werr) {
+        fprintf(stderr, "raylab rays: write error: %s\n", strerror(werr));
         rc = CLI_EXIT_USAGE;
     }
     if (a.stats)

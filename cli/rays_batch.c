@@ -91,7 +91,8 @@ static bool run_batch(run *u, batch *b)
     while (n < b->n && b->code[n] >= 0)
         n++;
     bool ok = trace_batch(u, b, n);
-    fflush(u->out);
+    if (fflush(u->out) != 0 || ferror(u->out))
+        return false;   /* a write error: the caller reports it (or not: a closed pipe) */
     if (!ok) {
         fprintf(stderr, "raylab rays: out of memory\n");
         return false;

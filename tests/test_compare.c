@@ -144,11 +144,12 @@ static void test_probes_doctored(void **state)
     ph[2].hit = false;
     assert_int_equal(run_probes(s, ph, &r), RL_FAIL);
     rl_cmp_result_free(&r);
-    /* a wrong line count */
+    /* a wrong line count (POV-Ray's output truncated): no evidence, ERROR */
     ph[2].hit = true;
     rl_cmp_result_init(&r, "t");
     assert_int_equal(rl_cmp_probes(s, ph, s->nrays - 1, &r), RL_OK);
-    assert_int_equal(rl_cmp_finish(&r), RL_FAIL);
+    assert_int_equal(rl_cmp_finish(&r), RL_ERROR);
+    assert_int_equal(rl_cmp_exit_code(&r), 2);
     rl_cmp_result_free(&r);
     free(ph);
     rl_scene_free(s);
@@ -371,6 +372,53 @@ static void test_xfail(void **state)
     rl_cmp_result_free(&r);
 }
 
+/* r written as a report in dir and read back from its results.json. */
+static rl_cmp_result *round_trip(const char *dir, rl_cmp_result *r, int *n)
+{
+    char path[600];
+    rl_cmp_result *back = NULL;
+    assert_int_equal(rl_cmp_report_write(dir, r, 1, NULL, 0, NULL), RL_OK);
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    assert_int_equal(rl_cmp_read_json(path, &back, n, NULL), RL_OK);
+    snprintf(path, sizeof path, "%s/results.json.tmp", dir);
+    assert_int_not_equal(access(path, F_OK), 0);   /* written under a temporary name, renamed */
+    return back;
+}
+
+/* Free both results and remove dir. */
+static void done(const char *dir, rl_cmp_result *r, rl_cmp_result *back)
+{
+    rl_cmp_result_free(&back[0]);
+    free(back);
+    rl_cmp_result_free(r);
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* ERROR (POV-Ray gave nothing to compare): worse than FAIL, not turned into
+ * XFAIL by --xfail, exit 2, and it survives the results file. */
+static void test_error_verdict(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rl-test-compare-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    rl_cmp_result r;
+    rl_cmp_result_init(&r, "e");
+    rl_cmp_add_check(&r, "probes", "hit distance / tolerance", 2, 1, 1, 0, 0, "a FAIL");
+    rl_cmp_check *c = rl_cmp_add_check(&r, "beauty", "POV-Ray output", NAN, 0, 0, 0, 0, "no picture");
+    c->verdict = RL_ERROR;
+    c->xfail = true;
+    assert_int_equal(rl_cmp_finish(&r), RL_ERROR);
+    assert_string_equal(rl_cmp_check_label(c), "ERROR");
+    assert_int_equal(rl_cmp_exit_code(&r), 2);
+    int n;
+    rl_cmp_result *back = round_trip(dir, &r, &n);
+    assert_int_equal(back[0].verdict, RL_ERROR);
+    assert_int_equal(back[0].checks[1].verdict, RL_ERROR);
+    done(dir, &r, back);
+}
+
 static void test_json_and_baseline(void **state)
 {
     (void)state;
@@ -384,11 +432,8 @@ static void test_json_and_baseline(void **state)
     rl_cmp_add_finding(&r, "probes", 3, -1, -1, RL_BLAME_POVRAY, "skipped the first hit", "t=1.8");
     rl_cmp_add_image(&r, "img/a.png");
     rl_cmp_finish(&r);
-    assert_int_equal(rl_cmp_report_write(dir, &r, 1, NULL, 0, NULL), RL_OK);
-    snprintf(path, sizeof path, "%s/results.json", dir);
-    rl_cmp_result *back;
     int n;
-    assert_int_equal(rl_cmp_read_json(path, &back, &n, NULL), RL_OK);
+    rl_cmp_result *back = round_trip(dir, &r, &n);
     assert_int_equal(n, 1);
     assert_string_equal(back[0].scene, "scene \"one\"");
     assert_int_equal(back[0].nchecks, 3);
@@ -419,12 +464,7 @@ static void test_json_and_baseline(void **state)
     assert_non_null(strstr(buf, "REGRESSION"));
     assert_non_null(strstr(buf, "&lt;html&gt;"));
     assert_null(strstr(buf, "<html> &"));
-    rl_cmp_result_free(&back[0]);
-    free(back);
-    rl_cmp_result_free(&r);
-    char cmd[700];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(system(cmd), 0);
+    done(dir, &r, back);
 }
 
 int main(void)
@@ -440,6 +480,7 @@ int main(void)
         cmocka_unit_test(test_probes_parametric_defects),
         cmocka_unit_test(test_shadow_mask),
         cmocka_unit_test(test_xfail),
+        cmocka_unit_test(test_error_verdict),
         cmocka_unit_test(test_json_and_baseline),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

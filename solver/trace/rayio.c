@@ -1,5 +1,6 @@
 #include "rl_rayio.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 static int blank(char c)
