@@ -30,8 +30,7 @@ static const char effect_help[] =
     "--svg FILE: the picture-plane view (one run: FILE; several: FILE with -NAME-G\n"
     "before .svg).  --per-edge N: each edge as N points instead of the vertices.\n"
     "Exit 2 on bad usage, a bad scene, no effect of that kind, or what is not done yet\n"
-    "(refraction on planes; mirror and refraction on implicit surfaces and on\n"
-    "quadrics other than ellipsoids).\n";
+    "(refraction on planes; mirror and refraction on an unbounded quadric without a box).\n";
 
 typedef struct args {
     const char *kind, *scene, *svg;

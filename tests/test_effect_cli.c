@@ -170,13 +170,14 @@ static void test_errors(void **state)
     char path[600], args[800];
     snprintf(path, sizeof path, "%s/curved.rl", dir);
     FILE *f = fopen(path, "w");
-    fputs("object b { implicit x^2 + y^2 + z^2 - 1\n box -2 -2 -2 2 2 2 }\nobject c { points vertex 0 0 3 }\n"
+    /* an unbounded cylinder: no parameters and no finite box to search */
+    fputs("object b { cylinder center 0 0 0 axis 0 1 0 radius 1\n }\nobject c { points vertex 0 0 3 }\n"
           "light l { point 0 0 9 }\ncamera { position 0 5 5 look_at 0 0 0 }\n"
           "effect e { kind mirror object c on b }\n", f);
     fclose(f);
     snprintf(args, sizeof args, "effect mirror %s --svg %s/c.svg", path, dir);
     assert_int_equal(run(args), 2);
-    assert_non_null(strstr(err, "curved.rl:6:8: effect e: not yet: mirror effects on a implicit surface (no parameters)"));
+    assert_non_null(strstr(err, "curved.rl:6:8: effect e: not yet: mirror effects on a quadric surface without parameters or a finite box"));
     assert_string_equal(out, "");
     assert_false(exists("c.svg"));
     snprintf(args, sizeof args, "effect refraction %s", path);

@@ -739,7 +739,7 @@ static void test_effect_grammar(void **state)
 static void test_not_yet(void **state)
 {
     (void)state;
-    rl_scene *s = test_scene("object b { implicit x^2 + y^2 + z^2 - 1\n box -2 -2 -2 2 2 2 }\n"
+    rl_scene *s = test_scene("object b { cylinder center 0 0 0 axis 0 1 0 radius 1 }\n"
                              "object c { points vertex 0 0 3 }\n"
                              "object p { plane point 0 0 -2 normal 0 0 1 }\nlight l { point 0 0 9 }\n"
                              "effect e { kind mirror object c on b observer far 0 0 1 picture xy }\n"
@@ -749,7 +749,7 @@ static void test_not_yet(void **state)
     rl_fx_run run;
     char why[256];
     assert_int_equal(rl_fx_run_eval(s, 0, 0, 0, &run, why, sizeof why), RL_EINVAL);
-    assert_non_null(strstr(why, "not yet: mirror effects on a implicit surface (no parameters)"));
+    assert_non_null(strstr(why, "not yet: mirror effects on a quadric surface without parameters or a finite box"));
     assert_int_equal(rl_fx_run_eval(s, 1, 0, 0, &run, why, sizeof why), RL_EINVAL);
     assert_non_null(strstr(why, "not yet: refraction on a plane"));
     assert_int_equal(rl_fx_run_eval(s, 2, 0, 0, &run, why, sizeof why), RL_EINVAL);

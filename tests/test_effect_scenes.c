@@ -29,7 +29,9 @@
 /* ---- surfaces, written out here ---- */
 
 typedef struct surf {
-    int kind;                   /* 0: explicit wave, 1: ellipsoid (p - c) A (p - c) = 1, 2: Example 1.7 */
+    int kind;                   /* 0: explicit wave, 1: ellipsoid (p - c) A (p - c) = 1, 2: Example 1.7,
+                                   3: torus (R 2, r 1, about y), 4: cylinder x^2 + z^2 = 1, |y| <= 2,
+                                   5: cone x^2 + z^2 = t^2 (2 - y)^2, t = tan 30 deg, -1 <= y <= 2 */
     double A[3][3], c[3];
 } surf;
 
@@ -48,9 +50,26 @@ static double ex17(double x, double z, double *fx, double *fz)
     return e * cx * cz;
 }
 
+#define CONE_T 0.57735026918962573
+
+/* The implicit kinds (3, 4, 5): f and grad f at p. */
+static double implicit_f(const surf *s, rl_vec3 p, rl_vec3 *N)
+{
+    if (s->kind == 3) {
+        double k = rl_v3_len2(p) + 3;
+        *N = rl_v3(4 * k * p.x - 32 * p.x, 4 * k * p.y, 4 * k * p.z - 32 * p.z);
+        return k * k - 16 * (p.x * p.x + p.z * p.z);
+    }
+    double h = s->kind == 5 ? 2 - p.y : 0, t2 = CONE_T * CONE_T;
+    *N = rl_v3(2 * p.x, 2 * t2 * h, 2 * p.z);
+    return p.x * p.x + p.z * p.z - (s->kind == 5 ? t2 * h * h : 1);
+}
+
 /* Signed distance-like value on the surface and the normal at p. */
 static double surf_f(const surf *s, rl_vec3 p, rl_vec3 *N)
 {
+    if (s->kind >= 3)
+        return implicit_f(s, p, N);
     if (s->kind != 1) {
         double fx, fz, y = s->kind == 0 ? wave(p.x, p.z, &fx, &fz) : ex17(p.x, p.z, &fx, &fz);
         *N = rl_v3(-fx, 1, -fz);
@@ -66,9 +85,22 @@ static double surf_f(const surf *s, rl_vec3 p, rl_vec3 *N)
     return f;
 }
 
+/* Whether grid parameter a (which 0) or b (1) goes round (wraps). */
+static bool wraps(const surf *s, int which)
+{
+    return s->kind == 3 || (which == 1 && (s->kind == 1 || s->kind == 5)) || (which == 0 && s->kind == 4);
+}
+
 /* The surface point of grid parameters (a, b) in [0, 1]^2. */
 static rl_vec3 surf_at(const surf *s, double a, double b)
 {
+    double A = 2 * RL_PI * a, B = 2 * RL_PI * b;
+    if (s->kind == 3)
+        return rl_v3((2 + cos(B)) * cos(A), sin(B), (2 + cos(B)) * sin(A));
+    if (s->kind == 4)
+        return rl_v3(cos(A), -2 + 4 * b, sin(A));
+    if (s->kind == 5)
+        return rl_v3(CONE_T * 3 * a * cos(B), 2 - 3 * a, CONE_T * 3 * a * sin(B));
     if (s->kind == 0) {
         double fx, fz, x = -4 + 8 * a, z = -4 + 8 * b;
         return rl_v3(x, wave(x, z, &fx, &fz), z);
@@ -174,7 +206,7 @@ static bool refine(const surf *s, int kind, double n, rl_fx_source S, rl_vec3 q,
         *a -= (H[1][1] * g[0] - H[0][1] * g[1]) / det;
         *b -= (H[0][0] * g[1] - H[1][0] * g[0]) / det;
         if (mis2(s, kind, n, S, q, *a, *b, sign) < 1e-24)
-            return *a >= 0 && *a <= 1 && (s->kind == 1 || (*b >= 0 && *b <= 1));
+            return (wraps(s, 0) || (*a >= 0 && *a <= 1)) && (wraps(s, 1) || (*b >= 0 && *b <= 1));
     }
     return false;
 }
@@ -387,6 +419,69 @@ static void test_brute_force_ellipsoid(void **state)
     rl_scene_free(sc);
 }
 
+/* Implicit receivers (solved on f(p) = 0, no parameters): a torus, which
+ * no bundled scene has, and the quadrics without parameters, a cylinder
+ * and a cone, bounded by their boxes; mirror near and far, refraction
+ * from points inside.  The scan runs over the parametrizations written
+ * here, which the solver never sees. */
+static const char *const implicit_scenes[3] = {
+    "material glass { ior 1.5 }\n"
+    "object t { implicit (x^2 + y^2 + z^2 + 3)^2 - 16*(x^2 + z^2)\n box -3.2 -1.2 -3.2  3.2 1.2 3.2\n"
+    " material glass }\n",
+    "material glass { ior 1.5 }\n"
+    "object t { cylinder center 0 0 0 axis 0 1 0 radius 1\n box -1.1 -2 -1.1  1.1 2 1.1\n material glass }\n",
+    "material glass { ior 1.5 }\n"
+    "object t { cone apex 0 2 0 axis 0 -1 0 angle 30\n box -1.8 -1 -1.8  1.8 2 1.8\n material glass }\n",
+};
+
+static const char *const implicit_points[3][2] = {
+    {"vertex 0.3 2.5 0.4\n vertex 3.5 1.5 -1\n vertex 0.2 0.3 1.1", "vertex 2.1 0.2 0.3\n vertex -0.4 -0.3 -1.9"},
+    {"vertex 2 0.5 0.3\n vertex -1.5 -1 1.5", "vertex 0.2 0.1 0.3\n vertex -0.5 -1 0.4"},
+    {"vertex 2 0.5 0.3\n vertex 0.2 2.5 -0.4", "vertex 0.1 0 0.2\n vertex 0.3 1 -0.2"},
+};
+
+static rl_scene *implicit_scene(int k)
+{
+    char text[2048];
+    snprintf(text, sizeof text,
+             "%s"
+             "object out { points\n %s }\n"
+             "object in { points\n %s }\n"
+             "effect m { kind mirror object out on t observer point 4 3 5 picture xy }\n"
+             "effect f { kind mirror object out on t observer far 0.3 1 0.6 picture xy }\n"
+             "effect r { kind refraction object in on t observer point 4 3 5 picture xy }\n",
+             implicit_scenes[k], implicit_points[k][0], implicit_points[k][1]);
+    return test_scene(text);
+}
+
+static void test_brute_force_implicit(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 3; k++) {
+        surf s = {.kind = 3 + k};
+        rl_scene *sc = implicit_scene(k);
+        for (int e = 0; e < 3; e++) {
+            rl_fx_run run = eval_run(sc, e, 0);
+            int found = 0, n = check_images(&s, &run);
+            for (int i = 0; i < run.npoints; i++)
+                for (int m = 0; m < run.points[i].nimgs; m++)
+                    assert_false(run.points[i].imgs[m].has_uv);
+            assert_int_equal(scan_run(&s, &run, &found), 0);
+            printf("%s, effect %s: %d start cells, the scan finds %d images, the solver reports %d\n",
+                   k == 0 ? "torus" : k == 1 ? "cylinder" : "cone", run.effect->name, run.nu, found, n);
+            assert_true(found >= 1 && found <= n);
+            if (k == 0 && e == 0) {
+                /* the scan is not blind: one image dropped is reported missed */
+                run.points[0].nimgs--;
+                assert_int_equal(scan_run(&s, &run, &found), 1);
+                run.points[0].nimgs++;
+            }
+            rl_fx_run_free(&run);
+        }
+        rl_scene_free(sc);
+    }
+}
+
 /* Does b hold (to 1e-9) every image a holds at the same sample point? */
 static int missing_in(const rl_fx_run *a, const rl_fx_run *b)
 {
@@ -481,6 +576,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_brute_force_explicit),
         cmocka_unit_test(test_brute_force_ellipsoid),
+        cmocka_unit_test(test_brute_force_implicit),
         cmocka_unit_test(test_cell_exclusion),
         cmocka_unit_test(test_example_1_11),
         cmocka_unit_test(test_example_1_13),

@@ -8,6 +8,10 @@
 
 int rl_fx_query_point(const rl_fx_query *qr, rl_vec3 q, rl_fx_csol *out, int max)
 {
+    if (qr->isurf && qr->kind == RL_FX_CMIRROR)
+        return rl_fx_mirror_implicit(qr->isurf, qr->src, q, qr->opts.cells, &qr->opts, out, max);
+    if (qr->isurf && qr->kind == RL_FX_CREFRACT)
+        return rl_fx_refract_implicit(qr->isurf, qr->n, qr->src, q, qr->opts.cells, &qr->opts, out, max);
     switch (qr->kind) {
     case RL_FX_CMIRROR: return rl_fx_mirror_curved(qr->surf, qr->src, q, &qr->opts, out, max);
     case RL_FX_CREFRACT: return rl_fx_refract_curved(qr->surf, qr->n, qr->src, q, &qr->opts, out, max);

@@ -1,4 +1,6 @@
-/* The three effects on a curved surface as residuals for fx_solve_all:
+/* The three effects on a curved surface as residuals for fx_solve_all
+ * (and mirror, refraction for fx_solve_implicit, which passes x = [0 0
+ * lambda] and N = grad f):
  * mirror (1.146b, 1.147), refraction (1.151b, 1.152; 1.153 follows), shadow (the line
  * q + V_q t against p(u, v), as section 2's least squares). */
 #include <math.h>
@@ -102,6 +104,22 @@ int rl_fx_refract_curved(const rl_fx_surface *s, double n, rl_fx_source obs, rl_
     effect_data d = {obs, q, n};
     fx_problem pb = {refract_F, refract_start, &d, q, RL_FX_CREFRACT, obs, n};
     return n > 0 ? fx_solve_all(s, &pb, o, out, max) : 0;
+}
+
+int rl_fx_mirror_implicit(const rl_fx_isurf *is, rl_fx_source obs, rl_vec3 q, const rl_fx_cells *cells,
+                          const rl_fx_copts *o, rl_fx_csol *out, int max)
+{
+    effect_data d = {obs, q, 1};
+    fx_problem pb = {mirror_F, mirror_start, &d, q, RL_FX_CMIRROR, obs, 1};
+    return fx_solve_implicit(is, &pb, cells, o, out, max);
+}
+
+int rl_fx_refract_implicit(const rl_fx_isurf *is, double n, rl_fx_source obs, rl_vec3 q,
+                           const rl_fx_cells *cells, const rl_fx_copts *o, rl_fx_csol *out, int max)
+{
+    effect_data d = {obs, q, n};
+    fx_problem pb = {refract_F, refract_start, &d, q, RL_FX_CREFRACT, obs, n};
+    return n > 0 ? fx_solve_implicit(is, &pb, cells, o, out, max) : 0;
 }
 
 static int by_t(const void *a, const void *b)

@@ -77,7 +77,7 @@ rl_status fx_curved_eval(fx_ctx *c, int per_edge)
         st = project_caster(c);
     if (st == RL_OK)
         st = per_edge >= 2 ? fx_curved_edges(c, &cr, per_edge) : vertex_points(c, &cr);
-    if (st == RL_OK && c->e->kind != RL_EFFECT_SHADOW)
+    if (st == RL_OK && c->e->kind != RL_EFFECT_SHADOW && !cr.implicit)
         st = iso_lines(&cr, run);
     fx_crun_free(&cr);
     return st;

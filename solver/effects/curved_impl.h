@@ -27,6 +27,11 @@ bool fx_cell_excluded(const rl_fx_cells *c, int k, rl_fx_ckind kind, rl_fx_sourc
  * grid is at the rule's cap); false at once without eval_iv. */
 bool fx_start_rule(const rl_fx_surface *s, int *nu, int *nv);
 
+/* The implicit search (curved_implicit.c): pb's residual with x = [0 0
+ * lambda] and N = grad f, from a start in each of cells' kept leaves. */
+int fx_solve_implicit(const rl_fx_isurf *is, const fx_problem *pb, const rl_fx_cells *cells, const rl_fx_copts *o,
+                      rl_fx_csol *out, int max);
+
 int fx_solve_all(const rl_fx_surface *s, const fx_problem *pb, const rl_fx_copts *o, rl_fx_csol *out, int max);
 
 #endif

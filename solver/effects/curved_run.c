@@ -3,7 +3,8 @@
  * of each edge and the fragments.
  *
  * Mirror and refraction solve 1.146b / 1.151b through the receiver's
- * parameters (its kind's `params` entry: parametric, explicit, ellipsoid);
+ * parameters (its kind's `params` entry: parametric, explicit, ellipsoid),
+ * else in the point itself on f(p) = 0 (implicit kinds, other quadrics);
  * a shadow is the first hit of the light ray, from the kind's own line
  * intersection, so it works on every kind. */
 #include <math.h>
@@ -31,6 +32,20 @@ static void surf_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[
     fn->eval_iv(fn->ctx, u, v, p, pu, pv);
 }
 
+/* An implicit receiver: its leaves are its starts (curved_icells.c), made
+ * once per run; the "grid" reported is their count. */
+static rl_status implicit_cells(fx_ctx *c, fx_crun *cr)
+{
+    bool capped;
+    cr->query.isurf = &cr->isurf;
+    cr->cells = rl_fx_icells_make(&cr->isurf, &capped);
+    if (!cr->cells)
+        return RL_ENOMEM;
+    cr->query.opts.cells = cr->cells;
+    c->run->nu = cr->cells->nu, c->run->nv = 1, c->run->rule_met = !capped;
+    return RL_OK;
+}
+
 rl_status fx_crun_init(fx_ctx *c, fx_crun *cr)
 {
     const rl_effect *e = c->e;
@@ -40,13 +55,16 @@ rl_status fx_crun_init(fx_ctx *c, fx_crun *cr)
         cr->query.kind = RL_FX_CSHADOW, cr->query.src = r->light;
         return RL_OK;
     }
-    if (!fx_receiver_params(c->s, e->surface, &cr->fn))
-        return fx_fail(c, "effect %s: not yet: %s effects on a %s surface (no parameters) (%s); "
-                       "parametric, explicit and ellipsoid receivers are solved",
+    bool params = fx_receiver_params(c->s, e->surface, &cr->fn);
+    cr->implicit = !params && fx_receiver_implicit(c->s, e->surface, &cr->isurf);
+    if (!params && !cr->implicit)
+        return fx_fail(c, "effect %s: not yet: %s effects on a %s surface without parameters or a finite box (%s); "
+                       "parametric, explicit, implicit and quadric receivers (bounded) are solved",
                        e->name, rl_effect_kind_name(e->kind), fx_object_kind(c->s, e->surface),
                        fx_object_name(c->s, e->surface));
-    cr->surf = (rl_fx_surface){surf_eval, &cr->fn, cr->fn.umin, cr->fn.umax, cr->fn.vmin, cr->fn.vmax,
-                               cr->fn.uperiod, cr->fn.vperiod, cr->fn.eval_iv ? surf_eval_iv : NULL};
+    if (params)
+        cr->surf = (rl_fx_surface){surf_eval, &cr->fn, cr->fn.umin, cr->fn.umax, cr->fn.vmin, cr->fn.vmax,
+                                   cr->fn.uperiod, cr->fn.vperiod, cr->fn.eval_iv ? surf_eval_iv : NULL};
     cr->query.surf = &cr->surf, cr->query.src = r->observer;
     cr->query.kind = e->kind == RL_EFFECT_MIRROR ? RL_FX_CMIRROR : RL_FX_CREFRACT;
     if (e->kind == RL_EFFECT_REFRACTION) {
@@ -58,6 +76,8 @@ rl_status fx_crun_init(fx_ctx *c, fx_crun *cr)
                            fx_object_name(c->s, e->surface));
         cr->query.n = r->n = ior;
     }
+    if (cr->implicit)
+        return implicit_cells(c, cr);
     if (e->nstarts_u > 0) {
         cr->query.opts.us = e->starts_u, cr->query.opts.nus = e->nstarts_u;
         cr->query.opts.vs = e->starts_v, cr->query.opts.nvs = e->nstarts_v;
@@ -125,7 +145,7 @@ int fx_crun_solve(fx_crun *cr, rl_vec3 q, rl_fx_img *out, int max)
         rl_fx_img *im = &out[i];
         memset(im, 0, sizeof *im);
         im->exists = true, im->p = im->q0 = sol[i].p, im->lambda = sol[i].lambda;
-        im->real = sol[i].real, im->has_uv = true, im->u = sol[i].u, im->w = sol[i].v;
+        im->real = sol[i].real, im->has_uv = !cr->implicit, im->u = sol[i].u, im->w = sol[i].v;
         im->residual = sol[i].residual, im->N = sol[i].N;
         im->v = rl_v3_dot(rl_v3_sub(q, sol[i].p), sol[i].N);
     }

@@ -2,8 +2,9 @@
  * curved_run.c, curved_frag.c).
  *
  *   fx_crun_init(c, cr)          the query: the receiver's parameters
- *       (mirror, refraction), the source, n, the start grid and its cells'
- *       enclosures (computed once); fx_crun_free(cr) after
+ *       (mirror, refraction) or, without them, its f(p) = 0 and start
+ *       leaves, the source, n, the start grid and its cells' enclosures
+ *       (computed once); fx_crun_free(cr) after
  *   fx_crun_point(c, cr, q, pt)  the images of q into pt (imgs allocated),
  *       each flagged real and visible, multiplicity = real ones
  *   fx_crun_count(c, cr, q)      real images at q (a shadow: 0 or 1); -1 on
@@ -22,7 +23,9 @@ typedef struct fx_crun {
     rl_param_fn fn;             /* receiver parameters (mirror, refraction) */
     rl_fx_surface surf;
     rl_fx_query query;
-    rl_fx_cells *cells;         /* the start grid's enclosures (owned) */
+    rl_fx_cells *cells;         /* the start grid's enclosures, or the implicit leaves (owned) */
+    bool implicit;              /* no parameters: solved on f(p) = 0 (isurf) */
+    rl_fx_isurf isurf;
 } fx_crun;
 
 rl_status fx_crun_init(fx_ctx *c, fx_crun *cr);

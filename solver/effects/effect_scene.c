@@ -4,6 +4,7 @@
 #include <stdlib.h>
 
 #include "effect_scene.h"
+#include "rl_geom.h"
 #include "rl_surface.h"
 
 static bool has_edge(const fx_caster *c, int a, int b)
@@ -108,4 +109,60 @@ bool fx_receiver_params(const rl_scene *s, int obj, rl_param_fn *fn)
 const char *fx_object_kind(const rl_scene *s, int obj)
 {
     return rl_surface_type_of(s->objects[obj].kind)->name;
+}
+
+/* f and grad f of an implicit or quadric receiver (the object is ctx). */
+static bool recv_f(void *ctx, rl_vec3 p, double *f, rl_vec3 *g)
+{
+    const rl_object *o = ctx;
+    if (o->kind == RL_SURF_QUADRIC) {
+        *f = rl_quadric_eval(&o->quadric.Q, p), *g = rl_quadric_grad(&o->quadric.Q, p);
+    } else {
+        double v[3] = {p.x, p.y, p.z}, d[3];
+        *f = rl_expr_eval_grad(o->func.f, v, d);
+        *g = rl_v3(d[0], d[1], d[2]);
+    }
+    return isfinite(*f) && isfinite(g->x) && isfinite(g->y) && isfinite(g->z);
+}
+
+/* The quadric's f = p A p^T + 2 b o p - D and grad f = 2 (A p + b) over a
+ * box, term by term (squares as squares, so the diagonal is not widened). */
+static void quadric_iv(const rl_quadric *Q, const rl_interval b[3], rl_interval *f, rl_interval g[3])
+{
+    double bb[3] = {Q->b.x, Q->b.y, Q->b.z};
+    *f = rl_iv_point(-Q->D);
+    for (int i = 0; i < 3; i++) {
+        *f = rl_iv_add(*f, rl_iv_mul(rl_iv_point(Q->A[i][i]), rl_iv_sqr(b[i])));
+        *f = rl_iv_add(*f, rl_iv_mul(rl_iv_point(2 * bb[i]), b[i]));
+        for (int j = i + 1; j < 3; j++)
+            *f = rl_iv_add(*f, rl_iv_mul(rl_iv_point(2 * Q->A[i][j]), rl_iv_mul(b[i], b[j])));
+        g[i] = rl_iv_point(2 * bb[i]);
+        for (int j = 0; j < 3; j++)
+            g[i] = rl_iv_add(g[i], rl_iv_mul(rl_iv_point(2 * Q->A[i][j]), b[j]));
+    }
+}
+
+static void recv_f_iv(void *ctx, const rl_interval b[3], rl_interval *f, rl_interval g[3])
+{
+    const rl_object *o = ctx;
+    if (o->kind == RL_SURF_QUADRIC)
+        quadric_iv(&o->quadric.Q, b, f, g);
+    else
+        *f = rl_expr_eval_iv(o->func.f, b, g);
+}
+
+static bool recv_inside(void *ctx, rl_vec3 p)
+{
+    const rl_object *o = ctx;
+    return rl_bounds_contains(&o->bounds, p, 0);
+}
+
+bool fx_receiver_implicit(const rl_scene *s, int obj, rl_fx_isurf *is)
+{
+    const rl_object *o = &s->objects[obj];
+    if (o->kind != RL_SURF_IMPLICIT && o->kind != RL_SURF_QUADRIC)
+        return false;
+    *is = (rl_fx_isurf){recv_f, recv_f_iv, recv_inside, (void *)o, {0, 0, 0}, {0, 0, 0}};
+    return rl_object_box(o, &is->lo, &is->hi) && isfinite(is->lo.x) && isfinite(is->lo.y) && isfinite(is->lo.z) &&
+           isfinite(is->hi.x) && isfinite(is->hi.y) && isfinite(is->hi.z);
 }

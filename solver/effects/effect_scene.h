@@ -12,10 +12,16 @@
  *   fx_receiver_params(s, obj, &fn)  the receiver as p(u, v) from its kind's
  *       `params` entry; false where the kind has none
  *   fx_object_kind(s, obj)       the kind's name, for messages
+ *   fx_receiver_implicit(s, obj, &is)  an implicit or quadric receiver as
+ *       f(p) = 0 with its gradient and enclosures (rl_expr's forward mode
+ *       and intervals; the quadric's own formulas) over the object's box;
+ *       false for other kinds or when the box is not finite (an unbounded
+ *       quadric without bounds).  is->ctx is the object (owned by s).
  */
 #ifndef RL_EFFECT_SCENE_H
 #define RL_EFFECT_SCENE_H
 
+#include "rl_effect_curved.h"
 #include "rl_effect_plane.h"
 #include "rl_param.h"
 #include "rl_scene.h"
@@ -40,5 +46,6 @@ bool fx_receiver_get(const rl_scene *s, int obj, fx_receiver *r);
 const char *fx_object_name(const rl_scene *s, int obj);
 bool fx_receiver_params(const rl_scene *s, int obj, rl_param_fn *fn);
 const char *fx_object_kind(const rl_scene *s, int obj);
+bool fx_receiver_implicit(const rl_scene *s, int obj, rl_fx_isurf *is);
 
 #endif

@@ -3,7 +3,8 @@
  * the surface; the scene's kinds come in through their `params` entry
  * (curved_run.c builds the callbacks from it).
  *
- * The surface: p(u, v) with its partials over a box domain, optionally
+ * The surface: p(u, v) with its partials over a box domain (or, for
+ * mirror and refraction, f(p) = 0: rl_fx_isurf below), optionally
  * periodic in u and/or v (parameters are wrapped as 1.139 says).  Normal
  * N = p_u x p_v (1.61b).
  *
@@ -21,7 +22,8 @@
  * Along an edge (SPEC 5's quality algorithm: the object as points, refined
  * where a fragment breaks):
  *   rl_fx_query_point(qr, q, out, max)   the query's effect at one point
- *       (one of the three above, chosen by qr->kind)
+ *       (one of the three above, chosen by qr->kind; mirror and refraction
+ *       on qr->isurf with qr->opts.cells its leaves when isurf is set)
  *   rl_fx_edge_breaks(qr, a, b, npts, stol, out, max)  the edge ab as npts
  *       points s = j / (npts - 1); wherever the number of real images
  *       changes between neighbours, bisection on s locates the change to
@@ -57,6 +59,24 @@
  *   rl_fx_start_grid(surf, opts, &nu, &nv)   the grid fx_solve_all uses
  *       (explicit lists: their lengths); true when it came from the rule and
  *       the rule's criterion was met below its cap
+ *
+ * Implicit receivers f(p) = 0 (implicit kinds, every quadric), with no
+ * parameters: the unknowns are p in R^3 and lambda, the equations f(p) = 0
+ * and the three of 1.146b or 1.151b with N = grad f (curved_implicit.c).
+ *   rl_fx_icells_make(is)        the start cells of the object's box: split
+ *       while f's enclosure holds 0 and grad f's turns too much over the
+ *       cell; cells where f's enclosure misses 0 hold no surface and go.
+ *       The leaves as rl_fx_cells (nu = their count, nv = 1, p = the cell
+ *       itself, n = grad f's enclosure), so fx_cell_excluded applies per
+ *       source point.  NULL without eval_iv or on failure; *capped (may be
+ *       NULL) says the leaf budget stopped the splitting.
+ *   rl_fx_mirror_implicit(is, obs, q, cells, opts, out, max)
+ *   rl_fx_refract_implicit(is, n, obs, q, cells, opts, out, max)
+ *       the same contract as the parametric pair above (tol, duplicates,
+ *       real flag, -1 past max); u = v = 0 (no parameters), N = grad f;
+ *       only points inside the box and the object's bounds (is->inside).
+ *       A start per kept cell (projected onto f = 0), so completeness is
+ *       not certified: a cell may hold two images.
  */
 #ifndef RL_EFFECT_CURVED_H
 #define RL_EFFECT_CURVED_H
@@ -105,9 +125,20 @@ typedef struct rl_fx_csol {
 
 typedef enum rl_fx_ckind { RL_FX_CMIRROR, RL_FX_CREFRACT, RL_FX_CSHADOW } rl_fx_ckind;
 
+/* An implicit receiver: f with its exact gradient, f's and grad f's
+ * enclosures over a box, the box searched and the object's bounds. */
+typedef struct rl_fx_isurf {
+    bool (*eval)(void *ctx, rl_vec3 p, double *f, rl_vec3 *g);   /* false: undefined */
+    void (*eval_iv)(void *ctx, const rl_interval b[3], rl_interval *f, rl_interval g[3]);   /* NULL: none */
+    bool (*inside)(void *ctx, rl_vec3 p);   /* the bounds; NULL: the box only */
+    void *ctx;
+    rl_vec3 lo, hi;
+} rl_fx_isurf;
+
 typedef struct rl_fx_query {
     rl_fx_ckind kind;
     const rl_fx_surface *surf;
+    const rl_fx_isurf *isurf;   /* set: mirror and refraction on it, not surf */
     rl_fx_source src;           /* observer (mirror, refraction) or light (shadow) */
     double n;                   /* refraction: n1 / n2 */
     rl_fx_copts opts;
@@ -128,6 +159,11 @@ int rl_fx_shadow_curved(const rl_fx_surface *s, rl_fx_source light, rl_vec3 q, c
 
 rl_fx_cells *rl_fx_cells_make(const rl_fx_surface *s, int nu, int nv);
 void rl_fx_cells_free(rl_fx_cells *c);
+rl_fx_cells *rl_fx_icells_make(const rl_fx_isurf *is, bool *capped);
+int rl_fx_mirror_implicit(const rl_fx_isurf *is, rl_fx_source obs, rl_vec3 q, const rl_fx_cells *cells,
+                          const rl_fx_copts *o, rl_fx_csol *out, int max);
+int rl_fx_refract_implicit(const rl_fx_isurf *is, double n, rl_fx_source obs, rl_vec3 q,
+                           const rl_fx_cells *cells, const rl_fx_copts *o, rl_fx_csol *out, int max);
 bool rl_fx_start_grid(const rl_fx_surface *s, const rl_fx_copts *o, int *nu, int *nv);
 int rl_fx_query_point(const rl_fx_query *qr, rl_vec3 q, rl_fx_csol *out, int max);
 typedef int (*rl_fx_count_fn)(void *ctx, double s);

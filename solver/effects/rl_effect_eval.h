@@ -9,8 +9,8 @@
  *       projected onto the picture plane, clipped by the projected receiver
  *       or mirror outline).  per_edge > 0 overrides the effect's own.
  *       RL_EINVAL with a message in why: refraction on a plane, a receiver
- *       the curved solver cannot take yet (an implicit surface, a quadric
- *       other than an ellipsoid: "not yet: ..."), refraction through an
+ *       the curved solver cannot take yet (a kind with neither parameters
+ *       nor an equation, or an unbounded quadric: "not yet: ..."), refraction through an
  *       opaque body, no observer, a caster that is no point set.
  *       On error run holds nothing to free.
  *   rl_fx_ngamma(e)              how many runs the effect's series has
