@@ -1,8 +1,8 @@
 /* raylab effect on a curved receiver: the text and JSON of a run whose
  * images were found numerically (rl_effect_eval.h, "Curved receivers").
  * Every image is printed, real or not, visible or not, with its flags; the
- * completeness of each point's set is stated ("not certified"), never
- * implied. */
+ * completeness of each point's set is stated ("certified" only where
+ * rl_fx_certify proved it, else "not certified"), never implied. */
 #include <math.h>
 
 #include "effect_cli.h"
@@ -38,7 +38,8 @@ void cli_fx_text_curved(FILE *f, const rl_fx_run *r)
     fprintf(f, "curved receiver: starts %s", starts_name(r));
     if (r->effect->kind != RL_EFFECT_SHADOW)
         fprintf(f, " %d x %d%s", r->nu, r->nv, r->explicit_starts || r->rule_met ? "" : " (rule capped)");
-    fprintf(f, "; completeness %s\n", r->certified ? "certified" : "not certified");
+    fprintf(f, "; completeness %s (%d of %d points certified)\n", r->certified ? "certified" : "not certified",
+            r->ncertified, r->npoints);
     for (int i = 0; i < r->npoints; i++) {
         const rl_fx_point *p = &r->points[i];
         if (p->edge < 0)
@@ -46,6 +47,7 @@ void cli_fx_text_curved(FILE *f, const rl_fx_run *r)
         else
             fprintf(f, "point %d edge %d-%d s %.17g%s mult %d images %d", i + 1, p->va + 1, p->vb + 1, p->s,
                     p->refined ? " refined" : "", p->multiplicity, p->nimgs);
+        fputs(p->certified ? " certified" : " not certified", f);
         for (int k = 0; k < p->nimgs; k++) {
             const rl_fx_img *im = &p->imgs[k];
             fputs(k ? "; " : ": ", f);
@@ -99,7 +101,7 @@ void cli_fx_json_points_curved(FILE *f, const rl_fx_run *r)
         fputs("\"q\": ", f);
         v3(f, p->q, true);
         fprintf(f, ", \"multiplicity\": %d, \"certified\": %s, \"images\": [", p->multiplicity,
-                r->certified ? "true" : "false");
+                p->certified ? "true" : "false");
         for (int k = 0; k < p->nimgs; k++)
             json_img(f, r, &p->imgs[k], k == 0);
         fputs(i + 1 < r->npoints ? "]},\n" : "]}\n", f);
@@ -170,8 +172,8 @@ void cli_fx_json_edges_curved(FILE *f, const rl_fx_run *r)
 void cli_fx_json_head_curved(FILE *f, const rl_fx_run *r)
 {
     fprintf(f, "     \"curved\": true, \"starts\": {\"kind\": \"%s\", \"nu\": %d, \"nv\": %d, \"rule_met\": %s},"
-               " \"completeness\": \"%s\",", starts_name(r), r->nu, r->nv, r->rule_met ? "true" : "false",
-            r->certified ? "certified" : "not certified");
+               " \"completeness\": \"%s\", \"certified_points\": %d, \"points\": %d,", starts_name(r), r->nu, r->nv,
+            r->rule_met ? "true" : "false", r->certified ? "certified" : "not certified", r->ncertified, r->npoints);
     if (r->effect->kind == RL_EFFECT_REFRACTION)
         fprintf(f, " \"n\": %.17g,", r->n);
     fputc('\n', f);

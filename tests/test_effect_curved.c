@@ -45,7 +45,7 @@ static bool ell_eval(void *c, double t, double tau, rl_vec3 *p, rl_vec3 *pu, rl_
 
 static rl_fx_surface ellipsoid(ell_ctx *e)
 {
-    rl_fx_surface s = {ell_eval, e, 0, RL_PI, 0, 2 * RL_PI, 0, 2 * RL_PI, NULL};
+    rl_fx_surface s = {ell_eval, e, 0, RL_PI, 0, 2 * RL_PI, 0, 2 * RL_PI, NULL, NULL};
     return s;
 }
 
@@ -59,7 +59,7 @@ static void test_mirror_plane_agrees_with_closed_form(void **state)
 {
     (void)state;
     plane_ctx pc = {{0, 0, 2}, {1, 0, -2}, {0, 3, -2}};
-    rl_fx_surface s = {plane_eval, &pc, -20, 20, -20, 20, 0, 0, NULL};
+    rl_fx_surface s = {plane_eval, &pc, -20, 20, -20, 20, 0, 0, NULL, NULL};
     rl_fx_mirror m = {pc.p0, pc.V, pc.W};
     const rl_vec3 qs[4] = {{2, 2, -2}, {1, 3, 1}, {4, 2, -1}, {1, 0, -1}};
     const rl_fx_source obs[2] = {{false, {1, 1, 2.8284271247461903}}, {true, {1, 1, 1}}};
@@ -196,7 +196,7 @@ static void test_refraction_plane_and_ellipsoid(void **state)
     (void)state;
     /* water surface z = 0, the point below it, the observer above */
     plane_ctx pc = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-    rl_fx_surface flat = {plane_eval, &pc, -50, 50, -50, 50, 0, 0, NULL};
+    rl_fx_surface flat = {plane_eval, &pc, -50, 50, -50, 50, 0, 0, NULL, NULL};
     rl_fx_source S = {false, {3, 1, 4}};
     rl_fx_csol sol[32];
     int n = rl_fx_refract_curved(&flat, 1.33, S, rl_v3(0, 0, -2), NULL, sol, 32);
@@ -232,8 +232,8 @@ static void test_edge_break_at_plane_crossing(void **state)
 {
     (void)state;
     plane_ctx pc = {{0, 0, 2}, {1, 0, -2}, {0, 3, -2}};
-    rl_fx_surface s = {plane_eval, &pc, -20, 20, -20, 20, 0, 0, NULL};
-    rl_fx_query qr = {RL_FX_CMIRROR, &s, {false, {1, 1, 2.8284271247461903}}, 1, {.nu = 4, .nv = 4}};
+    rl_fx_surface s = {plane_eval, &pc, -20, 20, -20, 20, 0, 0, NULL, NULL};
+    rl_fx_query qr = {RL_FX_CMIRROR, &s, {false, {1, 1, 2.8284271247461903}}, 1, {.nu = 4, .nv = 4}, NULL};
     rl_fx_break br[4];
     int n = rl_fx_edge_breaks(&qr, rl_v3(2, 2, -2), rl_v3(1, 0, -1), 21, 0, br, 4);
     assert_int_equal(n, 1);
@@ -249,7 +249,7 @@ static void test_edge_break_shadow_tangent(void **state)
     (void)state;
     ell_ctx e = {2, 3, 2};
     rl_fx_surface s = ellipsoid(&e);
-    rl_fx_query qr = {RL_FX_CSHADOW, &s, {true, {0, 1, 0}}, 1, {.nu = 0}};
+    rl_fx_query qr = {RL_FX_CSHADOW, &s, {true, {0, 1, 0}}, 1, {.nu = 0}, NULL};
     rl_fx_break br[4];
     int n = rl_fx_edge_breaks(&qr, rl_v3(0, 5, 0.5), rl_v3(3, 5, 0.5), 16, 0, br, 4);
     assert_int_equal(n, 1);
@@ -265,7 +265,7 @@ static void test_edge_break_refraction_1_13(void **state)
     (void)state;
     ell_ctx e = {2, 3, 2};
     rl_fx_surface s = ellipsoid(&e);
-    rl_fx_query qr = {RL_FX_CREFRACT, &s, {false, {4, 4, 16}}, 1.6, {.nu = 24, .nv = 24}};
+    rl_fx_query qr = {RL_FX_CREFRACT, &s, {false, {4, 4, 16}}, 1.6, {.nu = 24, .nv = 24}, NULL};
     rl_fx_break br[8];
     rl_vec3 p1 = {-1, 2, -1}, p2 = {1, 2, 1};
     int n = rl_fx_edge_breaks(&qr, p1, p2, 50, 0, br, 8);

@@ -21,6 +21,7 @@
 #include <cmocka.h>
 
 #include "curved_impl.h"
+#include "rl_surface.h"
 #include "rl_effect_eval.h"
 #include "util.h"
 
@@ -357,7 +358,7 @@ static void test_cell_exclusion(void **state)
 {
     (void)state;
     rl_scene *sc = test_scene(wave_scene);
-    rl_fx_surface fs = {wave_eval, NULL, -4, 4, -4, 4, 0, 0, wave_iv};
+    rl_fx_surface fs = {wave_eval, NULL, -4, 4, -4, 4, 0, 0, wave_iv, NULL};
     rl_fx_cells *cells = rl_fx_cells_make(&fs, 64, 64);
     assert_non_null(cells);
     long excluded = 0, total = 0;
@@ -466,6 +467,9 @@ static void test_brute_force_implicit(void **state)
             for (int i = 0; i < run.npoints; i++)
                 for (int m = 0; m < run.points[i].nimgs; m++)
                     assert_false(run.points[i].imgs[m].has_uv);
+            /* no proof is attempted without parameters: never "certified" */
+            assert_int_equal(run.ncertified, 0);
+            assert_false(run.certified);
             assert_int_equal(scan_run(&s, &run, &found), 0);
             printf("%s, effect %s: %d start cells, the scan finds %d images, the solver reports %d\n",
                    k == 0 ? "torus" : k == 1 ? "cylinder" : "cone", run.effect->name, run.nu, found, n);
@@ -532,6 +536,103 @@ static void test_example_1_11(void **state)
     rl_scene_free(sc);
 }
 
+/* ---- certification ---- */
+
+/* The scene's receiver as an rl_fx_surface, through its kind's params
+ * entry (what raylab effect uses), for calling the solver and the
+ * certification directly. */
+static bool fn_eval(void *ctx, double u, double v, rl_vec3 *p, rl_vec3 *pu, rl_vec3 *pv)
+{
+    const rl_param_fn *fn = ctx;
+    fn->eval(fn->ctx, u, v, p, pu, pv);
+    return isfinite(p->x) && isfinite(p->y) && isfinite(p->z);
+}
+
+static void fn_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3], rl_interval pv[3])
+{
+    const rl_param_fn *fn = ctx;
+    fn->eval_iv(fn->ctx, u, v, p, pu, pv);
+}
+
+static void fn_normal(void *ctx, rl_interval u, rl_interval v, rl_interval G[3], rl_interval Gu[3], rl_interval Gv[3])
+{
+    const rl_param_fn *fn = ctx;
+    fn->normal_iv(fn->ctx, u, v, G, Gu, Gv);
+}
+
+/* Points along every edge of the run's caster: each whose images certify
+ * must stop certifying when the solver's answer is doctored, one image
+ * dropped (any one).  Returns how many certified. */
+static int certify_doctored(const rl_scene *sc, const rl_fx_run *run, int per_edge, int *total)
+{
+    const rl_object *o = &sc->objects[run->effect->surface];
+    rl_param_fn fn;
+    assert_true(rl_surface_type_of(o->kind)->params(o, &fn) && fn.normal_iv);
+    rl_fx_surface s = {fn_eval, &fn, fn.umin, fn.umax, fn.vmin, fn.vmax, fn.uperiod, fn.vperiod, fn_iv, fn_normal};
+    rl_fx_query qr = {run->effect->kind == RL_EFFECT_MIRROR ? RL_FX_CMIRROR : RL_FX_CREFRACT, &s, run->observer,
+                      run->n, {0}, NULL};
+    qr.opts.nu = run->nu, qr.opts.nv = run->nv;
+    assert_true(rl_fx_can_certify(&qr));
+    int ok = 0;
+    *total = 0;
+    for (int e = 0; e < run->nedges; e++)
+        for (int j = 0; j < per_edge; j++, (*total)++) {
+            const rl_fx_point *a = NULL, *b = NULL;
+            for (int i = 0; i < run->npoints; i++) {
+                const rl_fx_point *pt = &run->points[i];
+                a = !a && pt->va == run->edges[e].va && pt->s == 0 ? pt : a;
+                b = !b && pt->vb == run->edges[e].vb && pt->s == 1 ? pt : b;
+            }
+            assert_non_null(a);
+            assert_non_null(b);
+            rl_vec3 q = rl_v3_madd(a->q, rl_v3_sub(b->q, a->q), (j + 0.5) / per_edge);
+            rl_fx_csol sol[RL_FX_MAX_CSOL];
+            double x[RL_FX_MAX_CSOL][3];
+            int n = rl_fx_query_point(&qr, q, sol, RL_FX_MAX_CSOL);
+            assert_true(n >= 0);
+            for (int k = 0; k < n; k++)
+                x[k][0] = sol[k].u, x[k][1] = sol[k].v, x[k][2] = sol[k].lambda;
+            if (!rl_fx_certify(&qr, q, (const double (*)[3])x, n, NULL))
+                continue;
+            ok++;
+            for (int drop = 0; drop < n; drop++) {
+                double y[RL_FX_MAX_CSOL][3];
+                for (int k = 0, m = 0; k < n; k++)
+                    if (k != drop)
+                        memcpy(y[m++], x[k], sizeof y[0]);
+                rl_fx_cert_stats st;
+                assert_false(rl_fx_certify(&qr, q, (const double (*)[3])y, n - 1, &st));
+                assert_non_null(strstr(st.why, "not reported"));
+            }
+        }
+    return ok;
+}
+
+static void test_certification(void **state)
+{
+    (void)state;
+    const char *files[2] = {"scenes/example-1.11.rl", "scenes/example-1.13.rl"};
+    for (int f = 0; f < 2; f++) {
+        rl_scene *sc;
+        rl_diag d;
+        assert_int_equal(rl_scene_load(files[f], &sc, &d), RL_OK);
+        rl_fx_run run = eval_run(sc, 0, 0);
+        /* most of the run's points certify, and the count is the points' */
+        int k = 0;
+        for (int i = 0; i < run.npoints; i++)
+            k += run.points[i].certified;
+        assert_int_equal(k, run.ncertified);
+        assert_true(run.ncertified >= 0.9 * run.npoints);
+        assert_true(run.certified == (run.ncertified == run.npoints));
+        int total, ok = certify_doctored(sc, &run, 4, &total);
+        printf("%s: %d of %d points certified; %d of %d fresh points, none once an image is dropped\n", files[f],
+               run.ncertified, run.npoints, ok, total);
+        assert_true(ok >= total / 2);
+        rl_fx_run_free(&run);
+        rl_scene_free(sc);
+    }
+}
+
 /* The real image count at a pyramid vertex (edge points with s = 0 or 1). */
 static void vertex_counts(const rl_fx_run *r, int v, int *min, int *max)
 {
@@ -580,6 +681,7 @@ int main(void)
         cmocka_unit_test(test_cell_exclusion),
         cmocka_unit_test(test_example_1_11),
         cmocka_unit_test(test_example_1_13),
+        cmocka_unit_test(test_certification),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -79,6 +79,9 @@ rl_status fx_curved_eval(fx_ctx *c, int per_edge)
         st = per_edge >= 2 ? fx_curved_edges(c, &cr, per_edge) : vertex_points(c, &cr);
     if (st == RL_OK && c->e->kind != RL_EFFECT_SHADOW && !cr.implicit)
         st = iso_lines(&cr, run);
+    for (int i = 0; st == RL_OK && i < run->npoints; i++)
+        run->ncertified += run->points[i].certified;
+    run->certified = st == RL_OK && run->npoints > 0 && run->ncertified == run->npoints;
     fx_crun_free(&cr);
     return st;
 }

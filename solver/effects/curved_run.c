@@ -32,6 +32,13 @@ static void surf_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[
     fn->eval_iv(fn->ctx, u, v, p, pu, pv);
 }
 
+static void surf_normal_iv(void *ctx, rl_interval u, rl_interval v, rl_interval G[3], rl_interval Gu[3],
+                           rl_interval Gv[3])
+{
+    const rl_param_fn *fn = ctx;
+    fn->normal_iv(fn->ctx, u, v, G, Gu, Gv);
+}
+
 /* An implicit receiver: its leaves are its starts (curved_icells.c), made
  * once per run; the "grid" reported is their count. */
 static rl_status implicit_cells(fx_ctx *c, fx_crun *cr)
@@ -64,7 +71,8 @@ rl_status fx_crun_init(fx_ctx *c, fx_crun *cr)
                        fx_object_name(c->s, e->surface));
     if (params)
         cr->surf = (rl_fx_surface){surf_eval, &cr->fn, cr->fn.umin, cr->fn.umax, cr->fn.vmin, cr->fn.vmax,
-                                   cr->fn.uperiod, cr->fn.vperiod, cr->fn.eval_iv ? surf_eval_iv : NULL};
+                                   cr->fn.uperiod, cr->fn.vperiod, cr->fn.eval_iv ? surf_eval_iv : NULL,
+                                   cr->fn.normal_iv ? surf_normal_iv : NULL};
     cr->query.surf = &cr->surf, cr->query.src = r->observer;
     cr->query.kind = e->kind == RL_EFFECT_MIRROR ? RL_FX_CMIRROR : RL_FX_CREFRACT;
     if (e->kind == RL_EFFECT_REFRACTION) {
@@ -178,6 +186,17 @@ static bool visible(fx_ctx *c, rl_vec3 q, const rl_fx_img *im)
     return c->e->kind != RL_EFFECT_SHADOW || im->v * rl_v3_dot(toS, im->N) < 0;
 }
 
+/* Is it proven that these are all the images of q (rl_fx_certify)? */
+static bool certify(const fx_crun *cr, rl_vec3 q, const rl_fx_img *im, int n)
+{
+    double x[RL_FX_MAX_CSOL][3];
+    if (!rl_fx_can_certify(&cr->query))
+        return false;
+    for (int i = 0; i < n; i++)
+        x[i][0] = im[i].u, x[i][1] = im[i].w, x[i][2] = im[i].lambda;
+    return rl_fx_certify(&cr->query, q, (const double (*)[3])x, n, NULL);
+}
+
 rl_status fx_crun_point(fx_ctx *c, fx_crun *cr, rl_vec3 q, rl_fx_point *pt)
 {
     rl_fx_img buf[RL_FX_MAX_CSOL];
@@ -194,6 +213,7 @@ rl_status fx_crun_point(fx_ctx *c, fx_crun *cr, rl_vec3 q, rl_fx_point *pt)
         pt->imgs[i].visible = visible(c, q, &buf[i]);
         pt->multiplicity += buf[i].real;
     }
+    pt->certified = certify(cr, q, buf, n);
     if (n > 0)
         pt->img = pt->imgs[0];
     return RL_OK;

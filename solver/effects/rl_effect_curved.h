@@ -77,6 +77,18 @@
  *       only points inside the box and the object's bounds (is->inside).
  *       A start per kept cell (projected onto f = 0), so completeness is
  *       not certified: a cell may hold two images.
+ *
+ * Certification (curved_cert.c), where a proof is possible:
+ *   rl_fx_can_certify(qr)   mirror or refraction on a p(u, v) surface with
+ *       enclosures of p and of a normal field with its partials (eval_iv,
+ *       normal_iv); false for shadows and implicit receivers
+ *   rl_fx_certify(qr, q, x, n, st)   true only when it is proven that the
+ *       images of q over the whole domain are among the n reported ones,
+ *       x[k] = (u, v, lambda): branch and bound with Krawczyk's test on
+ *       the 3-unknown system, every box either proven to hold no image or
+ *       exactly one that is reported (to lie in that box with the same sign
+ *       of lambda).  A box budget or width floor reached, or a proven image
+ *       not reported, is false.  st (may be NULL) gets the work done.
  */
 #ifndef RL_EFFECT_CURVED_H
 #define RL_EFFECT_CURVED_H
@@ -95,6 +107,10 @@ typedef struct rl_fx_surface {
     /* enclosures of p, p_u, p_v over a box (rl_param_fn's); NULL: none */
     void (*eval_iv)(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3],
                     rl_interval pv[3]);
+    /* enclosures of a normal field G parallel to p_u x p_v and of G_u,
+     * G_v over a box (rl_param_fn's normal_iv); NULL: no certification */
+    void (*normal_iv)(void *ctx, rl_interval u, rl_interval v, rl_interval G[3], rl_interval Gu[3],
+                      rl_interval Gv[3]);
 } rl_fx_surface;
 
 /* Enclosures over the cells of a start grid (rl_fx_cells_make). */
@@ -138,10 +154,10 @@ typedef struct rl_fx_isurf {
 typedef struct rl_fx_query {
     rl_fx_ckind kind;
     const rl_fx_surface *surf;
-    const rl_fx_isurf *isurf;   /* set: mirror and refraction on it, not surf */
     rl_fx_source src;           /* observer (mirror, refraction) or light (shadow) */
     double n;                   /* refraction: n1 / n2 */
     rl_fx_copts opts;
+    const rl_fx_isurf *isurf;   /* set: mirror and refraction on it, not surf */
 } rl_fx_query;
 
 /* A change of the real image count along an edge, inside [s0, s1]. */
@@ -159,6 +175,16 @@ int rl_fx_shadow_curved(const rl_fx_surface *s, rl_fx_source light, rl_vec3 q, c
 
 rl_fx_cells *rl_fx_cells_make(const rl_fx_surface *s, int nu, int nv);
 void rl_fx_cells_free(rl_fx_cells *c);
+/* What rl_fx_certify spent: boxes examined, images proven unique. */
+typedef struct rl_fx_cert_stats {
+    long boxes;
+    int proven;
+    const char *why;            /* NULL when certified, else what stopped the proof */
+    rl_interval at[3];          /* the box where it stopped */
+} rl_fx_cert_stats;
+
+bool rl_fx_can_certify(const rl_fx_query *qr);
+bool rl_fx_certify(const rl_fx_query *qr, rl_vec3 q, const double (*x)[3], int n, rl_fx_cert_stats *st);
 rl_fx_cells *rl_fx_icells_make(const rl_fx_isurf *is, bool *capped);
 int rl_fx_mirror_implicit(const rl_fx_isurf *is, rl_fx_source obs, rl_vec3 q, const rl_fx_cells *cells,
                           const rl_fx_copts *o, rl_fx_csol *out, int max);

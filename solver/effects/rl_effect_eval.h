@@ -61,6 +61,7 @@ typedef struct rl_fx_point {
     int nimgs;                  /* every image: planes 0 or 1 (&img), curved any */
     rl_fx_img *imgs;
     bool refined;               /* curved: added at a break, not one of the N */
+    bool certified;             /* curved: proven that imgs are all the images (rl_fx_certify) */
 } rl_fx_point;
 
 /* Curved: where the real image count changes along an edge. */
@@ -111,7 +112,8 @@ typedef struct rl_fx_run {
     int nu, nv;                 /* start grid (or the explicit lists' lengths) */
     bool rule_met;              /* the start rule's criterion held */
     bool explicit_starts;       /* the effect's starts_u / starts_v */
-    bool certified;             /* completeness proven (not yet: false) */
+    bool certified;             /* curved: every point certified (and there are points) */
+    int ncertified;             /* curved: how many points are */
     double n;                   /* refraction: n1 / n2 */
     int niso;                   /* curved: receiver iso-lines for drawing, */
     rl_vec3 *iso;               /* niso x RL_FX_ISO_PTS points, projected */

@@ -28,6 +28,11 @@
  *   rl_expr_eval_iv(e, vars, grad)       interval value over the box `vars`;
  *                                        grad (may be NULL) gets interval
  *                                        enclosures of each partial
+ *   rl_expr_eval_iv2(e, vars, grad, hess)  the same with the Hessian's
+ *                                        enclosure, hess[i * nvars + j] =
+ *                                        d2f/dvar_i dvar_j over the box
+ *                                        (the whole line at an undecided
+ *                                        kink of abs, min, max)
  *   rl_expr_print_pov(e, names, buf, n)  POV-Ray SDL function text with the
  *                                        variables renamed to names[i];
  *                                        returns the length it needs (like
@@ -62,6 +67,7 @@ bool rl_expr_is_const(const rl_expr *e, double *value);
 double rl_expr_eval(const rl_expr *e, const double *vars);
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
+rl_interval rl_expr_eval_iv2(const rl_expr *e, const rl_interval *vars, rl_interval *grad, rl_interval *hess);
 size_t rl_expr_print_pov(const rl_expr *e, const char *const *names, char *buf, size_t n);
 
 #endif

@@ -54,6 +54,13 @@ typedef struct rl_param_fn {
     void *ctx;
     double umin, umax, vmin, vmax;   /* domain */
     double uperiod, vperiod;         /* 0: not periodic; else wrap into [min, min+period) */
+    /* Optional (NULL: none): enclosures over the box u x v of a normal
+     * field G parallel to p_u x p_v, nonzero where the surface is regular
+     * (a parametrization's poles included), and of its partials G_u, G_v:
+     * what a certified (Krawczyk) test of a system holding the normal
+     * needs (solver/effects/curved_cert.c). */
+    void (*normal_iv)(void *ctx, rl_interval u, rl_interval v, rl_interval G[3], rl_interval Gu[3],
+                      rl_interval Gv[3]);
 } rl_param_fn;
 
 typedef struct rl_param_opts {

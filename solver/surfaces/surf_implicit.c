@@ -158,10 +158,22 @@ static void explicit_eval_iv(void *ctx, rl_interval x, rl_interval z, rl_interva
         pz[0] = rl_iv_point(0), pz[1] = g[1], pz[2] = rl_iv_point(1);
 }
 
+/* G = [-f_x, 1, -f_z] = -(p_x x p_z), its partials from f's Hessian. */
+static void explicit_normal_iv(void *ctx, rl_interval x, rl_interval z, rl_interval G[3], rl_interval Gx[3],
+                               rl_interval Gz[3])
+{
+    const rl_object *o = ctx;
+    rl_interval v[2] = {x, z}, g[2], h[4], zero = rl_iv_point(0);
+    rl_expr_eval_iv2(o->func.f, v, g, h);
+    G[0] = rl_iv_neg(g[0]), G[1] = rl_iv_point(1), G[2] = rl_iv_neg(g[1]);
+    Gx[0] = rl_iv_neg(h[0]), Gx[1] = zero, Gx[2] = rl_iv_neg(h[1]);
+    Gz[0] = rl_iv_neg(h[2]), Gz[1] = zero, Gz[2] = rl_iv_neg(h[3]);
+}
+
 static bool explicit_params(const rl_object *o, rl_param_fn *fn)
 {
     rl_param_fn f = {explicit_eval, explicit_eval_iv, (void *)o, o->bounds.lo.x, o->bounds.hi.x,
-                     o->bounds.lo.z, o->bounds.hi.z, 0, 0};
+                     o->bounds.lo.z, o->bounds.hi.z, 0, 0, explicit_normal_iv};
     *fn = f;
     return true;
 }

@@ -43,10 +43,39 @@ static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3],
     }
 }
 
+/* c += a x b, componentwise in intervals. */
+static void iv_cross_add(const rl_interval a[3], const rl_interval b[3], rl_interval c[3])
+{
+    for (int i = 0; i < 3; i++) {
+        int j = (i + 1) % 3, k = (i + 2) % 3;
+        c[i] = rl_iv_add(c[i], rl_iv_sub(rl_iv_mul(a[j], b[k]), rl_iv_mul(a[k], b[j])));
+    }
+}
+
+/* G = p_u x p_v; G_u = p_uu x p_v + p_u x p_uv, G_v = p_uv x p_v + p_u x p_vv
+ * from each component's Hessian. */
+static void p_normal_iv(void *ctx, rl_interval u, rl_interval v, rl_interval G[3], rl_interval Gu[3],
+                        rl_interval Gv[3])
+{
+    const rl_object *o = ctx;
+    rl_interval x[2] = {u, v}, g[2], h[4], pu[3], pv[3], puu[3], puv[3], pvv[3];
+    for (int i = 0; i < 3; i++) {
+        rl_expr_eval_iv2(o->param.p[i], x, g, h);
+        pu[i] = g[0], pv[i] = g[1], puu[i] = h[0], puv[i] = h[1], pvv[i] = h[3];
+        G[i] = Gu[i] = Gv[i] = rl_iv_point(0);
+    }
+    iv_cross_add(pu, pv, G);
+    iv_cross_add(puu, pv, Gu);
+    iv_cross_add(pu, puv, Gu);
+    iv_cross_add(puv, pv, Gv);
+    iv_cross_add(pu, pvv, Gv);
+}
+
 static bool parametric_params(const rl_object *o, rl_param_fn *out)
 {
     const rl_param_geom *g = &o->param;
-    rl_param_fn fn = {p_eval, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod};
+    rl_param_fn fn = {p_eval, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod,
+                      p_normal_iv};
     *out = fn;
     return true;
 }

@@ -167,13 +167,44 @@ static void ellipsoid_eval_iv(void *ctx, rl_interval t, rl_interval tau, rl_inte
         }
 }
 
+/* p = c + M s(t, tau) with s on the unit sphere: the normal M^-T s, here
+ * G = cof(M) s = det(M) M^-T s, is exactly parallel to p_t x p_tau (the
+ * cofactors in intervals from M's own entries) and, unlike p_t x p_tau,
+ * does not vanish at the poles; G_t = cof(M) s_t, G_tau = cof(M) s_tau. */
+static void ellipsoid_normal_iv(void *ctx, rl_interval t, rl_interval tau, rl_interval G[3], rl_interval Gt[3],
+                                rl_interval Gtau[3])
+{
+    rl_vec3 c;
+    double M[3][3];
+    if (!ellipsoid_frame(&((const rl_object *)ctx)->quadric, &c, M))
+        return;
+    rl_interval st = rl_iv_sin(t), ct = rl_iv_cos(t), sa = rl_iv_sin(tau), ca = rl_iv_cos(tau), C[3][3];
+    rl_interval s[3][3] = {{rl_iv_mul(st, sa), ct, rl_iv_mul(st, ca)},
+                           {rl_iv_mul(ct, sa), rl_iv_neg(st), rl_iv_mul(ct, ca)},
+                           {rl_iv_mul(st, ca), rl_iv_point(0), rl_iv_neg(rl_iv_mul(st, sa))}};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+            C[i][j] = rl_iv_sub(rl_iv_mul(rl_iv_point(M[i1][j1]), rl_iv_point(M[i2][j2])),
+                                rl_iv_mul(rl_iv_point(M[i1][j2]), rl_iv_point(M[i2][j1])));
+        }
+    rl_interval *out[3] = {G, Gt, Gtau};
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 3; i++) {
+            out[k][i] = rl_iv_point(0);
+            for (int j = 0; j < 3; j++)
+                out[k][i] = rl_iv_add(out[k][i], rl_iv_mul(C[i][j], s[k][j]));
+        }
+}
+
 static bool quadric_params(const rl_object *o, rl_param_fn *fn)
 {
     rl_vec3 c;
     double M[3][3];
     if (!ellipsoid_frame(&o->quadric, &c, M))
         return false;
-    rl_param_fn f = {ellipsoid_eval, ellipsoid_eval_iv, (void *)o, 0, RL_PI, 0, 2 * RL_PI, 0, 2 * RL_PI};
+    rl_param_fn f = {ellipsoid_eval, ellipsoid_eval_iv, (void *)o, 0, RL_PI, 0, 2 * RL_PI, 0, 2 * RL_PI,
+                     ellipsoid_normal_iv};
     *fn = f;
     return true;
 }
