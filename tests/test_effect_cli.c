@@ -138,6 +138,40 @@ static void test_text_lines(void **state)
     assert_non_null(strstr(out, " s 0.25 mult "));
 }
 
+/* Lines of out that start with prefix and contain what. */
+static int count_with(const char *prefix, const char *what)
+{
+    int n = 0;
+    for (const char *s = out; s && *s; s = strchr(s, '\n') ? strchr(s, '\n') + 1 : NULL) {
+        const char *e = strchr(s, '\n');
+        const char *w = strstr(s, what);
+        n += !strncmp(s, prefix, strlen(prefix)) && w && (!e || w < e);
+    }
+    return n;
+}
+
+/* Each point says whether its images are proven complete, and the run's
+ * line counts the certified ones: the same number. */
+static void test_certified_output(void **state)
+{
+    (void)state;
+    assert_int_equal(run("effect refraction scenes/example-1.13.rl --per-edge 3"), 0);
+    int k = -1, n = -1, points = count_lines("point "), no = count_with("point ", " not certified");
+    const char *line = strstr(out, "points certified)");
+    assert_non_null(line);
+    while (line > out && line[-1] != '(')
+        line--;
+    assert_int_equal(sscanf(line, "%d of %d", &k, &n), 2);
+    assert_int_equal(n, points);
+    assert_int_equal(k, points - no);
+    assert_true(k > 0);
+    assert_int_equal(run("effect refraction scenes/example-1.13.rl --per-edge 3 --json"), 0);
+    assert_non_null(strstr(out, "\"certified\": true"));
+    char key[64];
+    snprintf(key, sizeof key, "\"certified_points\": %d, \"points\": %d", k, n);
+    assert_non_null(strstr(out, key));
+}
+
 static void test_svg_files(void **state)
 {
     (void)state;
@@ -199,6 +233,7 @@ int main(void)
         cmocka_unit_test(test_shadow_1_10_json),
         cmocka_unit_test(test_mirror_1_12_json),
         cmocka_unit_test(test_text_lines),
+        cmocka_unit_test(test_certified_output),
         cmocka_unit_test(test_svg_files),
         cmocka_unit_test(test_errors),
     };

@@ -27,7 +27,10 @@
  * ones.  Image fields: shadow: p = q', lambda = t_q; mirror: p = q' on the
  * mirror, q0 the mirror point, lambda of 1.147.  visible: real, seen
  * (shadow: 1.145; mirror: lambda >= 0) and inside the outline when there is
- * one; occlusion by other objects is not tested yet.
+ * one; occlusion by other objects is not tested yet.  Curved: each point's
+ * certified says rl_fx_certify proved its images complete (mirror and
+ * refraction on receivers with parameters; false elsewhere), and the run
+ * counts them (ncertified; certified when all are).
  */
 #ifndef RL_EFFECT_EVAL_H
 #define RL_EFFECT_EVAL_H
