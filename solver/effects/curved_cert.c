@@ -292,8 +292,12 @@ bool rl_fx_certify(const rl_fx_query *qr, rl_vec3 q, const double (*x)[3], int n
     int sp = 0;
     L->n = 0;
     memset(L->claimed, 0, sizeof L->claimed);
+    /* a periodic parameter over its whole period: the solver wraps its
+     * images there (1.139), so that is where completeness must hold */
+    rl_interval U = rl_iv(s->umin, s->uperiod > 0 ? s->umin + s->uperiod : s->umax);
+    rl_interval V = rl_iv(s->vmin, s->vperiod > 0 ? s->vmin + s->vperiod : s->vmax);
     for (int sign = -1; sign <= 1; sign += 2)
-        stack[sp++] = (cbox){{rl_iv(s->umin, s->umax), rl_iv(s->vmin, s->vmax), rl_iv(-INFINITY, INFINITY)}, sign};
+        stack[sp++] = (cbox){{U, V, rl_iv(-INFINITY, INFINITY)}, sign};
     bool ok = true;
     while (sp > 0 && ok) {
         cbox b = stack[--sp];
