@@ -26,12 +26,12 @@ static const char effect_help[] =
     "Curved receivers: every image of each point (point, surface parameters, lambda,\n"
     "real, visible, residual), per edge the breaks (where the real image count\n"
     "changes, to 1e-9 in s) and the fragments (polylines) with their visible pieces;\n"
-    "each run says whether completeness is certified (not yet: 'not certified').\n"
+    "each point says whether its set of images is proven complete ('certified',\n"
+    "mirror and refraction on receivers with parameters) or not ('not certified').\n"
     "--svg FILE: the picture-plane view (one run: FILE; several: FILE with -NAME-G\n"
     "before .svg).  --per-edge N: each edge as N points instead of the vertices.\n"
     "Exit 2 on bad usage, a bad scene, no effect of that kind, or what is not done yet\n"
-    "(refraction on planes; mirror and refraction on implicit surfaces and on\n"
-    "quadrics other than ellipsoids).\n";
+    "(refraction on planes; mirror and refraction on an unbounded quadric without a box).\n";
 
 typedef struct args {
     const char *kind, *scene, *svg;

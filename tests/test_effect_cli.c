@@ -138,6 +138,40 @@ static void test_text_lines(void **state)
     assert_non_null(strstr(out, " s 0.25 mult "));
 }
 
+/* Lines of out that start with prefix and contain what. */
+static int count_with(const char *prefix, const char *what)
+{
+    int n = 0;
+    for (const char *s = out; s && *s; s = strchr(s, '\n') ? strchr(s, '\n') + 1 : NULL) {
+        const char *e = strchr(s, '\n');
+        const char *w = strstr(s, what);
+        n += !strncmp(s, prefix, strlen(prefix)) && w && (!e || w < e);
+    }
+    return n;
+}
+
+/* Each point says whether its images are proven complete, and the run's
+ * line counts the certified ones: the same number. */
+static void test_certified_output(void **state)
+{
+    (void)state;
+    assert_int_equal(run("effect refraction scenes/example-1.13.rl --per-edge 3"), 0);
+    int k = -1, n = -1, points = count_lines("point "), no = count_with("point ", " not certified");
+    const char *line = strstr(out, "points certified)");
+    assert_non_null(line);
+    while (line > out && line[-1] != '(')
+        line--;
+    assert_int_equal(sscanf(line, "%d of %d", &k, &n), 2);
+    assert_int_equal(n, points);
+    assert_int_equal(k, points - no);
+    assert_true(k > 0);
+    assert_int_equal(run("effect refraction scenes/example-1.13.rl --per-edge 3 --json"), 0);
+    assert_non_null(strstr(out, "\"certified\": true"));
+    char key[64];
+    snprintf(key, sizeof key, "\"certified_points\": %d, \"points\": %d", k, n);
+    assert_non_null(strstr(out, key));
+}
+
 static void test_svg_files(void **state)
 {
     (void)state;
@@ -170,13 +204,14 @@ static void test_errors(void **state)
     char path[600], args[800];
     snprintf(path, sizeof path, "%s/curved.rl", dir);
     FILE *f = fopen(path, "w");
-    fputs("object b { implicit x^2 + y^2 + z^2 - 1\n box -2 -2 -2 2 2 2 }\nobject c { points vertex 0 0 3 }\n"
+    /* an unbounded cylinder: no parameters and no finite box to search */
+    fputs("object b { cylinder center 0 0 0 axis 0 1 0 radius 1\n }\nobject c { points vertex 0 0 3 }\n"
           "light l { point 0 0 9 }\ncamera { position 0 5 5 look_at 0 0 0 }\n"
           "effect e { kind mirror object c on b }\n", f);
     fclose(f);
     snprintf(args, sizeof args, "effect mirror %s --svg %s/c.svg", path, dir);
     assert_int_equal(run(args), 2);
-    assert_non_null(strstr(err, "curved.rl:6:8: effect e: not yet: mirror effects on a implicit surface (no parameters)"));
+    assert_non_null(strstr(err, "curved.rl:6:8: effect e: not yet: mirror effects on a quadric surface without parameters or a finite box"));
     assert_string_equal(out, "");
     assert_false(exists("c.svg"));
     snprintf(args, sizeof args, "effect refraction %s", path);
@@ -198,6 +233,7 @@ int main(void)
         cmocka_unit_test(test_shadow_1_10_json),
         cmocka_unit_test(test_mirror_1_12_json),
         cmocka_unit_test(test_text_lines),
+        cmocka_unit_test(test_certified_output),
         cmocka_unit_test(test_svg_files),
         cmocka_unit_test(test_errors),
     };

@@ -9,8 +9,8 @@
  *       projected onto the picture plane, clipped by the projected receiver
  *       or mirror outline).  per_edge > 0 overrides the effect's own.
  *       RL_EINVAL with a message in why: refraction on a plane, a receiver
- *       the curved solver cannot take yet (an implicit surface, a quadric
- *       other than an ellipsoid: "not yet: ..."), refraction through an
+ *       the curved solver cannot take yet (a kind with neither parameters
+ *       nor an equation, or an unbounded quadric: "not yet: ..."), refraction through an
  *       opaque body, no observer, a caster that is no point set.
  *       On error run holds nothing to free.
  *   rl_fx_ngamma(e)              how many runs the effect's series has
@@ -27,7 +27,10 @@
  * ones.  Image fields: shadow: p = q', lambda = t_q; mirror: p = q' on the
  * mirror, q0 the mirror point, lambda of 1.147.  visible: real, seen
  * (shadow: 1.145; mirror: lambda >= 0) and inside the outline when there is
- * one; occlusion by other objects is not tested yet.
+ * one; occlusion by other objects is not tested yet.  Curved: each point's
+ * certified says rl_fx_certify proved its images complete (mirror and
+ * refraction on receivers with parameters; false elsewhere), and the run
+ * counts them (ncertified; certified when all are).
  */
 #ifndef RL_EFFECT_EVAL_H
 #define RL_EFFECT_EVAL_H
@@ -61,6 +64,7 @@ typedef struct rl_fx_point {
     int nimgs;                  /* every image: planes 0 or 1 (&img), curved any */
     rl_fx_img *imgs;
     bool refined;               /* curved: added at a break, not one of the N */
+    bool certified;             /* curved: proven that imgs are all the images (rl_fx_certify) */
 } rl_fx_point;
 
 /* Curved: where the real image count changes along an edge. */
@@ -111,7 +115,8 @@ typedef struct rl_fx_run {
     int nu, nv;                 /* start grid (or the explicit lists' lengths) */
     bool rule_met;              /* the start rule's criterion held */
     bool explicit_starts;       /* the effect's starts_u / starts_v */
-    bool certified;             /* completeness proven (not yet: false) */
+    bool certified;             /* curved: every point certified (and there are points) */
+    int ncertified;             /* curved: how many points are */
     double n;                   /* refraction: n1 / n2 */
     int niso;                   /* curved: receiver iso-lines for drawing, */
     rl_vec3 *iso;               /* niso x RL_FX_ISO_PTS points, projected */

@@ -35,6 +35,11 @@
  *                                        defined, but f may have a pole, a
  *                                        domain edge or a jump in the box, so
  *                                        a sign change there proves no root
+ *   rl_expr_eval_iv2(e, vars, grad, hess)  the same with the Hessian's
+ *                                        enclosure, hess[i * nvars + j] =
+ *                                        d2f/dvar_i dvar_j over the box
+ *                                        (the whole line at an undecided
+ *                                        kink of abs, min, max)
  *   rl_expr_print_pov(e, names, buf, n)  POV-Ray SDL function text with the
  *                                        variables renamed to names[i];
  *                                        returns the length it needs (like
@@ -77,6 +82,7 @@ double rl_expr_eval(const rl_expr *e, const double *vars);
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
 rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags);
+rl_interval rl_expr_eval_iv2(const rl_expr *e, const rl_interval *vars, rl_interval *grad, rl_interval *hess);
 size_t rl_expr_print_pov(const rl_expr *e, const char *const *names, char *buf, size_t n);
 
 #endif
