@@ -195,12 +195,9 @@ static void explicit_eval(void *ctx, double x, double z, rl_vec3 *p, rl_vec3 *px
     const rl_object *o = ctx;
     double v[2] = {x, z}, g[2];
     double y = rl_expr_eval_grad(o->func.f, v, g);
-    if (p)
-        *p = rl_v3(x, y, z);
-    if (px)
-        *px = rl_v3(1, g[0], 0);
-    if (pz)
-        *pz = rl_v3(0, g[1], 1);
+    rl_v3_put(p, rl_v3(x, y, z));
+    rl_v3_put(px, rl_v3(1, g[0], 0));
+    rl_v3_put(pz, rl_v3(0, g[1], 1));
 }
 
 static void explicit_eval_iv(void *ctx, rl_interval x, rl_interval z, rl_interval p[3], rl_interval px[3],

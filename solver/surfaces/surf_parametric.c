@@ -19,12 +19,9 @@ static void p_eval(void *ctx, double u, double v, rl_vec3 *p, rl_vec3 *pu, rl_ve
     double x[2] = {u, v}, g[3][2], val[3];
     for (int i = 0; i < 3; i++)
         val[i] = rl_expr_eval_grad(o->param.p[i], x, g[i]);
-    if (p)
-        *p = rl_v3(val[0], val[1], val[2]);
-    if (pu)
-        *pu = rl_v3(g[0][0], g[1][0], g[2][0]);
-    if (pv)
-        *pv = rl_v3(g[0][1], g[1][1], g[2][1]);
+    rl_v3_put(p, rl_v3(val[0], val[1], val[2]));
+    rl_v3_put(pu, rl_v3(g[0][0], g[1][0], g[2][0]));
+    rl_v3_put(pv, rl_v3(g[0][1], g[1][1], g[2][1]));
 }
 
 static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3],

@@ -17,6 +17,13 @@
 #include "rl_surface.h"
 
 void rl_hit_fill(rl_hit *h, rl_ray r, double t, double err_t, rl_vec3 N);
+/* *dst = v where the caller asked for it (dst not NULL): the optional
+ * outputs of a parametrization's eval */
+static inline void rl_v3_put(rl_vec3 *dst, rl_vec3 v)
+{
+    if (dst)
+        *dst = v;
+}
 void rl_hits_sort(rl_hit *h, int n);
 void rl_hits_flag(const rl_object *o, rl_hit *hits, int n, double tmin);
 
