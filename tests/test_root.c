@@ -366,6 +366,23 @@ static void test_ray_derivative(void **st)
     }
 }
 
+/* A step too small for the span: march stops at its work cap and reports
+ * the rest of the span undecided, never runs for ever, never calls it a
+ * root or a miss. */
+static void test_march_work_cap(void **st)
+{
+    (void)st;
+    rl_root_fn fn = fn_of(&ex17);
+    double span = 4.0;
+    rl_root_opts o = {span / (4.0 * RL_ROOT_MAX_STEPS), 1e-9, 0, 0, true};
+    rl_root r[4];
+    rl_root_stats s;
+    int n = rl_root_march.solve(&fn, 0.5, 0.5 + span, &o, r, 4, &s);
+    assert_int_equal(n, 1);
+    assert_true(r[0].flags & RL_ROOT_UNRESOLVED);
+    assert_true(r[0].t - r[0].err <= 0.5 + span / 4 + 1e-9 && r[0].t + r[0].err >= 0.5 + span - 1e-9);
+}
+
 int main(void)
 {
     seed = test_seed_or("test_root", 20240611ull);
@@ -379,6 +396,7 @@ int main(void)
         cmocka_unit_test(test_tangent_not_missed),
         cmocka_unit_test(test_random_rays_interval_superset),
         cmocka_unit_test(test_ray_derivative),
+        cmocka_unit_test(test_march_work_cap),
     };
     return cmocka_run_group_tests(tests, setup_ex17, teardown_ex17);
 }

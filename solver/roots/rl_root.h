@@ -92,6 +92,11 @@ typedef struct rl_root_method {
 extern const rl_root_method rl_root_march;
 extern const rl_root_method rl_root_bisect;
 extern const rl_root_method rl_root_interval;
+/* march and bisect take at most this many steps of dt on one span; the rest
+ * of a longer span is one RL_ROOT_UNRESOLVED root (an undecided span, never
+ * a hit), so a tiny dt in a huge box ends with a clear answer. */
+#define RL_ROOT_MAX_STEPS (1L << 24)
+
 extern const rl_root_method *const rl_root_methods[]; /* NULL-terminated; by name: rl_method.h */
 
 /* h(t) of an expression along a ray, the function every root finder of an

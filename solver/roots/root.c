@@ -64,6 +64,12 @@ int rl_root_scan(const rl_root_fn *fn, double t0, double t1, const rl_root_opts 
             return 1;
     }
     for (long i = 0; ta < t1; i++) {
+        if (i >= RL_ROOT_MAX_STEPS) {
+            /* the work cap: the rest of the span is reported undecided */
+            rl_root r = {0.5 * ta + 0.5 * t1, 0.5 * (t1 - ta), RL_ROOT_UNRESOLVED};
+            push(roots, max, &n, r, st);
+            break;
+        }
         double tb = t0 + (double)(i + 1) * o.dt;
         if (tb > t1)
             tb = t1;
