@@ -77,6 +77,7 @@ static void run_scene(const char *path, int nrays, double max_kept)
     rl_diag d;
     assert_int_equal(rl_scene_load(path, &on, &d), RL_OK);
     assert_int_equal(rl_scene_load(path, &off, &d), RL_OK);
+    on->defaults.accel = 1;
     off->defaults.accel = -1;
     const rl_object *o = &on->objects[0];
     rl_accel_info info;

@@ -189,7 +189,11 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
 {
     rl_accel_span sp[RL_ACCEL_MAX_SPANS];
     int ns = -1;
-    if (m == &rl_root_interval && !(cfg && cfg->accel < 0))
+    /* Opt-in (`accel on`): make stress at full size found two roots of
+     * 1000 implicit cases lost with the structures on (tests/test_stress.c,
+     * RAYLAB_SEED=20261213, cases 293 and 314), none with them off.  Until
+     * that is understood, the guaranteed default does not use them. */
+    if (m == &rl_root_interval && cfg && cfg->accel > 0)
         ns = rl_accel_spans(o, r, t0, t1, sp, RL_ACCEL_MAX_SPANS);
     if (ns < 0)
         return m->solve(fn, t0, t1, ro, roots, max, rs);
