@@ -18,7 +18,7 @@ static void usage(FILE *f)
             "Write POV-Ray 3.7 SDL equivalent to SCENE, in the same world coordinates.\n"
             "  --pass NAME      beauty (default), position, object, shadow, mirror,\n"
             "                   refraction, probe\n"
-            "  -o FILE          output (default: standard output)\n"
+            "  -o FILE          output (default, or -o -: standard output)\n"
             "  --size WxH       image size the camera is set up for (default: the\n"
             "                   scene camera's); render with the same aspect ratio\n"
             "  --effect NAME    shadow/mirror/refraction: the scene effect to show\n"
@@ -108,6 +108,8 @@ static int parse_args(int argc, char **argv, povgen_args *a)
             a->opts.pass = (rl_pov_pass)p;
         } else if (!strcmp(o, "-o")) {
             a->out_path = argv[++i];
+            if (!strcmp(a->out_path, "-"))
+                a->out_path = NULL; /* "-o -" is standard output, not a file named "-" (and "-.rays") */
         } else if (!strcmp(o, "--size")) {
             char extra;
             rl_povgen_opts *po = &a->opts;

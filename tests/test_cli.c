@@ -172,6 +172,19 @@ static void test_help_everywhere(void **state)
     assert_int_equal(run("intersect scenes/example-1.9.rl --ray 1,2,3", NULL, out, sizeof out, NULL, 0), 2);
 }
 
+/* `-o -` is standard output: nothing named "-" or "-.rays" is written. */
+static void test_povgen_dash_is_stdout(void **state)
+{
+    (void)state;
+    char args[1024], out[8192];
+    snprintf(args, sizeof args, "povgen scenes/quadrics.rl --pass probe -o - --ray-list %s/l.rays", dir);
+    assert_int_equal(run(args, NULL, out, sizeof out, NULL, 0), 0);
+    assert_non_null(strstr(out, "// raylab povgen: pass probe"));
+    assert_int_equal(access("-", F_OK), -1);
+    snprintf(args, sizeof args, "%s/l.rays", dir);
+    assert_int_equal(access(args, F_OK), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -181,6 +194,7 @@ int main(void)
         cmocka_unit_test(test_malformed_scene),
         cmocka_unit_test(test_check_exit_codes),
         cmocka_unit_test(test_help_everywhere),
+        cmocka_unit_test(test_povgen_dash_is_stdout),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
