@@ -72,6 +72,8 @@ CLI_OBJ    := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_UTIL_OBJ := $(TEST_UTIL:%.c=$(BUILD)/%.o)
 TEST_BIN   := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_BIN  := $(BENCH_SRC:bench/%.c=$(BUILD)/bench/%)
+# validate's own tools (tests/tool_*.c): the doctor of compare's self-test
+TOOL_BIN   := $(patsubst tests/%.c,$(BUILD)/tests/%,$(wildcard tests/tool_*.c))
 FUZZ_SRC   := $(wildcard tests/fuzz/fuzz_*.c)
 FUZZ_BIN   := $(patsubst tests/fuzz/fuzz_%.c,$(BUILD)/fuzz/fuzz_%,$(filter-out tests/fuzz/fuzz_targets.c,$(FUZZ_SRC)))
 FUZZ_TARGETS_OBJ := $(BUILD)/tests/fuzz/fuzz_targets.o
@@ -102,6 +104,9 @@ $(RAYLAB): $(CLI_OBJ) $(TLIB) $(LIB)
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_UTIL_OBJ) $(TLIB) $(LIB)
 	$(CC) $(LDSAN) -o $@ $< $(TEST_UTIL_OBJ) $(TLIB) $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
 
+$(BUILD)/tests/tool_%: $(BUILD)/tests/tool_%.o $(TLIB) $(LIB)
+	$(CC) $(LDSAN) -o $@ $< $(TLIB) $(LIB) $(LDLIBS)
+
 # The corpus replay feeds tests/fuzz/corpus/ to the fuzzers' entry points.
 $(BUILD)/tests/test_fuzz_replay: $(BUILD)/tests/test_fuzz_replay.o $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB)
 	$(CC) $(LDSAN) -o $@ $< $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB) $(LDLIBS)
@@ -125,8 +130,8 @@ test: deps
 	@$(MAKE) --no-print-directory $(RAYLAB) $(TEST_BIN)
 	@RAYLAB=$(RAYLAB) sh tests/run.sh $(TEST_BIN)
 
-validate: deps $(RAYLAB)
-	@RAYLAB=$(RAYLAB) SHARD=$(SHARD) sh tests/validate.sh
+validate: deps $(RAYLAB) $(TOOL_BIN)
+	@RAYLAB=$(RAYLAB) DOCTOR=$(BUILD)/tests/tool_doctor SHARD=$(SHARD) sh tests/validate.sh
 
 # Join the reports of `make validate SHARD=i/N` runs into report/.
 validate-merge: $(RAYLAB)
@@ -182,4 +187,4 @@ install: $(RAYLAB) $(LIB)
 clean:
 	rm -rf build build-san build-fuzz
 
--include $(SOLVER_OBJ:.o=.d) $(TOOLS_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d) $(FUZZ_TARGETS_OBJ:.o=.d)
+-include $(SOLVER_OBJ:.o=.d) $(TOOLS_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_BIN:=.d) $(TOOL_BIN:=.d) $(FUZZ_TARGETS_OBJ:.o=.d)

@@ -10,7 +10,7 @@
 # (an unchanged scene is not rendered again), rendered in parallel under
 # make -jN (or JOBS=N); then raylab check and raylab compare, and the report
 # in report/ (index.html, summary.md, results.json).  Finally compare is fed
-# a doctored probe file and a doctored shadow mask and must FAIL on both.
+# doctored POV-Ray outputs and must FAIL (or not) as each one says.
 # POV-Ray failing (not installed: validate stops at once; a non-zero exit,
 # a crash, a run longer than POV_TIMEOUT seconds, an output that is
 # missing, truncated or of the wrong size) is an ERROR of that scene and
@@ -249,8 +249,9 @@ base=""
 regs=$(grep -c '"regression": true' "$REPORT/results.json" 2>/dev/null || true)
 [ -n "$base" ] && echo "validate: against $BASELINE: ${regs:-0} regressions"
 
-# 5. compare must catch doctored inputs: one probe hit moved by 1e-2, and a
-# shadow mask with a block painted over.  Both must FAIL (exit 2).
+# 5. compare's self-test on doctored POV-Ray outputs (tests/compare-doctored.sh):
+# each metric at 10x its documented limit must FAIL by that metric, at 0.5x
+# must not; probes moved or missing, masks turned, strips at the border.
 sh tests/compare-doctored.sh "$RAYLAB" "$WORK" || failed="$failed doctored-inputs"
 
 # 6. POV-Ray failing in every way validate knows must still give ERROR, a

@@ -70,18 +70,27 @@ def failed_tests(log):
 def failed_scenes(log):
     txt = open(log, errors="replace").read()
     bad = re.findall(r"verdict (\S+): FAIL", txt)
-    bad += ["doctored: " + d for d in re.findall(r"(doctored [^:]*): (?!FAIL, exit 2, as it must)", txt)]
+    bad += ["doctored: " + d for d in re.findall(r"^(doctored [^:]*): (?!.*as it must)", txt, re.M)]
     return bad or ["validate failed"]
 
 
-def pov_caught(d):
-    """True when a check of the POV-Ray comparison (not an expect) FAILs."""
+def pov_caught(d, log):
+    """How the POV-Ray comparison alone catches the mutant: "scenes" when a
+    check other than an `expect` entry FAILs in report/results.json (the
+    solver against POV-Ray's renders and traces), "doctored" when only
+    compare's self-test on doctored POV-Ray outputs (tests/compare-doctored.sh)
+    does not fail as it must, else False."""
     try:
         r = json.load(open(os.path.join(d, "report", "results.json")))
     except (OSError, ValueError):
-        return False
-    return any(c.get("verdict") == "FAIL" and c.get("pass") != "expect" and not c.get("xfail")
-               for sc in r.get("scenes", []) for c in sc.get("checks", []))
+        r = {}
+    if any(c.get("verdict") == "FAIL" and c.get("pass") != "expect" and not c.get("xfail")
+           for sc in r.get("scenes", []) for c in sc.get("checks", [])):
+        return "scenes"
+    txt = open(log, errors="replace").read() if os.path.exists(log) else ""
+    if re.search(r"^doctored .*: (?!.*as it must)", txt, re.M):
+        return "doctored"
+    return False
 
 
 def scratch_copy(keep):
@@ -131,15 +140,16 @@ def main():
         if run(["make", "-s", "test"], d, log, 1200) != 0:
             res, by = "killed", "make test: " + " ".join(failed_tests(log))
             if both:
-                run(["make", "-s", "validate"], d, os.path.join(logs, m["id"] + "-validate.log"), 1800)
-                pov = pov_caught(d)
+                vlog = os.path.join(logs, m["id"] + "-validate.log")
+                run(["make", "-s", "validate"], d, vlog, 1800)
+                pov = pov_caught(d, vlog)
         else:
             log = os.path.join(logs, m["id"] + "-validate.log")
             if run(["make", "-s", "validate"], d, log, 1800) != 0:
                 res, by = "killed", "make validate: " + " ".join(failed_scenes(log))
             else:
                 res, by = ("equivalent" if m["equivalent"] else "SURVIVED"), m["equivalent"] or ""
-            pov = pov_caught(d) if both else None
+            pov = pov_caught(d, log) if both else None
         open(path, "w", encoding="utf-8").write(text)
         m["pov"] = pov
         rows.append((m, res, by))
@@ -163,13 +173,15 @@ def write_report(rows, path, secs):
                  sum(1 for r in rows if r[1] == "equivalent"), sum(1 for r in rows if r[1] == "STALE"), score, secs),
              "", "| id | class | fault | result | killed by / why | POV-Ray comparison alone |", "|---|---|---|---|---|---|"]
     for m, res, by in rows:
-        pv = {None: "", True: "caught", False: "missed"}[m.get("pov")]
+        pv = {None: "", "scenes": "caught", "doctored": "caught (doctored inputs)", False: "missed"}[m.get("pov")]
         lines.append("| %s | %s | %s | %s | %s | %s |" % (m["id"], m["class"], m["what"], res, by.replace("|", "/"), pv))
     judged = [r for r in counted if r[0].get("pov") is not None]
     if judged:
         npov = sum(1 for r in judged if r[0]["pov"])
-        lines[2] += " The POV-Ray comparison on its own caught %d of %d (%.1f%%)." % (
-            npov, len(judged), 100.0 * npov / len(judged))
+        ndoc = sum(1 for r in judged if r[0]["pov"] == "doctored")
+        lines[2] += (" The POV-Ray comparison on its own (make validate without the scenes' expect checks) caught "
+                     "%d of %d (%.1f%%): %d by comparing the scenes, %d more only by its self-test on doctored "
+                     "POV-Ray outputs." % (npov, len(judged), 100.0 * npov / len(judged), npov - ndoc, ndoc))
     open(path, "w").write("\n".join(lines) + "\n")
     print("\n".join(lines[:3]))
     print("mutate: report in %s" % path)
