@@ -146,7 +146,9 @@ for f in 10 0.5; do
 done
 # an isosurface hit (Example 1.7) at 10x and 0.5x POV-Ray's accuracy, and a miss
 id=$WORK/example-1.7 ih=$WORK/example-1.7/pov/probe.hits
-if [ -f "$ih" ]; then
+if [ ! -d "$id" ]; then
+  echo "doctored: example-1.7 is not in this run (a shard); its inputs skipped"
+elif [ -f "$ih" ]; then
   acc=$(awk '$1 == "accuracy" { print $2; exit }' "$id/probe.pov")
   ik=$(first_hit "$ih")
   for f in 10 0.5 -0.5; do
@@ -218,6 +220,7 @@ done
 # outline itself by half the limit).
 for sp in quadrics:shadow:0:10 example-1.12:mirror:1:10,0.5 example-1.13:refraction:1:10; do
   s=${sp%%:*} rest=${sp#*:}; p=${rest%%:*} rest=${rest#*:}; paint=${rest%:*} turns=${rest#*:}; sd=$WORK/$s
+  [ -d "$sd" ] || { echo "doctored: $s is not in this run (a shard); its inputs skipped"; continue; }
   [ -f "$sd/$p.pov" ] && [ -f "$sd/pov/$p.png" ] || { echo "doctored: no $p pass of $s in $sd"; bad=1; continue; }
   size=$(awk -v p="$p" '$1 == p { print $2 }' "$sd/needs")
   for k in $(echo "$turns" | tr , ' '); do
