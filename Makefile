@@ -83,7 +83,7 @@ LIB   := $(BUILD)/libraylab.a
 TLIB  := $(BUILD)/libraylab_tools.a
 RAYLAB := $(BUILD)/raylab
 
-.PHONY: all test validate validate-merge validate-shards bench stress docs deps install clean baseline mutate fuzz fuzz-bins
+.PHONY: all test validate validate-merge validate-shards bench stress docs deps install clean baseline mutate mutate-shards fuzz fuzz-bins
 all: $(RAYLAB) $(LIB)
 
 $(BUILD)/%.o: %.c
@@ -150,6 +150,14 @@ baseline:
 mutate: deps
 	@sh .ci/deps.sh mutate
 	@python3 tests/mutate/mutate.py --report mutate-report.md $(MUTATE_ARGS)
+
+# The same in two halves at once (one per core), joined into mutate-report.md.
+mutate-shards: deps
+	@sh .ci/deps.sh mutate
+	@python3 tests/mutate/mutate.py --shard 1/2 --report mutate-report-1.md $(MUTATE_ARGS) > mutate-1.log 2>&1 & \
+	 python3 tests/mutate/mutate.py --shard 2/2 --report mutate-report-2.md $(MUTATE_ARGS) > mutate-2.log 2>&1; \
+	 wait; cat mutate-1.log mutate-2.log; \
+	 python3 tests/mutate/mutate.py --merge mutate-report-1.md.json mutate-report-2.md.json --report mutate-report.md
 
 # Each harness for FUZZ_SECONDS, one after the other (one core), from the corpus.
 fuzz:

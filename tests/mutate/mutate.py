@@ -11,7 +11,13 @@ that fails, and the report names the failing test programs or scenes.
 Survivors listed as `equivalent:` in the file (with the argument why) are
 reported as such and do not count against the score.
 
-    python3 tests/mutate/mutate.py [--only ID,ID] [--keep] [--both] [--report FILE]
+    python3 tests/mutate/mutate.py [--only ID,ID] [--shard I/N] [--keep] [--both] [--report FILE]
+    python3 tests/mutate/mutate.py --merge A.json B.json ... [--report FILE]
+
+--shard I/N seeds only the I-th of every N mutants (in list order), in its
+own scratch copy, so N runs share the machine's cores (make mutate-shards
+runs two); each writes its rows next to its report as FILE.json, and
+--merge joins those into one report.
 
 --both runs `make validate` on every mutant, also those `make test` killed,
 and reports how many the POV-Ray comparison catches on its own (a FAIL of
@@ -103,8 +109,30 @@ def scratch_copy(keep):
     return d
 
 
+def merge(args):
+    files = [a for a in args[args.index("--merge") + 1:] if not a.startswith("--")]
+    report = args[args.index("--report") + 1] if "--report" in args else "mutate-report.md"
+    rows, secs = [], 0
+    for f in files:
+        j = json.load(open(f))
+        secs = max(secs, j["secs"])
+        rows += [(m, res, by) for m, res, by in j["rows"]]
+    order = {m["id"]: i for i, m in enumerate(parse_mutants(os.path.join(HERE, "mutants.txt")))}
+    rows.sort(key=lambda r: order.get(r[0]["id"], len(order)))
+    write_report(rows, report, secs)
+    return verdict(rows)
+
+
+def verdict(rows):
+    counted = [r for r in rows if r[1] in ("killed", "SURVIVED")]
+    killed = sum(1 for r in rows if r[1] == "killed")
+    return 0 if counted and killed >= 0.95 * len(counted) and not any(r[1] == "STALE" for r in rows) else 1
+
+
 def main():
     args = sys.argv[1:]
+    if "--merge" in args:
+        return merge(args)
     only = None
     report = None
     keep = "--keep" in args
@@ -116,6 +144,11 @@ def main():
     muts = parse_mutants(os.path.join(HERE, "mutants.txt"))
     if only:
         muts = [m for m in muts if m["id"] in only]
+    if "--shard" in args:
+        i, n = (int(x) for x in args[args.index("--shard") + 1].split("/"))
+        if not 1 <= i <= n:
+            sys.exit("mutate: --shard I/N needs 1 <= I <= N")
+        muts = muts[i - 1::n]
     d = scratch_copy(keep)
     logs = os.path.join(d, "mutate-logs")
     os.makedirs(logs)
@@ -154,12 +187,13 @@ def main():
         m["pov"] = pov
         rows.append((m, res, by))
         print("%-5s %-10s %4.0f s  %s" % (m["id"], res, time.time() - t1, by), flush=True)
-    write_report(rows, report or os.path.join(d, "mutate-report.md"), time.time() - t0)
+    report = report or os.path.join(d, "mutate-report.md")
+    write_report(rows, report, time.time() - t0)
+    with open(report + ".json", "w") as f:
+        json.dump({"secs": time.time() - t0, "rows": rows}, f)
     if not keep:
         shutil.rmtree(d, ignore_errors=True)
-    counted = [r for r in rows if r[1] in ("killed", "SURVIVED")]
-    killed = sum(1 for r in rows if r[1] == "killed")
-    return 0 if counted and killed >= 0.95 * len(counted) and not any(r[1] == "STALE" for r in rows) else 1
+    return verdict(rows)
 
 
 def write_report(rows, path, secs):
