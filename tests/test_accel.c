@@ -19,6 +19,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "ref.h"
 #include "rl_accel.h"
 #include "rl_geom.h"
 #include "rl_trace.h"
@@ -129,6 +130,78 @@ static void test_octree_keeps_roots(void **state)
     run_scene("scenes/glass-torus.rl", 1500, 0.9);  /* the tube fills much of its box */
 }
 
+/* The two roots make stress lost with the structures on (implicit family,
+ * RAYLAB_SEED=20261213, cases 293 and 314): ellipsoids 1e6 times thinner
+ * in z than across, whose h(t) is computed with so much cancellation that
+ * the interval method can only report undecided zones around both roots.
+ * The octree kept every cell with a root; but each kept span was solved on
+ * its own, and the undecided zone of the span holding the second root,
+ * which met the zone of the span before it at their shared end, was taken
+ * for a root found twice and dropped.  Every reference root must be in a
+ * hit or an undecided span, with the structures on as with them off. */
+typedef struct lost_case {
+    const char *object;
+    double k[10];
+    rl_ray r;
+} lost_case;
+
+static const lost_case lost_cases[] = {
+    {"implicit 76804110495.520081*x^2+51820475611.730873*y^2+1.0994361884649996e+23*z^2+848409.43759542634*x"
+     "+-469466.59707761527*y+7.3130285907203584e+17*z+1216086657186.238\n"
+     " box -1.1679954889004095e-05 -2.9656311751826814e-06 -3.3258137136830834e-06 6.3354823027567512e-07"
+     " 1.2025111844467384e-05 -3.3258034219422166e-06\n",
+     {76804110495.520081, 51820475611.730873, 1.0994361884649996e+23, 0, 0, 0, 848409.43759542634,
+      -469466.59707761527, 7.3130285907203584e+17, 1216086657186.238},
+     {{-0x1.0270f3c13c4fdp-10, 0x1.c96dcd1692e3ap-11, -0x1.bdf66791ff724p-19},
+      {0x1.75642b2af9f66p-1, -0x1.4bfea9bb2f3fap-1, -0x1.3826c2df5289ap-19}}},
+    {"implicit 43289.484599525291*x^2+67191.582896989188*y^2+1.3217483600201506e+17*z^2+769.47078060524927*x"
+     "+-1075.9865218532934*y+-1914881445950642*z+6935455838193.127\n"
+     " box -2.1343104989031429 -1.6979936158382909 0.0072425280009725855 2.116535494471381 1.7140073258219188"
+     " 0.0072449607213243639\n",
+     {43289.484599525291, 67191.582896989188, 1.3217483600201506e+17, 0, 0, 0, 769.47078060524927,
+      -1075.9865218532934, -1914881445950642, 6935455838193.127},
+     {{-0x1.2a2d24acb6582p+4, 0x1.c158fc4c0ca5fp+7, 0x1.0943f8e67bd91p+10},
+      {0x1.d28fffe533a0fp+11, -0x1.5fb352157a87fp+15, -0x1.9f40fe1230357p+17}}},
+};
+
+static bool covered(const rl_hit *h, int n, double t, double err)
+{
+    for (int k = 0; k < n; k++)
+        if (fabs(h[k].t - t) <= h[k].err_t + err)
+            return true;
+    return false;
+}
+
+static void test_shared_end_keeps_zone(void **state)
+{
+    (void)state;
+    int lost = 0;
+    for (size_t c = 0; c < sizeof lost_cases / sizeof lost_cases[0]; c++) {
+        const lost_case *lc = &lost_cases[c];
+        char text[1024];
+        snprintf(text, sizeof text, "object s {\n %s}\n", lc->object);
+        rl_scene *s = test_scene(text);
+        ref_roots ref;
+        ref_quadric_roots(lc->k, lc->r.q, lc->r.v, &ref);
+        assert_int_equal(ref.n, 2);
+        assert_false(ref.ambiguous);
+        rl_trace_opts o = {{0}, -INFINITY, false};
+        for (int accel = -1; accel <= 1; accel += 2) {
+            s->defaults.accel = accel;
+            rl_hit h[RL_MAX_HITS];
+            int n = rl_object_line_hits(s, 0, lc->r, &o, h, RL_MAX_HITS, NULL);
+            for (int j = 0; j < ref.n; j++)
+                if (!covered(h, n, ref.t[j], ref.err[j])) {
+                    print_error("case %zu, accel %s: root t = %.17g lost (%d hits)\n", c, accel > 0 ? "on" : "off",
+                                ref.t[j], n);
+                    lost++;
+                }
+        }
+        rl_scene_free(s);
+    }
+    assert_int_equal(lost, 0);
+}
+
 static void test_accel_switch(void **state)
 {
     (void)state;
@@ -149,6 +222,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_height_keeps_roots),
         cmocka_unit_test(test_octree_keeps_roots),
+        cmocka_unit_test(test_shared_end_keeps_zone),
         cmocka_unit_test(test_accel_switch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -167,17 +167,56 @@ int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_
     return l.n;
 }
 
-/* A root on the end two spans share is found by both: keep one, the
- * certified one if either is. */
-static int drop_repeat(rl_root *roots, int n, int k)
+/* The box [t - err, t + err] a root claims, as its readers compute it. */
+static double box_lo(const rl_root *r) { return r->t - r->err; }
+static double box_hi(const rl_root *r) { return r->t + r->err; }
+
+/* Two certified boxes that overlap hold one root when h is strictly
+ * monotone over their hull: D(hull) excludes 0 (and no pole or domain edge
+ * there).  Each box holds a root, the hull at most one, so both hold it. */
+static bool one_root(const rl_root_fn *fn, const rl_root *a, const rl_root *b)
+{
+    int flags = 0;
+    rl_interval d, x = rl_iv(fmin(box_lo(a), box_lo(b)), fmax(box_hi(a), box_hi(b)));
+    if (fn->hiv_flags)
+        fn->hiv_flags(fn->ctx, x, &d, &flags);
+    else
+        fn->hiv(fn->ctx, x, &d);
+    return !flags && !rl_iv_is_empty(d) && !rl_iv_contains(d, 0);
+}
+
+/* Spans share their ends, so the first box of a span may meet the last box
+ * of the span before: a root on the shared end found by both, or two
+ * undecided zones that run into each other there.  Neither box may simply
+ * be dropped, for it may be the only one that covers a root: the undecided
+ * zone of the span [0.00134504333, 0.00134507015] (make stress, implicit
+ * case 293 at RAYLAB_SEED=20261213) met the zone before it at 0.00134504333
+ * and was dropped as a repeat, and with it the root at 0.00134506914 it
+ * alone covered.  So two boxes that meet become their hull, as
+ * rl_root_interval merges the boxes of one span, flagged as both were when
+ * they agree and undecided when they do not; certified boxes stay one
+ * certified root only when one_root() proves they hold the same root, and
+ * the hull of two that may hold two roots is undecided.  Returns how many
+ * of the k new roots at roots[n] are left. */
+static int join_shared(const rl_root_fn *fn, rl_root *roots, int n, int k)
 {
     if (n == 0 || k == 0)
         return k;
     rl_root *prev = &roots[n - 1], *next = &roots[n];
-    if (next->t - next->err > prev->t + prev->err)
+    if (box_lo(next) > box_hi(prev))
         return k;
-    if (!(prev->flags & RL_ROOT_CERTIFIED) && (next->flags & RL_ROOT_CERTIFIED))
-        *prev = *next;
+    bool cert = (prev->flags & RL_ROOT_CERTIFIED) && (next->flags & RL_ROOT_CERTIFIED);
+    if (cert && one_root(fn, prev, next)) {
+        if (next->err < prev->err)
+            *prev = *next;  /* the tighter of two boxes of one root */
+    } else {
+        double lo = fmin(box_lo(prev), box_lo(next)), hi = fmax(box_hi(prev), box_hi(next));
+        double t = 0.5 * lo + 0.5 * hi, err = fmax(t - lo, hi - t);
+        while (t - err > lo || t + err < hi)
+            err = nextafter(err, INFINITY);  /* the hull, in the readers' own rounding */
+        prev->flags = prev->flags == next->flags && !cert ? prev->flags : RL_ROOT_UNRESOLVED;
+        prev->t = t, prev->err = err;
+    }
     for (int i = 1; i < k; i++)
         roots[n + i - 1] = roots[n + i];
     return k - 1;
@@ -205,7 +244,7 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
             break;
         }
         int k = accel_leaf_solve(m, fn, sp[i].t0, sp[i].t1, ro, roots + n, max - n, &tot);
-        n += drop_repeat(roots, n, k);
+        n += join_shared(fn, roots, n, k);
         if (k > 0 && ro && ro->first_only)
             break;
     }
