@@ -7,7 +7,10 @@
  * root of the other within the two error bounds, first hits must agree the
  * same way, and every root must lie in a span the structure kept.  The
  * structure must also skip a real share of the rays' spans, or the test
- * would prove nothing.  The scene switch parses and refuses other words.
+ * would prove nothing.  The two roots make stress once lost replay on their
+ * own (spans that meet at a shared end), span_add must cover every cell's
+ * span in whatever order they come, and the scene switch parses and refuses
+ * other words.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -19,6 +22,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "accel_impl.h"
 #include "ref.h"
 #include "rl_accel.h"
 #include "rl_geom.h"
@@ -202,6 +206,61 @@ static void test_shared_end_keeps_zone(void **state)
     assert_int_equal(lost, 0);
 }
 
+/* [a, b] inside the union of the list's spans. */
+static bool list_covers(const span_list *l, double a, double b)
+{
+    int i = 0;
+    while (i < l->n && l->s[i].t1 < a)
+        i++;
+    if (i == l->n || l->s[i].t0 > a)
+        return false;
+    double end = l->s[i].t1;
+    for (i++; end < b && i < l->n && l->s[i].t0 <= end; i++)
+        end = fmax(end, l->s[i].t1);
+    return end >= b;
+}
+
+/* span_add: whatever order the cells come in, the list stays sorted,
+ * disjoint but for shared ends, inside the query's span, and covers every
+ * span it was given.  Front to back is the traversal's order only up to the
+ * widening of the cells' spans: where the ray cuts a sliver a few ulps long
+ * off a cell, that cell's span may sort after a neighbour's and then begin
+ * before the last span in the list. */
+static void test_span_list_covers(void **state)
+{
+    (void)state;
+    rl_accel_span s[RL_ACCEL_MAX_SPANS];
+    span_list l = {s, 0, RL_ACCEL_MAX_SPANS, 0, 100};
+    span_add(&l, 10, 20);
+    span_add(&l, 5, 6);  /* before the last one: not inside it */
+    assert_true(list_covers(&l, 10, 20));
+    assert_true(list_covers(&l, 5, 6));
+    for (int run = 0; run < 2000; run++) {
+        rl_accel_span in[64];
+        int max = run % 4 == 0 ? 1 + run % 7 : RL_ACCEL_MAX_SPANS, m = 1 + run % 64;
+        span_list r = {s, 0, max, test_range(-1, 1), test_range(99, 101)};
+        double t = test_range(-2, 2);
+        for (int i = 0; i < m; i++) {
+            t += test_range(-0.5, 2);  /* mostly front to back */
+            in[i].t0 = t - test_range(0, 1) * (i % 5 == 0 ? 3 : 0.01);
+            in[i].t1 = in[i].t0 + test_range(0, 3);
+            span_add(&r, in[i].t0, in[i].t1);
+        }
+        assert_true(r.n <= max);
+        for (int i = 0; i < r.n; i++) {
+            assert_true(r.t0 <= s[i].t0 && s[i].t0 <= s[i].t1 && s[i].t1 <= r.t1);
+            if (i > 0)
+                assert_true(s[i - 1].t1 <= s[i].t0);
+        }
+        for (int i = 0; i < m; i++) {
+            double a = fmax(in[i].t0, r.t0), b = fmin(in[i].t1, r.t1);
+            if (a <= b && !list_covers(&r, a, b))
+                fail_msg("run %d: span %d [%.17g, %.17g] not covered (seed %llu)", run, i, a, b,
+                         (unsigned long long)seed);
+        }
+    }
+}
+
 static void test_accel_switch(void **state)
 {
     (void)state;
@@ -223,6 +282,7 @@ int main(void)
         cmocka_unit_test(test_height_keeps_roots),
         cmocka_unit_test(test_octree_keeps_roots),
         cmocka_unit_test(test_shared_end_keeps_zone),
+        cmocka_unit_test(test_span_list_covers),
         cmocka_unit_test(test_accel_switch),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

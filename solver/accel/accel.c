@@ -82,6 +82,22 @@ void span_add(span_list *l, double a, double b)
         b = l->t1;
     if (!(a <= b))
         return;
+    if (l->n > 0 && a < l->s[l->n - 1].t0) {
+        /* Before the last span: cells come front to back only up to the
+         * widening of their spans (a sliver a few ulps long cut off a cell
+         * may sort after its neighbour), and neither "inside the last one"
+         * nor the cut below would cover [a, last->t0).  The spans it
+         * reaches merge into one, so the list still covers all it was
+         * given; the last span had t0 > a, so there is room. */
+        while (l->n > 0 && l->s[l->n - 1].t1 >= a) {
+            l->n--;
+            a = fmin(a, l->s[l->n].t0);
+            b = fmax(b, l->s[l->n].t1);
+        }
+        l->s[l->n].t0 = a;
+        l->s[l->n++].t1 = b;
+        return;
+    }
     rl_accel_span *last = l->n > 0 ? &l->s[l->n - 1] : NULL;
     if (last && a <= last->t1) {
         if (b <= last->t1)

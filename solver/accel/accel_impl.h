@@ -7,7 +7,10 @@
  *                            neighbouring cells) the two are cut at the
  *                            overlap's middle, so spans stay cell-sized
  *                            (a tight enclosure each) and disjoint but
- *                            for a shared end
+ *                            for a shared end; one that begins before the
+ *                            last span (cells sorted only up to their
+ *                            widening) merges with the spans it reaches.
+ *                            The list covers every span it was given.
  *   slab_span(c, lo, hi, dims, &a, &b)   the ray's t over the cell lo..hi
  *                            (dims coordinates of the ray's q and v), within
  *                            [c->t0, c->t1], widened outward by more than
