@@ -8,9 +8,10 @@
  * same way, and every root must lie in a span the structure kept.  The
  * structure must also skip a real share of the rays' spans, or the test
  * would prove nothing.  The two roots make stress once lost replay on their
- * own (spans that meet at a shared end), span_add must cover every cell's
- * span in whatever order they come, and the scene switch parses and refuses
- * other words.
+ * own (spans that meet at a shared end); roots on cell faces stay hits and
+ * a first hit behind an undecided zone is still found; span_add must cover
+ * every cell's span in whatever order they come; and the scene switch
+ * parses and refuses other words.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -206,6 +207,61 @@ static void test_shared_end_keeps_zone(void **state)
     assert_int_equal(lost, 0);
 }
 
+/* Roots exactly on cell faces (the box -2..2 cut in 32: faces at
+ * multiples of 1/8), where the spans of two cells meet and neither side's
+ * solve can look past the cut for a certain sign, and a first-hit query
+ * behind an undecided zone (the pole of (x - 1) / (x - 0.2) at x = 0.2):
+ * with the structures on, every root found as a hit with them off is a hit,
+ * and the first hit is the same. */
+static void test_face_roots_decided(void **state)
+{
+    (void)state;
+    static const char *const objects[] = {
+        "implicit (x - 1) / (x - 0.2)\n box -2 -2 -2 2 2 2\n",
+        "implicit x^2 + y^2 + z^2 - 1\n box -2 -2 -2 2 2 2\n",
+        "implicit (x - 0.5) * (y + 1.25)\n box -2 -2 -2 2 2 2\n",
+    };
+    static const rl_ray rays[] = {
+        {{-3, 0.1, 0.1}, {1, 0, 0}}, {{-3, 0, 0}, {1, 0, 0}}, {{0.1, -3, 0.3}, {0, 1, 0}},
+        {{-3, -3, 0.25}, {1, 1, 0}}, {{-3, -2.5, 0.125}, {2, 1, 0}},
+    };
+    int bad = 0;
+    for (size_t i = 0; i < sizeof objects / sizeof objects[0]; i++) {
+        char text[256];
+        snprintf(text, sizeof text, "object s {\n %s}\n", objects[i]);
+        rl_scene *on = test_scene(text), *off = test_scene(text);
+        on->defaults.accel = 1;
+        off->defaults.accel = -1;
+        for (size_t j = 0; j < sizeof rays / sizeof rays[0]; j++) {
+            rl_hit a[RL_MAX_HITS], b[RL_MAX_HITS], ha, hb;
+            int na = rl_scene_line_roots(on, rays[j], NULL, a, RL_MAX_HITS, NULL);
+            int nb = rl_scene_line_roots(off, rays[j], NULL, b, RL_MAX_HITS, NULL);
+            for (int k = 0; k < nb; k++) {
+                if (b[k].flags & RL_HIT_UNRESOLVED)
+                    continue;
+                bool hit = false;
+                for (int m = 0; m < na && !hit; m++)
+                    hit = !(a[m].flags & RL_HIT_UNRESOLVED) && same_root(&a[m], &b[k]);
+                if (!hit) {
+                    print_error("object %zu ray %zu: the hit at t = %.17g is no hit with accel on\n", i, j, b[k].t);
+                    bad++;
+                }
+            }
+            rl_trace_opts first = {{0}, 0, true};
+            bool fa = rl_scene_first_hit(on, rays[j], &first, &ha, NULL);
+            bool fb = rl_scene_first_hit(off, rays[j], &first, &hb, NULL);
+            if (fa != fb || (fa && !same_root(&ha, &hb))) {
+                print_error("object %zu ray %zu: first hits differ (%d %.17g, %d %.17g)\n", i, j, fa, fa ? ha.t : 0,
+                            fb, fb ? hb.t : 0);
+                bad++;
+            }
+        }
+        rl_scene_free(on);
+        rl_scene_free(off);
+    }
+    assert_int_equal(bad, 0);
+}
+
 /* [a, b] inside the union of the list's spans. */
 static bool list_covers(const span_list *l, double a, double b)
 {
@@ -282,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_height_keeps_roots),
         cmocka_unit_test(test_octree_keeps_roots),
         cmocka_unit_test(test_shared_end_keeps_zone),
+        cmocka_unit_test(test_face_roots_decided),
         cmocka_unit_test(test_span_list_covers),
         cmocka_unit_test(test_accel_switch),
     };

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 
 static double now_s(void)
@@ -187,10 +188,9 @@ int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_
 static double box_lo(const rl_root *r) { return r->t - r->err; }
 static double box_hi(const rl_root *r) { return r->t + r->err; }
 
-/* Two certified boxes that overlap hold one root when h is strictly
- * monotone over their hull: D(hull) excludes 0 (and no pole or domain edge
- * there).  Each box holds a root, the hull at most one, so both hold it. */
-static bool one_root(const rl_root_fn *fn, const rl_root *a, const rl_root *b)
+/* h strictly monotone over the hull of two boxes: D(hull) excludes 0 (and
+ * no pole or domain edge there), so the hull holds at most one root. */
+static bool monotone_hull(const rl_root_fn *fn, const rl_root *a, const rl_root *b)
 {
     int flags = 0;
     rl_interval d, x = rl_iv(fmin(box_lo(a), box_lo(b)), fmax(box_hi(a), box_hi(b)));
@@ -201,6 +201,36 @@ static bool one_root(const rl_root_fn *fn, const rl_root *a, const rl_root *b)
     return !flags && !rl_iv_is_empty(d) && !rl_iv_contains(d, 0);
 }
 
+/* What a box proves (rl_root.h): 2 certified, one simple root; 1 a sign
+ * change of a continuous h, a root at least; 0 nothing (undecided, or a
+ * tangency within precision). */
+static int proof_of(const rl_root *r)
+{
+    if (r->flags & RL_ROOT_CERTIFIED)
+        return 2;
+    return r->flags & (RL_ROOT_UNRESOLVED | RL_ROOT_MULTIPLE) ? 0 : 1;
+}
+
+static void add_stats(rl_root_stats *to, const rl_root_stats *st)
+{
+    to->evals += st->evals, to->iv_evals += st->iv_evals, to->steps += st->steps;
+    to->divisions += st->divisions, to->truncated |= st->truncated;
+}
+
+/* The hull [lo, hi] of two boxes that meet at a cut, solved again as one
+ * span (at most 2 boxes, into r): the guaranteed method covers every root
+ * of [lo, hi], so of both boxes.  -1 when it needs more room. */
+static int resolve_hull(const rl_root_method *m, const rl_root_fn *fn, double lo, double hi,
+                        const rl_root_opts *ro, rl_root *r, rl_root_stats *tot)
+{
+    rl_root_stats st = {0};
+    int j = accel_leaf_solve(m, fn, lo, hi, ro, r, 2, &st);
+    bool full = st.truncated;
+    st.truncated = false;
+    add_stats(tot, &st);
+    return full || j > 2 ? -1 : j;
+}
+
 /* Spans share their ends, so the first box of a span may meet the last box
  * of the span before: a root on the shared end found by both, or two
  * undecided zones that run into each other there.  Neither box may simply
@@ -208,34 +238,51 @@ static bool one_root(const rl_root_fn *fn, const rl_root *a, const rl_root *b)
  * zone of the span [0.00134504333, 0.00134507015] (make stress, implicit
  * case 293 at RAYLAB_SEED=20261213) met the zone before it at 0.00134504333
  * and was dropped as a repeat, and with it the root at 0.00134506914 it
- * alone covered.  So two boxes that meet become their hull, as
- * rl_root_interval merges the boxes of one span, flagged as both were when
- * they agree and undecided when they do not; certified boxes stay one
- * certified root only when one_root() proves they hold the same root, and
- * the hull of two that may hold two roots is undecided.  Returns how many
- * of the k new roots at roots[n] are left. */
-static int join_shared(const rl_root_fn *fn, rl_root *roots, int n, int k)
+ * alone covered.  In order:
+ *   one box stands for both when that is proven: h monotone over the hull
+ *   (at most one root there) and the box a proven root (so the hull's one
+ *   root is in it); the best proof is kept, of equal proofs the tighter box;
+ *   two boxes no wider together than 4 eps are what the method decides
+ *   when a cut does not stop it (a root on a cell face: neither side could
+ *   look past the cut for a certain sign), so their hull is solved again
+ *   as one span, which covers what both did;
+ *   else the two become their hull, as rl_root_interval merges the boxes of
+ *   one span, flagged as both were when they agree and undecided when they
+ *   do not (two certified boxes may then hold two roots: undecided too).
+ * Returns the new count of roots, the k new ones at roots[n] included. */
+static int join_shared(const rl_root_method *m, const rl_root_fn *fn, const rl_root_opts *ro, rl_root *roots,
+                       int n, int k, rl_root_stats *tot)
 {
     if (n == 0 || k == 0)
-        return k;
+        return n + k;
     rl_root *prev = &roots[n - 1], *next = &roots[n];
     if (box_lo(next) > box_hi(prev))
-        return k;
-    bool cert = (prev->flags & RL_ROOT_CERTIFIED) && (next->flags & RL_ROOT_CERTIFIED);
-    if (cert && one_root(fn, prev, next)) {
-        if (next->err < prev->err)
-            *prev = *next;  /* the tighter of two boxes of one root */
-    } else {
-        double lo = fmin(box_lo(prev), box_lo(next)), hi = fmax(box_hi(prev), box_hi(next));
+        return n + k;
+    int pp = proof_of(prev), pn = proof_of(next);
+    double lo = fmin(box_lo(prev), box_lo(next)), hi = fmax(box_hi(prev), box_hi(next));
+    double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
+    rl_root r[2];
+    int j = -1;
+    if (fmax(pp, pn) > 0 && monotone_hull(fn, prev, next)) {
+        r[0] = pn > pp || (pn == pp && next->err < prev->err) ? *next : *prev;
+        j = 1;
+    } else if (hi - lo <= 4 * eps) {
+        j = resolve_hull(m, fn, lo, hi, ro, r, tot);
+    }
+    if (j < 0) {
         double t = 0.5 * lo + 0.5 * hi, err = fmax(t - lo, hi - t);
         while (t - err > lo || t + err < hi)
             err = nextafter(err, INFINITY);  /* the hull, in the readers' own rounding */
-        prev->flags = prev->flags == next->flags && !cert ? prev->flags : RL_ROOT_UNRESOLVED;
-        prev->t = t, prev->err = err;
+        r[0].flags = prev->flags == next->flags && pp < 2 ? prev->flags : RL_ROOT_UNRESOLVED;
+        r[0].t = t, r[0].err = err;
+        j = 1;
     }
-    for (int i = 1; i < k; i++)
-        roots[n + i - 1] = roots[n + i];
-    return k - 1;
+    /* r[0..j) replaces prev and next; the span's other roots follow. */
+    if (j != 2)
+        memmove(&roots[n - 1 + j], &roots[n + 1], (size_t)(k - 1) * sizeof *roots);
+    for (int i = 0; i < j; i++)
+        roots[n - 1 + i] = r[i];
+    return n - 1 + j + k - 1;
 }
 
 int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, const rl_root_method *m,
@@ -260,8 +307,10 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
             break;
         }
         int k = accel_leaf_solve(m, fn, sp[i].t0, sp[i].t1, ro, roots + n, max - n, &tot);
-        n += join_shared(fn, roots, n, k);
-        if (k > 0 && ro && ro->first_only)
+        n = join_shared(m, fn, ro, roots, n, k, &tot);
+        /* a first-hit query stops at its first root, as rl_root_interval
+         * does: an undecided zone is no root, the spans after it are searched */
+        if (k > 0 && ro && ro->first_only && n > 0 && !(roots[n - 1].flags & RL_ROOT_UNRESOLVED))
             break;
     }
     if (rs)

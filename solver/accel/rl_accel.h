@@ -8,7 +8,10 @@
  *       m->solve(fn, t0, t1, ...) with the same contract (roots sorted, at
  *       most max, stats in *rs), run only over the parts of [t0, t1] the
  *       object's structure cannot exclude, front to back; a first-only
- *       query stops at the first part that holds a root.  Falls back to one
+ *       query stops at the first part that holds a root (an undecided zone
+ *       is none, as for the method itself).  Where the answers of two parts
+ *       meet at their shared end they are joined so that together they
+ *       cover what both did (accel.c).  Falls back to one
  *       plain m->solve when the method is not the guaranteed one (marching
  *       must see the whole span to keep its book-defined behaviour), when
  *       cfg->accel < 0 (`accel off`), or when the object has no structure.
