@@ -82,7 +82,7 @@ int main(void)
                 const rl_root_method *m = rl_root_methods[mi];
                 if ((pass == 0) != (m == &rl_root_interval))
                     continue;
-                rl_root_opts o = {0.05, epss[k], 0, 0, false};
+                rl_root_opts o = {0.05, epss[k], 0, 0, false, 0};
                 long evals = 0, ivs = 0, roots = 0, missed = 0;
                 double t = now();
                 for (int i = 0; i < NRAYS; i++) {

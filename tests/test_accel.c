@@ -9,7 +9,8 @@
  * structure must also skip a real share of the rays' spans, or the test
  * would prove nothing.  The two roots make stress once lost replay on their
  * own (spans that meet at a shared end); roots on cell faces stay hits and
- * a first hit behind an undecided zone is still found; span_add must cover
+ * a first hit behind an undecided zone is still found; tangent roots stay
+ * tangent (the judgement relative to the whole span); span_add must cover
  * every cell's span in whatever order they come; and the scene switch
  * parses and refuses other words.
  */
@@ -262,6 +263,36 @@ static void test_face_roots_decided(void **state)
     assert_int_equal(bad, 0);
 }
 
+/* The tangent judgement of rl_root_interval (a zone where h cannot be told
+ * from 0 is tangent if under 2^-38 of the searched span) stays relative to
+ * the whole span when the structure cuts it in cells' parts: make stress,
+ * family multiple, case 193 at RAYLAB_SEED=20261213, g^2 of an ellipsoid,
+ * whose two double roots accel off calls tangent and cells' parts left
+ * undecided. */
+static void test_tangent_judgement_whole_span(void **state)
+{
+    (void)state;
+    rl_scene *s = test_scene(
+        "object s {\n implicit (218.13711538693019*x^2+917.64076400696126*y^2+294.4560536547616*z^2"
+        "+-24.828375963717544*x+159.21286616305827*y+34.462273078798113*z+7.6207857736067384)^2\n"
+        " box -0.11898233833651384 -0.17250934652418209 -0.20991004200691424 0.23280238184298974"
+        " -0.00099304396230949499 0.09287297433227984\n}\n");
+    rl_ray r = {{0x1.8e63c4cb3f053p+4, 0x1.55c95c05cd131p+5, 0x1.4e1a6058fa3f6p+1},
+                {-0x1.7447e922bcc5p+17, -0x1.40ad7b813d86p+18, -0x1.40818813c577ep+14}};
+    rl_trace_opts o = {{0}, -INFINITY, false};
+    int tangent[2] = {0, 0};
+    for (int on = 0; on < 2; on++) {
+        s->defaults.accel = on ? 1 : -1;
+        rl_hit h[RL_MAX_HITS];
+        int n = rl_object_line_hits(s, 0, r, &o, h, RL_MAX_HITS, NULL);
+        for (int k = 0; k < n; k++)
+            tangent[on] += (h[k].flags & RL_HIT_TANGENT) && !(h[k].flags & RL_HIT_UNRESOLVED);
+    }
+    assert_int_equal(tangent[0], 2);
+    assert_int_equal(tangent[1], tangent[0]);
+    rl_scene_free(s);
+}
+
 /* [a, b] inside the union of the list's spans. */
 static bool list_covers(const span_list *l, double a, double b)
 {
@@ -339,6 +370,7 @@ int main(void)
         cmocka_unit_test(test_octree_keeps_roots),
         cmocka_unit_test(test_shared_end_keeps_zone),
         cmocka_unit_test(test_face_roots_decided),
+        cmocka_unit_test(test_tangent_judgement_whole_span),
         cmocka_unit_test(test_span_list_covers),
         cmocka_unit_test(test_accel_switch),
     };

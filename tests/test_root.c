@@ -100,7 +100,7 @@ static void test_ex17_span(void **st)
 static int ex17_all(double eps, rl_root *r, rl_root_stats *stats)
 {
     rl_root_fn fn = fn_of(&ex17);
-    rl_root_opts o = {0, eps, 0, 0, false};
+    rl_root_opts o = {0, eps, 0, 0, false, 0};
     return rl_root_interval.solve(&fn, ex17_t0, ex17_t1, &o, r, 16, stats);
 }
 
@@ -110,7 +110,7 @@ static void test_ex17_book_march(void **st)
     rl_root_fn fn = fn_of(&ex17);
     assert_true(fabs(ray_h(&ex17, 4.5) - 0.0808) < 5e-5);
     assert_true(fabs(ray_h(&ex17, 4.6) - -0.066) < 5e-5);
-    rl_root_opts o = {0.1, 1e-6, RL_STOP_DELTA, 0, true};
+    rl_root_opts o = {0.1, 1e-6, RL_STOP_DELTA, 0, true, 0};
     rl_root r[4];
     rl_root_stats s;
     assert_int_equal(rl_root_march.solve(&fn, ex17_t0, ex17_t1, &o, r, 4, &s), 1);
@@ -130,7 +130,7 @@ static void test_ex17_book_bisect(void **st)
 {
     (void)st;
     rl_root_fn fn = fn_of(&ex17);
-    rl_root_opts o = {0.1, 1e-6, 0, 0, true};
+    rl_root_opts o = {0.1, 1e-6, 0, 0, true, 0};
     rl_root r[4];
     rl_root_stats s;
     assert_int_equal(rl_root_bisect.solve(&fn, ex17_t0, ex17_t1, &o, r, 4, &s), 1);
@@ -162,7 +162,7 @@ static void test_ex17_five_roots(void **st)
     /* march over the whole span finds the same five. */
     rl_root_fn fn = fn_of(&ex17);
     rl_root m[16];
-    rl_root_opts o = {0.1, 1e-9, 0, 0, false};
+    rl_root_opts o = {0.1, 1e-9, 0, 0, false, 0};
     assert_int_equal(rl_root_march.solve(&fn, ex17_t0, ex17_t1, &o, m, 16, NULL), 5);
     for (int i = 0; i < 5; i++)
         assert_true(fabs(m[i].t - r[i].t) < 1e-8);
@@ -185,7 +185,7 @@ static void test_ex17_errata3(void **st)
     assert_int_equal(ex17_all(1e-12, ref, NULL), 5);
     rl_root_fn fn = fn_of(&ex17);
     for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
-        rl_root_opts o = {cases[i].dt, 1e-6, 0, 0, true};
+        rl_root_opts o = {cases[i].dt, 1e-6, 0, 0, true, 0};
         rl_root r[2];
         assert_int_equal(rl_root_march.solve(&fn, ex17_t0, ex17_t1, &o, r, 2, NULL), 1);
         /* The residual test stops within eps of h = 0; |h'| is about 0.22 at
@@ -196,7 +196,7 @@ static void test_ex17_errata3(void **st)
         assert_true(fabs(r[0].t - want) <= 1e-5);
     }
     /* The book's "t3 = 7.678274" at dt = 1.1. */
-    rl_root_opts o = {1.1, 1e-6, 0, 0, true};
+    rl_root_opts o = {1.1, 1e-6, 0, 0, true, 0};
     rl_root r[2];
     rl_root_march.solve(&fn, ex17_t0, ex17_t1, &o, r, 2, NULL);
     assert_true(fabs(r[0].t - 7.678274) < 1.5e-6);
@@ -262,7 +262,7 @@ static void test_sphere_all_methods(void **st)
             for (int k = 0; k < 2; k++) {
                 double eps = k ? 1e-12 : 1e-6;
                 /* dt well below the shortest chord in the table */
-                rl_root_opts o = {0.01 / rl_v3_len(rc->V), eps, RL_STOP_DELTA, 0, false};
+                rl_root_opts o = {0.01 / rl_v3_len(rc->V), eps, RL_STOP_DELTA, 0, false, 0};
                 rl_root got[8];
                 rl_root_stats stats;
                 int n = m->solve(&fn, t0, t1, &o, got, 8, &stats);
@@ -298,7 +298,7 @@ static void test_tangent_not_missed(void **st)
     rl_expr *f = parse("x^2 + y^2 + z^2 - R^2", XYZ, 3, sphere_lookup, &s);
     ray_fn r = {f, false, {rl_v3(-3, 1, 0), rl_v3(1, 0, 0)}};
     rl_root_fn fn = fn_of(&r);
-    rl_root_opts o = {0, 1e-9, 0, 0, false};
+    rl_root_opts o = {0, 1e-9, 0, 0, false, 0};
     rl_root got[8];
     int n = rl_root_interval.solve(&fn, 0, 10, &o, got, 8, NULL);
     assert_true(n >= 1);
@@ -323,7 +323,7 @@ static void test_random_rays_interval_superset(void **st)
         if (!box_span(r.r.q, r.r.v, rl_v3(-12, -2, -12), rl_v3(12, 2, 12), &t0, &t1))
             continue;
         rl_root_fn fn = fn_of(&r);
-        rl_root_opts om = {0.002, 1e-10, 0, 0, false}, oi = {0, 1e-10, 0, 0, false};
+        rl_root_opts om = {0.002, 1e-10, 0, 0, false, 0}, oi = {0, 1e-10, 0, 0, false, 0};
         rl_root a[64], b[64];
         int na = rl_root_march.solve(&fn, t0, t1, &om, a, 64, NULL);
         int nb = rl_root_interval.solve(&fn, t0, t1, &oi, b, 64, NULL);
@@ -374,7 +374,7 @@ static void test_march_work_cap(void **st)
     (void)st;
     rl_root_fn fn = fn_of(&ex17);
     double span = 4.0;
-    rl_root_opts o = {span / (4.0 * RL_ROOT_MAX_STEPS), 1e-9, 0, 0, true};
+    rl_root_opts o = {span / (4.0 * RL_ROOT_MAX_STEPS), 1e-9, 0, 0, true, 0};
     rl_root r[4];
     rl_root_stats s;
     int n = rl_root_march.solve(&fn, 0.5, 0.5 + span, &o, r, 4, &s);

@@ -300,6 +300,14 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
     if (ns < 0)
         return m->solve(fn, t0, t1, ro, roots, max, rs);
     rl_root_stats tot = {0};
+    /* Each part is solved on its own, but the tangent judgement stays
+     * relative to the whole span, as without the structure: relative to a
+     * cell's part, 1/32 of it or less, zones of g^2 the method calls
+     * tangent came out undecided (make stress, family multiple). */
+    rl_root_opts whole = ro ? *ro : (rl_root_opts){0};
+    if (!(whole.span > 0))
+        whole.span = t1 - t0;
+    ro = &whole;
     int n = 0;
     for (int i = 0; i < ns; i++) {
         if (n >= max) {

@@ -60,6 +60,8 @@ typedef struct rl_root_opts {
     int stop;         /* RL_STOP_* bits; 0 means both */
     int max_iter;     /* per root refinement; 0: 200 */
     bool first_only;  /* stop after the first root */
+    double span;      /* interval: the length its tangent judgement is relative to, for a caller
+                         that searches parts of a longer span (solver/accel); <= 0: t1 - t0 */
 } rl_root_opts;
 
 enum {

@@ -171,7 +171,8 @@ static rl_interval extremum(search *s, rl_interval x, int sda)
  * continuous h: a root.  Equal signs with h' of opposite signs: an
  * extremum, located to the precision of h'; the zone around it where h
  * cannot be told from 0 is a multiple root if it is under 2^-38 of the
- * searched span (g^2 at a crossing of g = 0: a few hundred ulps), undecided
+ * searched span (opts->span where the caller searches parts of a longer
+ * one; g^2 at a crossing of g = 0: a few hundred ulps), undecided
  * if it is wider (about sqrt(DBL_EPSILON) of the surface's size: a grazing
  * ray whose h may as well stay above 0, a near miss).  This is the one
  * judgement within precision: a near miss by less than the evaluation's
@@ -223,7 +224,7 @@ static int decide(search *s, rl_interval *x, bool clean, double t0, double t1, r
     double m = rl_iv_mid(e), u = fmax(fabs(m), DBL_MIN) * DBL_EPSILON;
     rl_interval z = e;
     int za = widen(s, &z.lo, -1, u, x->lo, x->hi, &da, &fa), zb = widen(s, &z.hi, 1, u, x->lo, x->hi, &db, &fb);
-    double tight = 0x1p-38 * (t1 - t0);
+    double tight = 0x1p-38 * (s->o.span > 0 ? s->o.span : t1 - t0);
     /* h' must still turn inside z: where the evaluation's uncertainty is
      * patchy, e may lie beside the true extremum and z miss it. */
     if (fa || fb || za != sa || zb != sa || rl_iv_width(z) > tight || sign_of(da) * sign_of(db) >= 0)
