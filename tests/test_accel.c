@@ -12,7 +12,7 @@
  * a first hit behind an undecided zone is still found; tangent roots stay
  * tangent (the judgement relative to the whole span); span_add must cover
  * every cell's span in whatever order they come; and the scene switch
- * parses and refuses other words.
+ * parses, refuses other words, and is on when unset.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -348,9 +348,27 @@ static void test_span_list_covers(void **state)
     }
 }
 
+/* The interval evaluations a line query costs with the scene's accel set
+ * to `accel` (0: unset). */
+static long iv_evals_with(rl_scene *s, int accel, rl_ray r)
+{
+    s->defaults.accel = accel;
+    rl_hit h[RL_MAX_HITS];
+    rl_trace_stats st = {0};
+    rl_scene_line_roots(s, r, NULL, h, RL_MAX_HITS, &st);
+    return st.iv_evals;
+}
+
 static void test_accel_switch(void **state)
 {
     (void)state;
+    /* Unset is on: the same work as `accel on`, not that of `accel off`. */
+    rl_scene *u = test_scene("object a {\n  implicit x^2 + y^2 + z^2 - 1\n  box -2 -2 -2 2 2 2\n}\n");
+    rl_ray r = {{-3, 0.3, 0.2}, {1, 0.1, 0.05}};
+    long unset = iv_evals_with(u, 0, r), on = iv_evals_with(u, 1, r), off = iv_evals_with(u, -1, r);
+    assert_int_equal(unset, on);
+    assert_int_not_equal(on, off);
+    rl_scene_free(u);
     rl_scene *s = test_scene("solver { accel off }\n"
                              "object a {\n  implicit x^2 + y^2 + z^2 - 1\n  box -2 -2 -2 2 2 2\n  accel on\n}\n");
     assert_int_equal(s->defaults.accel, -1);

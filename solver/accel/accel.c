@@ -291,11 +291,14 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
 {
     rl_accel_span sp[RL_ACCEL_MAX_SPANS];
     int ns = -1;
-    /* Opt-in (`accel on`): make stress at full size found two roots of
-     * 1000 implicit cases lost with the structures on (tests/test_stress.c,
-     * RAYLAB_SEED=20261213, cases 293 and 314), none with them off.  Until
-     * that is understood, the guaranteed default does not use them. */
-    if (m == &rl_root_interval && cfg && cfg->accel > 0)
+    /* On unless `accel off`, for the guaranteed method only: every part of
+     * the span it skips is proven root-free by an enclosure, and the parts'
+     * answers are joined where they meet so that together they cover what
+     * each did (join_shared).  make stress at full size, with the
+     * structures on and off, loses no root either way (seeds 20261213, 1,
+     * 777; the two it once lost, implicit cases 293 and 314, are in
+     * tests/test_accel.c). */
+    if (m == &rl_root_interval && !(cfg && cfg->accel < 0))
         ns = rl_accel_spans(o, r, t0, t1, sp, RL_ACCEL_MAX_SPANS);
     if (ns < 0)
         return m->solve(fn, t0, t1, ro, roots, max, rs);

@@ -115,7 +115,7 @@ typedef struct rl_solve_opts {
     double dt, eps;
     int nu, nv;                 /* multi-start grid */
     rl_stop stop;
-    int accel;                  /* `accel on|off`: 1, -1; 0 unset (off: see solver/accel/accel.c) */
+    int accel;                  /* `accel on|off`: 1, -1; 0 unset (on: see solver/accel/accel.c) */
 } rl_solve_opts;
 
 /* Refractive indices of an expect's `with n1 N n2 N`: 0 means from the
