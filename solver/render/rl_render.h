@@ -4,7 +4,8 @@
  *
  *   rl_render_prepare(s, view, lo, hi, &rs)   lights (a default one beside
  *       the camera when the scene has none), the scene's rays as thin flat
- *       marks, the extent; release with rl_render_release (NULL-safe fields)
+ *       marks (and what their test needs of each, once), the extent;
+ *       release with rl_render_release (NULL-safe fields)
  *   rl_render_opts_default(&o)                depth 10, threshold 1/255
  *   rl_render_opts_scene(scene, &o)           those, then the scene's render { }
  *   rl_render_pixel(rs, i, j, o, tree, &sig)  colour of pixel (i, j) through
@@ -78,6 +79,9 @@ typedef struct rl_render_mark {
     double r;
 } rl_render_mark;
 
+/* A mark's constants, derived once by rl_render_prepare (render_scene.c). */
+struct rl_render_mark_pre;
+
 typedef struct rl_render_scene {
     const rl_scene *s;
     rl_view view;
@@ -85,6 +89,7 @@ typedef struct rl_render_scene {
     int nlights;
     rl_render_mark *marks;
     int nmarks;
+    struct rl_render_mark_pre *mark_pre;   /* one per mark, private to solver/render/ */
     rl_vec3 lo, hi;    /* extent of the scene's finite parts */
     double radius;     /* half its diagonal */
 } rl_render_scene;
