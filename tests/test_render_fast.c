@@ -8,6 +8,11 @@
  *       early exit) against the per-ray sphere and capped-cylinder test it
  *       replaced, on rays from the eye and from elsewhere, aimed at 0 .. 10
  *       radii from a mark's axis, along it and across it.
+ *   boxes: rl_trace_box_skip (the widened box kept in the object) against
+ *       the box computed per call, for every object of every scene in
+ *       scenes/, on rays through the boxes' corners and faces; and an
+ *       object moved after its first query is found where it went once
+ *       rl_object_changed says so.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,8 +25,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dirent.h>
+
 #include "render_impl.h"
+#include "rl_geom.h"
 #include "rl_povgen.h"
+#include "trace_box.h"
 #include "util.h"
 
 /* ---- the mark test as it was, per ray ---- */
@@ -163,10 +172,120 @@ static void test_marks_same(void **state)
     assert_true(hits > rays / 10);
 }
 
+/* ---- the box test as it was, the box computed per call ---- */
+
+static bool ref_box_skip(const rl_object *o, rl_ray r, double tmin, double tmax)
+{
+    rl_vec3 lo, hi;
+    if (o->kind == RL_SURF_PARAMETRIC && !o->bounds.has_box)
+        return false;
+    if (!rl_object_box(o, &lo, &hi))
+        return false;
+    double m = 1e-9 * (fabs(lo.x) + fabs(lo.y) + fabs(lo.z) + fabs(hi.x) + fabs(hi.y) + fabs(hi.z)) + 1e-300;
+    if (!(m < INFINITY))
+        return false;
+    rl_vec3 w = rl_v3(m, m, m);
+    double t0, t1;
+    if (!rl_bounds_box_span(rl_v3_sub(lo, w), rl_v3_add(hi, w), r, &t0, &t1))
+        return true;
+    double mt = 1e-9 * (fabs(t0) + fabs(t1)) + 1e-300;
+    return t1 + mt < tmin || t0 - mt > tmax;
+}
+
+/* A point on the box's surface, at a corner, an edge or a face, moved off
+ * it by 0 or a few ulps of its size either way. */
+static rl_vec3 box_point(rl_vec3 lo, rl_vec3 hi)
+{
+    double c[3], l[3] = {lo.x, lo.y, lo.z}, h[3] = {hi.x, hi.y, hi.z};
+    for (int i = 0; i < 3; i++) {
+        double pick = test_uniform(), sz = fabs(h[i] - l[i]) + fabs(l[i]) + fabs(h[i]);
+        c[i] = pick < 0.3 ? l[i] : pick < 0.6 ? h[i] : l[i] + test_uniform() * (h[i] - l[i]);
+        c[i] += (double)((int)(test_uniform() * 7) - 3) * 1e-9 * sz;
+    }
+    return rl_v3(c[0], c[1], c[2]);
+}
+
+static void boxes_of_scene(const rl_scene *s, long *rays, long *skips)
+{
+    for (int k = 0; k < s->nobjects; k++) {
+        const rl_object *o = &s->objects[k];
+        rl_vec3 lo = rl_v3(-3, -3, -3), hi = rl_v3(3, 3, 3);
+        rl_object_box(o, &lo, &hi);
+        if (!(isfinite(lo.x + lo.y + lo.z + hi.x + hi.y + hi.z)))
+            lo = rl_v3(-3, -3, -3), hi = rl_v3(3, 3, 3);
+        rl_vec3 mid = rl_v3_scale(rl_v3_add(lo, hi), 0.5), half = rl_v3_scale(rl_v3_sub(hi, lo), 0.5);
+        for (int i = 0; i < 4000; i++, (*rays)++) {
+            rl_vec3 q = rl_v3_add(mid, rl_v3(test_range(-3, 3) * (half.x + 1), test_range(-3, 3) * (half.y + 1),
+                                             test_range(-3, 3) * (half.z + 1)));
+            rl_vec3 v = rl_v3_sub(box_point(lo, hi), q);
+            if (test_uniform() < 0.1)
+                v.x = 0;  /* parallel to a pair of faces */
+            rl_ray r = {q, v};
+            double tmin = test_uniform() < 0.5 ? 0 : test_range(-1, 2), tmax = test_uniform() < 0.5 ? INFINITY
+                                                                                                   : test_range(0, 2);
+            bool a = ref_box_skip(o, r, tmin, tmax), b = rl_trace_box_skip(o, r, tmin, tmax);
+            if (a != b)
+                fail_msg("%s object %s: reference %d, cached %d", s->file, o->name, a, b);
+            *skips += a;
+        }
+    }
+}
+
+static void test_boxes_same(void **state)
+{
+    (void)state;
+    test_seed("render boxes");
+    DIR *d = opendir("scenes");
+    assert_non_null(d);
+    struct dirent *e;
+    long rays = 0, skips = 0;
+    int nscenes = 0;
+    while ((e = readdir(d))) {
+        size_t n = strlen(e->d_name);
+        if (n < 4 || strcmp(e->d_name + n - 3, ".rl"))
+            continue;
+        char path[512];
+        snprintf(path, sizeof path, "scenes/%s", e->d_name);
+        rl_scene *s = NULL;
+        rl_diag dg = {0};
+        assert_int_equal(rl_scene_load(path, &s, &dg), RL_OK);
+        boxes_of_scene(s, &rays, &skips);
+        nscenes++;
+        rl_scene_free(s);
+    }
+    closedir(d);
+    printf("  %d scenes, %ld rays, %ld skipped, the same answers\n", nscenes, rays, skips);
+    assert_true(nscenes >= 10 && skips > rays / 10 && skips < rays);
+}
+
+/* The box is kept from the first query; an object edited afterwards is
+ * traced where it now is once rl_object_changed drops what was kept. */
+static void test_object_changed(void **state)
+{
+    (void)state;
+    rl_scene *s = test_scene("object ball { sphere center 0 0 0 radius 1 }\n");
+    rl_trace_opts to = {.tmin = 0, .first_only = true};
+    rl_hit h;
+    rl_ray r = {rl_v3(0, 0, 10), rl_v3(0, 0, -1)};
+    assert_true(rl_scene_first_hit(s, r, &to, &h, NULL));
+    assert_true(h.t == 9);
+    rl_object *o = &s->objects[0];
+    o->quadric.center = rl_v3(5, 0, 0);
+    o->quadric.Q = rl_quadric_sphere(o->quadric.center, 1);
+    rl_object_changed(o);
+    rl_ray moved = {rl_v3(5, 0, 10), rl_v3(0, 0, -1)};
+    assert_true(rl_scene_first_hit(s, moved, &to, &h, NULL));
+    assert_true(h.t == 9);
+    assert_false(rl_scene_first_hit(s, r, &to, &h, NULL));
+    rl_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_marks_same),
+        cmocka_unit_test(test_boxes_same),
+        cmocka_unit_test(test_object_changed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

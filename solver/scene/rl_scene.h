@@ -9,6 +9,10 @@
  *   rl_scene_parse(text, name, &scene, diag)   the same from a string
  *   rl_scene_free(scene)                NULL is fine
  *   rl_scene_find_object(s, name)       index or -1 (also _material, _light, _ray)
+ *   rl_object_changed(o)                after editing an object's kind, geometry
+ *                                       or bounds once it has been queried: drops
+ *                                       what the solver derived from them (accel,
+ *                                       trace_box), to be derived again
  *   rl_quantity_name(q), rl_quantity_find(name, len)   expect quantities
  *   rl_scene_ior(s, k)                  the one refractive-index rule
  *
@@ -138,6 +142,9 @@ typedef struct rl_object {
     rl_solve_opts solve;        /* per-object settings; unset: scene default */
     rl_pov_hints pov;
     void *accel;                /* solver/accel's structure, built at the first query; freed with the object */
+    /* The tracer's box test (solver/trace/trace_box.c), derived from kind,
+     * geometry and bounds at the first query; state 0: not yet */
+    struct { int state; rl_vec3 lo, hi; } trace_box;
     union {
         rl_plane_geom plane;        /* RL_SURF_PLANE, RL_SURF_POLYGON */
         rl_quadric_geom quadric;    /* RL_SURF_QUADRIC */
@@ -261,6 +268,7 @@ int rl_scene_find_object(const rl_scene *s, const char *name);
 int rl_scene_find_material(const rl_scene *s, const char *name);
 int rl_scene_find_light(const rl_scene *s, const char *name);
 int rl_scene_find_ray(const rl_scene *s, const char *name);
+void rl_object_changed(rl_object *o);
 
 /* The quantity's name in expects, and back (-1: no such quantity). */
 const char *rl_quantity_name(rl_quantity q);

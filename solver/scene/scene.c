@@ -81,6 +81,13 @@ void rl_scene_free(rl_scene *s)
     free(s);
 }
 
+void rl_object_changed(rl_object *o)
+{
+    free(o->accel);
+    o->accel = NULL;
+    o->trace_box.state = 0;
+}
+
 #define FIND(fn, arr, count)                                  \
     int fn(const rl_scene *s, const char *name)               \
     {                                                         \

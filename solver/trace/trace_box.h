@@ -5,6 +5,9 @@
  *       widened here by more than rounding) or meets it only before tmin
  *       or after tmax: then the object has no valid hit in [tmin, tmax],
  *       so a scene query may pass it by.  False when the object has no box.
+ *       The widened box is computed at the object's first query and kept in
+ *       o->trace_box (safe from several threads at once); rl_object_changed
+ *       drops it.
  */
 #ifndef TRACE_BOX_H
 #define TRACE_BOX_H
