@@ -13,6 +13,12 @@
  *       scenes/, on rays through the boxes' corners and faces; and an
  *       object moved after its first query is found where it went once
  *       rl_object_changed says so.
+ *   shadows: in a scene without bodies, the any-hit shadow query against
+ *       the nearest-hit walk it replaced, on the scenes of scenes/ without
+ *       glass and on one object of every kind, lights at and around the
+ *       distances of the hits; rl_scene_any_hit against rl_scene_first_hit
+ *       on rays rescaled by 2^+-200 and moved 1e20 along their line (the
+ *       tracer's rescaling applies to both).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -280,12 +286,133 @@ static void test_object_changed(void **state)
     rl_scene_free(s);
 }
 
+/* ---- the shadow walk as it was, nearest hit first ---- */
+
+static bool ref_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, double absorb, rl_vec3 *filter,
+                       int *crossings)
+{
+    *filter = rl_v3(1, 1, 1);
+    *crossings = 0;
+    for (int k = 0; k < 64; k++) {
+        rl_hit h;
+        rl_ray r = {q, L};
+        if (!rl_render_first_hit(s, r, RL_RENDER_SHADOW_TOL, &h) || !(h.t < dist - RL_RENDER_SHADOW_TOL))
+            return true;
+        rl_look lk = rl_render_look(s, h.obj);
+        if (!lk.body)
+            return false;
+        *filter = rl_render_mul(*filter, rl_v3_scale(lk.C, lk.T));
+        if (absorb > 0 && rl_v3_dot(L, h.N) > 0)
+            *filter = rl_v3_scale(*filter, exp(-absorb * h.t));
+        (*crossings)++;
+        q = h.p;
+        dist -= h.t;
+    }
+    return false;
+}
+
+static const char every_kind[] =
+    "object pl { plane point 0 -3 0 normal 0 1 0 }\n"
+    "object pg { polygon vertex -1 -1 -4 vertex 1 -1 -4 vertex 0 1 -4 }\n"
+    "object sp { sphere center 0 0 0 radius 1 }\n"
+    "object im { implicit (x-3)^2 + y^2 + z^2 - 1\n box 1.5 -1.5 -1.5 4.5 1.5 1.5 }\n"
+    "object ex { explicit y = 0.1*x\n box -10 -1 -10 10 1 10 }\n"
+    "object pa { parametric\n x = 6 + cos(u)\n y = sin(u)\n z = v\n u 0 6.283185307179586\n v -1 1 }\n"
+    "object ph { polyhedron vertex -6 0 0 vertex -5 0 0 vertex -6 1 0 vertex -6 0 1\n"
+    "  face 1 2 3\n face 1 2 4\n face 1 3 4\n face 2 3 4\n}\n";
+
+static void shadows_of_scene(const rl_scene *s, int nrays, long *rays, long *lit)
+{
+    rl_vec3 lo, hi;
+    rl_povgen_extent(s, &lo, &hi);
+    rl_vec3 mid = rl_v3_scale(rl_v3_add(lo, hi), 0.5), half = rl_v3_scale(rl_v3_sub(hi, lo), 0.5);
+    assert_false(rl_render_transmits(s));
+    for (int i = 0; i < nrays; i++, (*rays)++) {
+        rl_vec3 q = rl_v3_add(mid, rl_v3(test_range(-1, 1) * half.x, test_range(-1, 1) * half.y,
+                                         test_range(-1, 1) * half.z));
+        rl_vec3 L = rl_v3_norm(rl_v3(test_range(-1, 1), test_range(-1, 1), test_range(-1, 1)));
+        /* the light at, just before and just after the first hit, or far */
+        rl_hit h;
+        rl_ray r = {q, L};
+        double dist = test_range(0, 4) * (half.x + half.y + half.z);
+        if (rl_render_first_hit(s, r, RL_RENDER_SHADOW_TOL, &h) && test_uniform() < 0.7) {
+            static const double off[] = {0, 1e-12, -1e-12, 1e-3, -1e-3, 1, -1};
+            dist = h.t + RL_RENDER_SHADOW_TOL + off[(int)(test_uniform() * 7) % 7];
+        }
+        rl_vec3 f0, f1;
+        int c0, c1;
+        bool a = ref_shadow(s, q, L, dist, 0.25, &f0, &c0), b = rl_render_shadow(s, q, L, dist, 0.25, &f1, &c1);
+        if (a != b || c0 != c1 || memcmp(&f0, &f1, sizeof f0))
+            fail_msg("%s: q %.17g %.17g %.17g L %.17g %.17g %.17g dist %.17g: reference %d, any-hit %d", s->file,
+                     q.x, q.y, q.z, L.x, L.y, L.z, dist, a, b);
+        *lit += a;
+    }
+}
+
+static void test_shadows_same(void **state)
+{
+    (void)state;
+    test_seed("render shadows");
+    const char *files[] = {"scenes/quadrics.rl", "scenes/far-light.rl", "scenes/example-1.7.rl",
+                           "scenes/example-1.10.rl", "scenes/example-1.12.rl"};
+    long rays = 0, lit = 0;
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
+        rl_scene *s = NULL;
+        rl_diag d = {0};
+        assert_int_equal(rl_scene_load(files[i], &s, &d), RL_OK);
+        shadows_of_scene(s, 3000, &rays, &lit);
+        rl_scene_free(s);
+    }
+    rl_scene *s = test_scene(every_kind);
+    shadows_of_scene(s, 3000, &rays, &lit);
+    rl_scene_free(s);
+    printf("  %ld shadow rays, %ld lit, the same answers\n", rays, lit);
+    assert_true(lit > rays / 10 && lit < rays - rays / 10);
+}
+
+/* Rays at every scale through one object of every kind: the any-hit query
+ * says what the first hit says, for tmax at and around the hit. */
+static void test_any_hit_scaled(void **state)
+{
+    (void)state;
+    test_seed("any hit scaled");
+    rl_scene *s = test_scene(every_kind);
+    static const int scales[] = {-200, -40, 0, 40, 200};
+    long rays = 0, hits = 0;
+    for (int i = 0; i < 4000; i++) {
+        rl_vec3 q = rl_v3(test_range(-8, 8), test_range(-4, 4), test_range(-6, 6));
+        rl_vec3 aim = rl_v3(test_range(-7, 7), test_range(-3, 2), test_range(-5, 2));
+        rl_vec3 v = rl_v3_norm(rl_v3_sub(aim, q));
+        int e = scales[i % 5];
+        rl_ray r = {q, rl_v3(ldexp(v.x, e), ldexp(v.y, e), ldexp(v.z, e))};
+        if (i % 3 == 0) /* far back along the line */
+            r.q = rl_v3_madd(q, v, -1e20);
+        rl_trace_opts to = {.tmin = 0, .first_only = true};
+        rl_hit h;
+        bool hit = rl_scene_first_hit(s, r, &to, &h, NULL);
+        double t = hit ? h.t : 1;
+        double tmaxes[] = {t, nextafter(t, INFINITY), t * (1 - 1e-12), t * (1 + 1e-12), t * 0.5, INFINITY};
+        for (int j = 0; j < 6; j++, rays++) {
+            bool want = hit && h.t < tmaxes[j], got = rl_scene_any_hit(s, r, &to, tmaxes[j], NULL);
+            if (want != got)
+                fail_msg("q %.17g %.17g %.17g v %.17g %.17g %.17g tmax %.17g: first hit %d (t %.17g), any hit %d",
+                         r.q.x, r.q.y, r.q.z, r.v.x, r.v.y, r.v.z, tmaxes[j], hit, t, got);
+            hits += got;
+        }
+    }
+    printf("  %ld queries, %ld hits, the first hit's answers\n", rays, hits);
+    assert_true(hits > rays / 10);
+    rl_scene_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_marks_same),
         cmocka_unit_test(test_boxes_same),
         cmocka_unit_test(test_object_changed),
+        cmocka_unit_test(test_shadows_same),
+        cmocka_unit_test(test_any_hit_scaled),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,6 +15,10 @@ typedef struct rl_look {
  * reorganised): its material's look. */
 rl_look rl_render_look(const rl_scene *s, int k);
 
+/* Some object is a body (rl_look.body): the only surfaces a shadow ray
+ * goes through. */
+bool rl_render_transmits(const rl_scene *s);
+
 /* Nearest mark hit beyond tmin along r (unit direction). */
 bool rl_render_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, double *t);
 

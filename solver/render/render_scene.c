@@ -53,6 +53,14 @@ rl_look rl_render_look(const rl_scene *s, int k)
     return lk;
 }
 
+bool rl_render_transmits(const rl_scene *s)
+{
+    for (int k = 0; k < s->nobjects; k++)
+        if (rl_render_look(s, k).body)
+            return true;
+    return false;
+}
+
 rl_render_light rl_render_default_light(const rl_view *v, double radius)
 {
     rl_render_light l = {.far = false, .color = rl_v3(1, 1, 1)};
@@ -153,6 +161,7 @@ rl_status rl_render_prepare(const rl_scene *s, const rl_view *v, rl_vec3 lo, rl_
     rs->view = *v;
     rs->lo = lo;
     rs->hi = hi;
+    rs->transmits = rl_render_transmits(s);
     rs->radius = 0.5 * rl_v3_len(rl_v3_sub(hi, lo));
     if (!(rs->radius > 0)) /* as povgen */
         rs->radius = 1;

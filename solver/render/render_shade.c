@@ -58,16 +58,24 @@ bool rl_render_first_hit(const rl_scene *s, rl_ray r, double tmin, rl_hit *h)
     return rl_scene_first_hit(s, r, &to, h, NULL);
 }
 
-/* The shadow query (one function, so that its opaque part can move to an
- * any-hit entry of the surface table): the light is hidden by the first
- * opaque surface on the way; a body lets it through filtered by C T at each
- * crossing, without bending it (POV-Ray's TracePointLightShadowRay: the
- * search restarts at each body's surface and skips SHADOW_TOLERANCE). */
-bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, double absorb, rl_vec3 *filter,
-                      int *crossings)
+/* The shadow query: the light is hidden by the first opaque surface on the
+ * way; a body lets it through filtered by C T at each crossing, without
+ * bending it (POV-Ray's TracePointLightShadowRay: the search restarts at
+ * each body's surface and skips SHADOW_TOLERANCE).  transmits: some object
+ * of the scene is a body (rl_render_transmits).  When none is, the walk
+ * ends at its first hit, hidden when that is short of the light: that is
+ * an any-hit query over [tol, dist - tol), which stops at the first object
+ * with a hit there instead of finding the nearest. */
+static bool shadow(const rl_scene *s, bool transmits, rl_vec3 q, rl_vec3 L, double dist, double absorb,
+                   rl_vec3 *filter, int *crossings)
 {
     *filter = rl_v3(1, 1, 1);
     *crossings = 0;
+    if (!transmits) {
+        rl_trace_opts to = {.tmin = RL_RENDER_SHADOW_TOL, .first_only = true};
+        rl_ray r = {q, L};
+        return !rl_scene_any_hit(s, r, &to, dist - RL_RENDER_SHADOW_TOL, NULL);
+    }
     for (int k = 0; k < 64; k++) {
         rl_hit h;
         rl_ray r = {q, L};
@@ -88,6 +96,12 @@ bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, doub
     return false;
 }
 
+bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, double absorb, rl_vec3 *filter,
+                      int *crossings)
+{
+    return shadow(s, rl_render_transmits(s), q, L, dist, absorb, filter, crossings);
+}
+
 /* Ambient, emission and every light's Lambert term (POV-Ray's
  * ComputeDiffuseLight: lights with n^ o l^ below EPSILON are behind). */
 static rl_vec3 local(rctx *c, const rl_hit *h, rl_vec3 n, const rl_look *lk, const path *pa)
@@ -106,7 +120,7 @@ static rl_vec3 local(rctx *c, const rl_hit *h, rl_vec3 n, const rl_look *lk, con
             continue;
         rl_vec3 fil;
         int cross;
-        bool lit = rl_render_shadow(c->rs->s, h->p, L, dist, c->o->absorb, &fil, &cross);
+        bool lit = shadow(c->rs->s, c->rs->transmits, h->p, L, dist, c->o->absorb, &fil, &cross);
         rl_vec3 term = rl_render_mul(rl_v3_scale(rl_render_mul(lk->C, l->color), kd * cosang), fil);
         path sp = *pa;
         sp.kind = RL_RAY_SHADOW;

@@ -39,7 +39,8 @@
  * opaque object inside a body is not faded where it is seen).
  * Shadow rays are hard: a light is hidden by the first opaque surface hit
  * between SHADOW_TOLERANCE (1e-3) and the light; a body on the way lets it
- * through filtered by C T at each crossing, unbent (rl_render_shadow).
+ * through filtered by C T at each crossing, unbent (rl_render_shadow; in a
+ * scene without bodies any hit on the way hides it: rl_scene_any_hit).
  * Marks (the scene's rays) are flat colour and cast no shadow.
  */
 #ifndef RL_RENDER_H
@@ -92,6 +93,7 @@ typedef struct rl_render_scene {
     struct rl_render_mark_pre *mark_pre;   /* one per mark, private to solver/render/ */
     rl_vec3 lo, hi;    /* extent of the scene's finite parts */
     double radius;     /* half its diagonal */
+    bool transmits;    /* some object is a body: shadow rays pass through it */
 } rl_render_scene;
 
 typedef struct rl_render_opts {

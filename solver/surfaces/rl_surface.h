@@ -13,8 +13,10 @@
  *       with point, raw normal, error bound and flags; at most max.  cfg is
  *       resolved (rl_trace_resolve_opts): its method solves this kind.
  *   any_hit(o, ray, cfg, tmin, tmax, st)  is there a valid hit (bounds
- *       applied) with tmin <= t < tmax: the shadow query, which may stop at
- *       the first one
+ *       applied) with tmin <= t < tmax, which may stop at the first one; on
+ *       the ray as given (rl_scene_any_hit, the scene's shadow query, asks
+ *       line_hits through the tracer's rescaling instead, so that it
+ *       answers as the first-hit query does)
  *   residual(o, p, &f, &dist)   the surface's equation at p and the first
  *       order distance |f| / |grad f|; false for kinds with no equation in p
  *       alone (parametric, meshes, curves)

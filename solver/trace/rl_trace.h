@@ -22,7 +22,9 @@
  *   rl_scene_line_roots(s, ray, opts, hits, max, st)   step 1 over all
  *       objects: every root, flagged as rl_object_line_hits does, sorted by t
  *   rl_scene_any_hit(s, ray, opts, tmax, st)   is there a valid hit with
- *       opts->tmin <= t < tmax (a shadow ray: tmax the light's distance)
+ *       opts->tmin <= t < tmax (a shadow ray: tmax the light's distance):
+ *       rl_scene_first_hit's answer on the same ray (every root through the
+ *       same rescaling, below), stopping at the first object that has one
  *   rl_trace_resolve_opts(s, obj, opts, &out)   what a solver will actually
  *       use: the caller's settings over the object's over the scene's; a
  *       method applies only to the kinds it solves (a mixed scene takes

@@ -76,18 +76,31 @@ int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
     return n;
 }
 
+/* Each object's first valid root from the same path as the first-hit
+ * query (options resolved, rl_trace_scaled's rescaling and sanitizing, the
+ * bounds flagged), not the table's any_hit: that entry sees the ray as
+ * given, so a rescaled direction or a non-finite result could answer
+ * otherwise than rl_scene_first_hit does on the same ray.  The answer is
+ * the first hit's, t < tmax, with an early exit and the box test over
+ * [tmin, tmax]. */
 bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st)
 {
     assert(s);
-    double tmin = opts ? opts->tmin : 0;
+    rl_trace_opts q = {{0}, 0, true};
+    if (opts)
+        q = *opts;
+    q.first_only = true;
+    rl_hit buf[RL_MAX_HITS];
     for (int k = 0; k < s->nobjects; k++) {
-        const rl_object *o = &s->objects[k];
-        rl_solve_opts cfg;
-        if (rl_trace_box_skip(o, r, tmin, tmax))
+        if (rl_trace_box_skip(&s->objects[k], r, q.tmin, tmax))
             continue;
-        rl_trace_resolve_opts(s, o, opts, &cfg);
-        if (rl_surface_type_of(o->kind)->any_hit(o, r, &cfg, tmin, tmax, st))
-            return true;
+        int n = rl_object_line_hits(s, k, r, &q, buf, RL_MAX_HITS, st);
+        for (int i = 0; i < n; i++)
+            if (rl_hit_valid(&buf[i])) {
+                if (buf[i].t < tmax)
+                    return true;
+                break; /* sorted: this object's first hit is past tmax */
+            }
     }
     return false;
 }
