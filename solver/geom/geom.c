@@ -100,32 +100,3 @@ bool rl_bounds_contains(const rl_bounds *b, rl_vec3 p, double tol)
             return false;
     return true;
 }
-
-bool rl_bounds_box_span(rl_vec3 lo, rl_vec3 hi, rl_ray r, double *t0, double *t1)
-{
-    double a = -INFINITY, b = INFINITY;
-    for (int k = 0; k < 3; k++) {
-        double q = rl_v3_get(r.q, k), v = rl_v3_get(r.v, k);
-        double l = rl_v3_get(lo, k), h = rl_v3_get(hi, k);
-        if (v == 0) {
-            if (q < l || q > h)
-                return false;
-            continue;
-        }
-        double ta = (l - q) / v, tb = (h - q) / v;
-        if (ta > tb) {
-            double tmp = ta;
-            ta = tb;
-            tb = tmp;
-        }
-        if (ta > a)
-            a = ta;
-        if (tb < b)
-            b = tb;
-    }
-    if (a > b)
-        return false;
-    *t0 = a;
-    *t1 = b;
-    return true;
-}
