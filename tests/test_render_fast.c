@@ -7,7 +7,10 @@
  *   marks: rl_render_mark_hit (constants per mark and per eye, the far-line
  *       early exit) against the per-ray sphere and capped-cylinder test it
  *       replaced, on rays from the eye and from elsewhere, aimed at 0 .. 10
- *       radii from a mark's axis, along it and across it.
+ *       radii from a mark's axis, along it and across it; and every pixel's
+ *       primary ray with only its tile's marks (rl_render_pixel_marks)
+ *       against the old test over all of them, at sizes up to 640 x 480,
+ *       with marks through and beside the eye.
  *   boxes: rl_trace_box_skip (the widened box kept in the object) against
  *       the box computed per call, for every object of every scene in
  *       scenes/, on rays through the boxes' corners and faces; and an
@@ -135,7 +138,7 @@ static void compare_marks(const rl_render_scene *rs, rl_ray r, long *hits)
     double t0, t1;
     for (int j = 0; j < 2; j++) {
         double tmin = j ? RL_RENDER_MIN_DEPTH : -INFINITY;
-        bool a = ref_mark_hit(rs, r, tmin, &t0), b = rl_render_mark_hit(rs, r, tmin, &t1);
+        bool a = ref_mark_hit(rs, r, tmin, &t0), b = rl_render_mark_hit(rs, r, tmin, NULL, 0, &t1);
         if (a != b || memcmp(&t0, &t1, sizeof t0))
             fail_msg("q %.17g %.17g %.17g v %.17g %.17g %.17g: reference %d t %.17g, fast %d t %.17g", r.q.x, r.q.y,
                      r.q.z, r.v.x, r.v.y, r.v.z, a, t0, b, t1);
@@ -176,6 +179,63 @@ static void test_marks_same(void **state)
     }
     printf("  %ld rays, %ld hits, the same bits\n", rays, hits);
     assert_true(hits > rays / 10);
+}
+
+/* Every pixel of w x h: the primary ray against its tile's marks, and the
+ * old test against all marks. */
+static void pixels_same(const rl_render_scene *rs, long *rays, long *hits, long *kept)
+{
+    for (int j = 0; j < rs->view.h; j++)
+        for (int i = 0; i < rs->view.w; i++, (*rays)++) {
+            rl_ray r;
+            rl_view_ray(&rs->view, i, j, &r);
+            int n = 0;
+            const int *idx = rl_render_pixel_marks(rs, i, j, &n);
+            assert_non_null(idx);
+            double t0, t1;
+            bool a = ref_mark_hit(rs, r, RL_RENDER_MIN_DEPTH, &t0);
+            bool b = rl_render_mark_hit(rs, r, RL_RENDER_MIN_DEPTH, idx, n, &t1);
+            if (a != b || memcmp(&t0, &t1, sizeof t0))
+                fail_msg("pixel %d %d (%d x %d, %d of %d marks): reference %d t %.17g, tile's marks %d t %.17g", i, j,
+                         rs->view.w, rs->view.h, n, rs->nmarks, a, t0, b, t1);
+            *hits += a;
+            *kept += n;
+        }
+}
+
+/* Random probes (long marks crossing the view), some from beside the eye
+ * and along the view, the camera anywhere around. */
+static void test_pixel_marks_same(void **state)
+{
+    (void)state;
+    test_seed("render pixel marks");
+    static const int sizes[][2] = {{64, 48}, {97, 61}, {160, 120}, {640, 480}, {33, 200}};
+    long rays = 0, hits = 0, kept = 0, marks = 0;
+    for (int sc = 0; sc < 10; sc++) {
+        char text[8192];
+        rl_vec3 eye = rl_v3(test_range(-8, 8), test_range(-4, 8), test_range(6, 14));
+        int n = snprintf(text, sizeof text, "object ball { sphere center 0 0 0 radius 1 }\n"
+                                            "camera { position %.17g %.17g %.17g  look_at 0 0 0  fov %g }\nprobes {\n",
+                         eye.x, eye.y, eye.z, test_range(20, 70));
+        for (int i = 0; i < 30; i++) {
+            rl_vec3 q = rand_in(5), v = rand_in(1);
+            if (i % 6 == 0) /* starting beside the eye, along the view */
+                q = rl_v3_add(eye, rl_v3_scale(rand_in(1), 0.05)), v = rl_v3_add(rl_v3_scale(eye, -1), rand_in(0.5));
+            n += snprintf(text + n, sizeof text - (size_t)n, "  %.17g %.17g %.17g  %.17g %.17g %.17g\n", q.x, q.y, q.z,
+                          v.x, v.y, v.z);
+        }
+        snprintf(text + n, sizeof text - (size_t)n, "}\n");
+        rl_scene *s = test_scene(text);
+        rl_render_scene rs;
+        prepare(s, sizes[sc % 5][0], sizes[sc % 5][1], &rs);
+        pixels_same(&rs, &rays, &hits, &kept);
+        marks += (long)rs.nmarks * rs.view.w * rs.view.h;
+        rl_render_release(&rs);
+        rl_scene_free(s);
+    }
+    printf("  %ld pixels, %ld on a mark, %.1f%% of the marks tested, the same bits\n", rays, hits,
+           100.0 * (double)kept / (double)marks);
+    assert_true(hits > 1000 && kept < marks / 2);
 }
 
 /* ---- the box test as it was, the box computed per call ---- */
@@ -409,6 +469,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_marks_same),
+        cmocka_unit_test(test_pixel_marks_same),
         cmocka_unit_test(test_boxes_same),
         cmocka_unit_test(test_object_changed),
         cmocka_unit_test(test_shadows_same),

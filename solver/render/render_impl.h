@@ -19,8 +19,15 @@ rl_look rl_render_look(const rl_scene *s, int k);
  * goes through. */
 bool rl_render_transmits(const rl_scene *s);
 
-/* Nearest mark hit beyond tmin along r (unit direction). */
-bool rl_render_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, double *t);
+/* Marks (render_marks.c).  rl_render_mark_hit: the nearest mark hit beyond
+ * tmin along r (unit direction), over the marks idx[0..n-1] (ascending) or
+ * all of them (idx NULL).  rl_render_pixel_marks: the marks the primary ray
+ * of pixel (i, j) can meet, their count in *n; NULL: test them all.  The
+ * rest is the cache rl_render_prepare makes and rl_render_release frees. */
+bool rl_render_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, const int *idx, int n, double *t);
+const int *rl_render_pixel_marks(const rl_render_scene *rs, int i, int j, int *n);
+rl_status rl_render_marks_prepare(rl_render_scene *rs);
+void rl_render_marks_release(rl_render_scene *rs);
 
 /* Direction to light l from p (unit) and the distance a shadow ray runs. */
 void rl_render_light_ray(const rl_render_light *l, rl_vec3 p, rl_vec3 *L, double *dist);

@@ -106,54 +106,6 @@ int rl_render_ray_marks(const rl_scene *s, const rl_view *v, double radius, rl_v
     return n;
 }
 
-/* What the mark test needs of a mark and does not depend on the ray: it
- * used to recompute these per ray and per mark (most of a render of a scene
- * with probes, which are all marks).  Each is the same expression as
- * before, evaluated once, so the same double: the test's answers do not
- * change.  The eye part is what depends on the ray's origin alone, for
- * rays from the camera's location (every primary ray of a perspective
- * view): w = mid - q, |w|^2, and the origin's offset from the axis (along
- * it: ov; across it: op; C = |op|^2 - r^2). */
-typedef struct from_origin {
-    rl_vec3 w, op;
-    double ww, ov, C;
-} from_origin;
-
-struct rl_render_mark_pre {
-    rl_vec3 mid, u, eye;
-    double R2, len;
-    from_origin at_eye;
-};
-
-/* What the sphere test reads. */
-static void origin_mid(const struct rl_render_mark_pre *p, rl_vec3 q, from_origin *o)
-{
-    o->w = rl_v3_sub(p->mid, q);
-    o->ww = rl_v3_dot(o->w, o->w);
-}
-
-/* What the cylinder test reads. */
-static void origin_axis(const rl_render_mark *m, const struct rl_render_mark_pre *p, rl_vec3 q, from_origin *o)
-{
-    rl_vec3 oc = rl_v3_sub(q, m->a);
-    o->ov = rl_v3_dot(oc, p->u);
-    o->op = rl_v3_madd(oc, p->u, -o->ov);
-    o->C = rl_v3_dot(o->op, o->op) - m->r * m->r;
-}
-
-static void mark_pre(const rl_render_mark *m, rl_vec3 eye, struct rl_render_mark_pre *p)
-{
-    p->mid = rl_v3_scale(rl_v3_add(m->a, m->b), 0.5);
-    double R = (0.5 * rl_v3_len(rl_v3_sub(m->b, m->a)) + m->r) * (1 + 1e-6);
-    p->R2 = R * R;
-    rl_vec3 ax = rl_v3_sub(m->b, m->a);
-    p->len = rl_v3_len(ax);
-    p->u = rl_v3_scale(ax, 1 / p->len);
-    p->eye = eye;
-    origin_mid(p, eye, &p->at_eye);
-    origin_axis(m, p, eye, &p->at_eye);
-}
-
 rl_status rl_render_prepare(const rl_scene *s, const rl_view *v, rl_vec3 lo, rl_vec3 hi, rl_render_scene *rs)
 {
     memset(rs, 0, sizeof *rs);
@@ -181,13 +133,10 @@ rl_status rl_render_prepare(const rl_scene *s, const rl_view *v, rl_vec3 lo, rl_
             return RL_EINVAL;
         }
     rs->nmarks = rl_render_ray_marks(s, v, rs->radius, lo, rs->marks, s->nrays);
-    rs->mark_pre = calloc((size_t)rs->nmarks + 1, sizeof *rs->mark_pre);
-    if (!rs->mark_pre) {
+    if (rl_render_marks_prepare(rs) != RL_OK) {
         rl_render_release(rs);
         return RL_ENOMEM;
     }
-    for (int i = 0; i < rs->nmarks; i++)
-        mark_pre(&rs->marks[i], v->location, &rs->mark_pre[i]);
     return RL_OK;
 }
 
@@ -197,10 +146,9 @@ void rl_render_release(rl_render_scene *rs)
         return;
     free(rs->lights);
     free(rs->marks);
-    free(rs->mark_pre);
+    rl_render_marks_release(rs);
     rs->lights = NULL;
     rs->marks = NULL;
-    rs->mark_pre = NULL;
     rs->nlights = rs->nmarks = 0;
 }
 
@@ -229,83 +177,6 @@ rl_vec3 rl_render_sky(rl_vec3 dir, int *cell)
     static const double a[3] = {RL_RENDER_SKY_A}, b[3] = {RL_RENDER_SKY_B};
     const double *c = (v & 1) ? b : a;
     return rl_v3(c[0], c[1], c[2]);
-}
-
-/* The capped cylinder lies inside the sphere about its middle of radius
- * len / 2 + r (its rims are sqrt(len^2 / 4 + r^2) from the middle): a line
- * farther than that from the middle cannot meet it.  Every pixel tests
- * every mark, so this cheap test was most of a closed-form scene's render.
- * vv = |V|^2. */
-static bool misses_sphere(const struct rl_render_mark_pre *p, const from_origin *o, rl_ray r, double vv)
-{
-    double wv = rl_v3_dot(o->w, r.v);
-    return vv > 0 && o->ww - wv * (wv / vv) > p->R2;
-}
-
-/* A line that passes the axis farther than 2 r cannot meet the body nor a
- * cap, and this says so without the caps' two divisions (most lines that
- * pass the sphere test above).  Exactly what the tests below would answer:
- * with A > 0, d = B^2 - A C is the line's (r^2 - dist^2) A, its rounding
- * below 20 u (|op|^2 + r^2) A, and |op|^2 < 2^40 r^2 keeps that under
- * 0.003 A r^2; so d < -3 A r^2 means dist^2 > 3.99 r^2 exactly.  The body
- * test needs d >= 0.  A cap's point p = op + vp t is computed within
- * u (|op| + 2 |vp t|) of a point at least 1.99 r from the axis (far out,
- * where |vp t| > 2 |op| + 2 r, |p| > r regardless), so |p|^2 <= r^2
- * fails too.  A r^2 kept normal: no underflow in the bound. */
-static bool far_line(double A, double C, double d, double r2)
-{
-    return A > 0 && d < -3 * A * r2 && C < 0x1p40 * r2 && A * r2 > 0x1p-900;
-}
-
-static bool cyl_hit(const rl_render_mark *m, const struct rl_render_mark_pre *pre, const from_origin *o, rl_ray r,
-                    double tmin, double *best)
-{
-    double len = pre->len, ov = o->ov, vv = rl_v3_dot(r.v, pre->u);
-    rl_vec3 vp = rl_v3_madd(r.v, pre->u, -vv), op = o->op;
-    double A = rl_v3_dot(vp, vp), B = rl_v3_dot(op, vp), C = o->C;
-    bool found = false;
-    double d = B * B - A * C, r2 = m->r * m->r;
-    if (far_line(A, C, d, r2))
-        return false;
-    if (A > 0 && d >= 0) {
-        for (int k = -1; k <= 1; k += 2) {
-            double t = (-B + k * sqrt(d)) / A, sa = ov + vv * t;
-            if (t > tmin && t < *best && sa >= 0 && sa <= len)
-                *best = t, found = true;
-        }
-    }
-    for (int k = 0; k < 2 && vv != 0; k++) { /* the caps */
-        double t = ((k ? len : 0) - ov) / vv;
-        rl_vec3 p = rl_v3_madd(op, vp, t);
-        if (t > tmin && t < *best && rl_v3_dot(p, p) <= r2)
-            *best = t, found = true;
-    }
-    return found;
-}
-
-bool rl_render_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, double *t)
-{
-    double best = INFINITY, vv = rl_v3_dot(r.v, r.v);
-    bool found = false;
-    /* the same bits as the eye (not ==, which takes -0 for 0): the eye's
-     * terms are then exactly what origin_mid and origin_axis would give */
-    bool eye = rs->nmarks > 0 && !memcmp(&r.q, &rs->mark_pre[0].eye, sizeof r.q);
-    for (int i = 0; i < rs->nmarks; i++) {
-        const struct rl_render_mark_pre *p = &rs->mark_pre[i];
-        from_origin here;
-        const from_origin *o = &p->at_eye;
-        if (!eye) {
-            origin_mid(p, r.q, &here);
-            o = &here;
-        }
-        if (misses_sphere(p, o, r, vv))
-            continue;
-        if (!eye) /* the rest only when the sphere test passes */
-            origin_axis(&rs->marks[i], p, r.q, &here);
-        found |= cyl_hit(&rs->marks[i], p, o, r, tmin, &best);
-    }
-    *t = best;
-    return found;
 }
 
 const char *rl_render_end_name(rl_render_end e)

@@ -13,6 +13,8 @@ typedef struct rctx {
     const rl_render_opts *o;
     rl_render_tree *tree;
     uint64_t sig;
+    const int *pixel_marks;   /* the primary ray's marks (rl_render_pixel_marks), NULL: all */
+    int npixel_marks;
 } rctx;
 
 /* Where a ray is on its path: what POV-Ray's ticket and ray carry. */
@@ -225,7 +227,9 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
     rl_hit h;
     bool hit = rl_render_first_hit(c->rs->s, r, RL_RENDER_MIN_DEPTH, &h);
     double tm;
-    if (rl_render_mark_hit(c->rs, r, RL_RENDER_MIN_DEPTH, &tm) && (!hit || tm < h.t)) {
+    bool primary = pa->kind == RL_RAY_PRIMARY;
+    if (rl_render_mark_hit(c->rs, r, RL_RENDER_MIN_DEPTH, primary ? c->pixel_marks : NULL, c->npixel_marks, &tm) &&
+        (!hit || tm < h.t)) {
         add_node(c, pa, r, -1, tm, RL_END_MARK);
         return rl_v3(RL_RENDER_MARK_COLOR);
     }
@@ -257,7 +261,8 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
 rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render_opts *o, rl_render_tree *tree,
                         uint64_t *sig)
 {
-    rctx c = {rs, o, tree, 0};
+    rctx c = {rs, o, tree, 0, NULL, 0};
+    c.pixel_marks = rl_render_pixel_marks(rs, i, j, &c.npixel_marks);
     if (tree)
         tree->n = 0;
     rl_ray r;

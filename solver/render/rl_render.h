@@ -80,8 +80,8 @@ typedef struct rl_render_mark {
     double r;
 } rl_render_mark;
 
-/* A mark's constants, derived once by rl_render_prepare (render_scene.c). */
-struct rl_render_mark_pre;
+/* What the mark test needs, derived once by rl_render_prepare (render_marks.c). */
+struct rl_render_mark_cache;
 
 typedef struct rl_render_scene {
     const rl_scene *s;
@@ -90,7 +90,7 @@ typedef struct rl_render_scene {
     int nlights;
     rl_render_mark *marks;
     int nmarks;
-    struct rl_render_mark_pre *mark_pre;   /* one per mark, private to solver/render/ */
+    struct rl_render_mark_cache *mark_cache;   /* private to solver/render/ */
     rl_vec3 lo, hi;    /* extent of the scene's finite parts */
     double radius;     /* half its diagonal */
     bool transmits;    /* some object is a body: shadow rays pass through it */
