@@ -16,40 +16,34 @@
 #include "rl_geom.h"
 #include "rl_surface.h"
 
-enum { BOX_UNKNOWN, BOX_NONE, BOX_SOME };
-
-/* The box the test uses, widened; BOX_NONE when there is none to use. */
+/* The box the test uses, widened; RL_TRACE_BOX_NONE when there is none to use. */
 static int widened_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi)
 {
     rl_vec3 l, h;
     /* A parametric surface's own box is an interval enclosure over its
      * domain: left out, so that its solver sees every ray as before. */
     if (o->kind == RL_SURF_PARAMETRIC && !o->bounds.has_box)
-        return BOX_NONE;
+        return RL_TRACE_BOX_NONE;
     if (!rl_object_box(o, &l, &h))
-        return BOX_NONE;
+        return RL_TRACE_BOX_NONE;
     double m = 1e-9 * (fabs(l.x) + fabs(l.y) + fabs(l.z) + fabs(h.x) + fabs(h.y) + fabs(h.z)) + 1e-300;
     if (!(m < INFINITY))
-        return BOX_NONE;
+        return RL_TRACE_BOX_NONE;
     rl_vec3 w = rl_v3(m, m, m);
     *lo = rl_v3_sub(l, w);
     *hi = rl_v3_add(h, w);
-    return BOX_SOME;
+    return RL_TRACE_BOX_SOME;
 }
 
 /* o->trace_box, filled at the first call: a cache of the model, not part
  * of it (hence the cast).  Readers see the state last, after the box. */
-static int cached_box(const rl_object *o)
+int rl_trace_box_state_(const rl_object *o)
 {
     rl_object *w = (rl_object *)o;
     int st;
-#pragma omp atomic read seq_cst
-    st = w->trace_box.state;
-    if (st != BOX_UNKNOWN)
-        return st;
 #pragma omp critical(rl_trace_box)
     {
-        if (w->trace_box.state == BOX_UNKNOWN) {
+        if (w->trace_box.state == RL_TRACE_BOX_UNKNOWN) {
             int now = widened_box(o, &w->trace_box.lo, &w->trace_box.hi);
 #pragma omp atomic write seq_cst
             w->trace_box.state = now;
@@ -58,15 +52,4 @@ static int cached_box(const rl_object *o)
         st = w->trace_box.state;
     }
     return st;
-}
-
-bool rl_trace_box_skip(const rl_object *o, rl_ray r, double tmin, double tmax)
-{
-    if (cached_box(o) != BOX_SOME)
-        return false;
-    double t0, t1;
-    if (!rl_bounds_box_span(o->trace_box.lo, o->trace_box.hi, r, &t0, &t1))
-        return true;
-    double mt = 1e-9 * (fabs(t0) + fabs(t1)) + 1e-300;
-    return t1 + mt < tmin || t0 - mt > tmax;
 }
