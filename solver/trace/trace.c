@@ -36,13 +36,15 @@ void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace
      * by the kinds it solves (the scene parser refuses a mismatch on an
      * object; the command line and `solver { }` may name one for some kinds
      * of a mixed scene). */
-    c->method = method_for(u->method, fam);
-    if (!c->method)
-        c->method = method_for(ob->method, fam);
-    if (!c->method)
-        c->method = method_for(d->method, fam);
-    if (!c->method && fam != RL_FAMILY_CLOSED)
-        c->method = rl_method_default();
+    if (fam != RL_FAMILY_CLOSED) { /* no method solves a closed form: it stays NULL */
+        c->method = method_for(u->method, fam);
+        if (!c->method)
+            c->method = method_for(ob->method, fam);
+        if (!c->method)
+            c->method = method_for(d->method, fam);
+        if (!c->method)
+            c->method = rl_method_default();
+    }
     c->dt = first_pos(u->dt, ob->dt, d->dt);
     c->eps = first_pos(u->eps, ob->eps, d->eps);
     c->nu = first_posi(u->nu, ob->nu, d->nu);
