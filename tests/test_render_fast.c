@@ -34,11 +34,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <assert.h>
 #include <dirent.h>
+#include <float.h>
 
 #include "render_impl.h"
 #include "rl_geom.h"
 #include "rl_povgen.h"
+#include "rl_quadric.h"
 #include "trace_box.h"
 #include "util.h"
 
@@ -465,6 +468,242 @@ static void test_any_hit_scaled(void **state)
     rl_scene_free(s);
 }
 
+/* ---- the quadric's roots as they were: double-double only ---- */
+
+#define U (DBL_EPSILON / 2)
+
+static void ref_sorted(double t[2], double a, double b)
+{
+    t[0] = a < b ? a : b;
+    t[1] = a < b ? b : a;
+}
+
+static double ref_vAv(const double A[3][3], rl_vec3 u, rl_vec3 v)
+{
+    double uu[3] = {u.x, u.y, u.z}, vv[3] = {v.x, v.y, v.z}, s = 0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            s += uu[i] * A[i][j] * vv[j];
+    return s;
+}
+
+static void ref_line_mags(const rl_quadric *Q, rl_ray r, double *ma, double *mb, double *mc)
+{
+    double absA[3][3];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            absA[i][j] = fabs(Q->A[i][j]);
+    rl_vec3 av = rl_v3(fabs(r.v.x), fabs(r.v.y), fabs(r.v.z));
+    rl_vec3 aq = rl_v3(fabs(r.q.x), fabs(r.q.y), fabs(r.q.z));
+    rl_vec3 ab = rl_v3(fabs(Q->b.x), fabs(Q->b.y), fabs(Q->b.z));
+    *ma = ref_vAv(absA, av, av);
+    *mb = ref_vAv(absA, av, aq) + rl_v3_dot(ab, av);
+    *mc = ref_vAv(absA, aq, aq) + 2 * rl_v3_dot(ab, aq) + fabs(Q->D);
+}
+
+typedef struct dd { double hi, lo; } dd;
+
+static dd ref_dd_two_sum(double a, double b)
+{
+    double s = a + b, bb = s - a;
+    dd r = {s, (a - (s - bb)) + (b - bb)};
+    return r;
+}
+
+static dd ref_dd_norm(double hi, double lo)
+{
+    double s = hi + lo;
+    dd r = {s, lo - (s - hi)};
+    return r;
+}
+
+static dd ref_dd_add(dd a, dd b)
+{
+    dd s = ref_dd_two_sum(a.hi, b.hi);
+    return ref_dd_norm(s.hi, s.lo + a.lo + b.lo);
+}
+
+static dd ref_dd_prod(double a, double b)
+{
+    double p = a * b;
+    dd r = {p, fma(a, b, -p)};
+    return r;
+}
+
+static dd ref_dd_mul_d(dd a, double b)
+{
+    dd p = ref_dd_prod(a.hi, b);
+    return ref_dd_norm(p.hi, p.lo + a.lo * b);
+}
+
+static dd ref_dd_mul(dd a, dd b)
+{
+    dd p = ref_dd_prod(a.hi, b.hi);
+    return ref_dd_norm(p.hi, p.lo + a.hi * b.lo + a.lo * b.hi);
+}
+
+static dd ref_dd_neg(dd a)
+{
+    dd r = {-a.hi, -a.lo};
+    return r;
+}
+
+static dd ref_dd_div(dd a, dd b)
+{
+    double q1 = a.hi / b.hi;
+    dd r = ref_dd_add(a, ref_dd_neg(ref_dd_mul_d(b, q1)));
+    double q2 = r.hi / b.hi;
+    return ref_dd_norm(q1, q2);
+}
+
+static dd ref_dd_sqrt(dd a)
+{
+    if (!(a.hi > 0)) {
+        dd z = {0, 0};
+        return z;
+    }
+    double s = sqrt(a.hi);
+    dd e = ref_dd_add(a, ref_dd_neg(ref_dd_prod(s, s)));
+    return ref_dd_norm(s, e.hi / (2 * s));
+}
+
+/* u F11 w in double-double. */
+static dd ref_dd_form(const double A[3][3], rl_vec3 u, rl_vec3 w)
+{
+    double uu[3] = {u.x, u.y, u.z}, ww[3] = {w.x, w.y, w.z};
+    dd s = {0, 0};
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (A[i][j] != 0)
+                s = ref_dd_add(s, ref_dd_mul_d(ref_dd_prod(uu[i], A[i][j]), ww[j]));
+    return s;
+}
+
+static dd ref_dd_dot(rl_vec3 a, rl_vec3 b)
+{
+    return ref_dd_add(ref_dd_add(ref_dd_prod(a.x, b.x), ref_dd_prod(a.y, b.y)), ref_dd_prod(a.z, b.z));
+}
+
+
+static int ref_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
+{
+    assert(Q && t && err && tangent);
+    if (tangent)
+        *tangent = false;
+    double ma, mb, mc;
+    ref_line_mags(Q, r, &ma, &mb, &mc);
+    if (!isfinite(ma) || !isfinite(mb) || !isfinite(mc))
+        return 0;
+    dd a = ref_dd_form(Q->A, r.v, r.v);
+    dd b = ref_dd_add(ref_dd_form(Q->A, r.v, r.q), ref_dd_dot(Q->b, r.v));
+    dd minus_D = {-Q->D, 0};
+    dd c = ref_dd_add(ref_dd_add(ref_dd_form(Q->A, r.q, r.q), ref_dd_mul_d(ref_dd_dot(Q->b, r.q), 2)), minus_D);
+    /* Error of each coefficient: ~16 double-double operations on terms of
+     * the magnitudes m*; g2 covers them with a wide margin. */
+    const double g2 = 64 * U * U;
+    double ea = g2 * ma, eb = g2 * mb, ec = g2 * mc;
+    if (fabs(a.hi) <= ea && fabs(b.hi) <= eb && fabs(c.hi) <= ec)
+        return 0; /* the line lies in the surface: no isolated crossing */
+    if (fabs(a.hi) <= ea) {
+        /* Linear: 2 b t + c = 0 (a ray along a cylinder's axis, parallel to
+         * a cone's generator, along a paraboloid's axis). */
+        if (fabs(b.hi) <= eb)
+            return 0;
+        dd tt = ref_dd_div(ref_dd_neg(c), ref_dd_mul_d(b, 2));
+        t[0] = tt.hi;
+        err[0] = (ec + 2 * eb * fabs(t[0])) / fabs(2 * b.hi) + U * fabs(t[0]);
+        return isfinite(t[0]) ? 1 : 0;
+    }
+    dd d = ref_dd_add(ref_dd_mul(b, b), ref_dd_neg(ref_dd_mul(a, c)));
+    double ed = 2 * fabs(b.hi) * eb + fabs(a.hi) * ec + fabs(c.hi) * ea + 8 * U * U * (b.hi * b.hi + fabs(a.hi * c.hi));
+    if (d.hi < 0 && -d.hi > ed)
+        return 0;
+    if (d.hi <= ed) {
+        /* Tangent within (double-double) rounding: one double root, a hit. */
+        dd tt = ref_dd_div(ref_dd_neg(b), a);
+        t[0] = tt.hi;
+        err[0] = sqrt((d.hi > 0 ? d.hi : 0) + ed) / fabs(a.hi) + U * fabs(t[0]);
+        if (tangent)
+            *tangent = true;
+        return 1;
+    }
+    dd sd = ref_dd_sqrt(d);
+    dd q = ref_dd_neg(b.hi >= 0 ? ref_dd_add(b, sd) : ref_dd_add(b, ref_dd_neg(sd)));
+    ref_sorted(t, ref_dd_div(q, a).hi, ref_dd_div(c, q).hi);
+    /* First order in the coefficient errors, plus the rounding to double. */
+    for (int i = 0; i < 2; i++)
+        err[i] = (ec + 2 * eb * fabs(t[i]) + ea * t[i] * t[i]) / (2 * sd.hi) + U * fabs(t[i]);
+    return 2;
+}
+
+static rl_quadric random_quadric(int kind, double sc)
+{
+    rl_vec3 c = rl_v3_scale(rand_in(1), sc), ax = rl_v3_norm(rand_in(1));
+    double r = sc * test_range(0.3, 2);
+    switch (kind) {
+    case 0: return rl_quadric_sphere(c, r);
+    case 1: return rl_quadric_ellipsoid(c, rl_v3(r, sc * test_range(0.3, 2), sc * test_range(0.3, 2)));
+    case 2: return rl_quadric_cylinder(c, ax, r);
+    case 3: return rl_quadric_cone(c, ax, test_range(0.2, 1.2));
+    case 4: return rl_quadric_paraboloid(c, ax, sc * test_range(0.3, 3));
+    case 5: return rl_quadric_hyperboloid(c, ax, r, test_range(0.3, 2), 1 + (test_uniform() < 0.5));
+    case 6: { /* axis-aligned, then turned and moved */
+        rl_quadric q = rl_quadric_ellipsoid(rl_v3(0, 0, 0), rl_v3(r, 2 * r, 0.5 * r));
+        q = rl_quadric_rotate(&q, rl_v3(test_range(0, 90), test_range(0, 90), test_range(0, 90)));
+        return rl_quadric_translate(&q, c);
+    }
+    default: {
+        double k[10];
+        for (int i = 0; i < 10; i++)
+            k[i] = test_range(-1, 1) * (i < 6 ? 1 : i < 9 ? sc : sc * sc);
+        return rl_quadric_from_coeffs(k);
+    }
+    }
+}
+
+/* A line off tangency by eps of the size at a point where some ray meets
+ * Q (else any line through the region). */
+static rl_ray near_tangent(const rl_quadric *Q, double sc, double eps)
+{
+    rl_ray probe = {rl_v3_scale(rand_in(4), sc), rl_v3_norm(rand_in(1))};
+    double t[2], err[2];
+    bool tg;
+    int tries = 0;
+    while (ref_quadric_roots(Q, probe, t, err, &tg) == 0 && ++tries < 40)
+        probe = (rl_ray){rl_v3_scale(rand_in(4), sc), rl_v3_norm(rl_v3_sub(rl_v3_scale(rand_in(1), sc), probe.q))};
+    if (tries == 40)
+        return probe;
+    rl_vec3 p = rl_v3_madd(probe.q, probe.v, t[0]), g = rl_v3_norm(rl_quadric_grad(Q, p));
+    rl_vec3 d = rand_in(1);
+    d = rl_v3_norm(rl_v3_madd(d, g, -rl_v3_dot(d, g)));
+    rl_vec3 at = rl_v3_madd(p, g, eps * sc);
+    rl_ray r = {rl_v3_madd(at, d, -sc * test_range(1, 5)), rl_v3_scale(d, test_log_range(0.1, 10))};
+    return r;
+}
+
+static void test_quadric_roots_same(void **state)
+{
+    (void)state;
+    test_seed("quadric roots");
+    static const double eps[] = {1e-3, -1e-3, 1e-8, -1e-8, 1e-12, -1e-12, 1e-15, -1e-15, 0};
+    long rays = 0, none = 0, tangent = 0;
+    for (int i = 0; i < 60000; i++, rays++) {
+        double sc = i % 3 == 0 ? 1e-6 : i % 3 == 1 ? 1 : 1e6;
+        rl_quadric Q = random_quadric(i % 8, sc);
+        rl_ray r = near_tangent(&Q, sc, eps[(i / 8) % 9]);
+        double t0[2] = {0, 0}, e0[2] = {0, 0}, t1[2] = {0, 0}, e1[2] = {0, 0};
+        bool g0 = false, g1 = false;
+        int n0 = ref_quadric_roots(&Q, r, t0, e0, &g0), n1 = rl_quadric_roots(&Q, r, t1, e1, &g1);
+        if (n0 != n1 || g0 != g1 || memcmp(t0, t1, sizeof t0) || memcmp(e0, e1, sizeof e0))
+            fail_msg("form %d q %.17g %.17g %.17g v %.17g %.17g %.17g: reference %d roots, now %d", i % 8, r.q.x,
+                     r.q.y, r.q.z, r.v.x, r.v.y, r.v.z, n0, n1);
+        none += n0 == 0;
+        tangent += g0;
+    }
+    printf("  %ld lines, %ld without a root, %ld tangent, the same roots and bounds\n", rays, none, tangent);
+    assert_true(none > rays / 10 && none < rays - rays / 10);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -474,6 +713,7 @@ int main(void)
         cmocka_unit_test(test_object_changed),
         cmocka_unit_test(test_shadows_same),
         cmocka_unit_test(test_any_hit_scaled),
+        cmocka_unit_test(test_quadric_roots_same),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -326,6 +326,39 @@ static dd dd_dot(rl_vec3 a, rl_vec3 b)
     return dd_add(dd_add(dd_prod(a.x, b.x), dd_prod(a.y, b.y)), dd_prod(a.z, b.z));
 }
 
+/* Whether the double-double path below is certain to find no root: the
+ * line misses the quadric by more than plain doubles can blur.  Most rays
+ * that meet a quadric's box miss the quadric, and this costs a tenth of
+ * that path.  The coefficients a, b, c in doubles carry at most 16 u of
+ * their magnitudes ma, mb, mc (13 terms, 3-products and sums: gamma_16;
+ * line_mags' own sums are within gamma_11 of the exact ones); Ea = 32 u ma
+ * covers both, 2^-1000 any underflow.  Then |a| > 2 Ea keeps the path off
+ * its linear branches (|a.hi| > 64 u^2 ma there), and d = b^2 - a c below
+ * -2 Ed - 4 ed', Ed bounding the doubles' d against the exact one and ed'
+ * the path's own tolerance ed (from |a| + Ea, ...), puts the path's d.hi
+ * below -ed: its miss.  Non-finite values fail the tests (no verdict). */
+/* u A w in doubles, written out (a loop was a third of it). */
+static double form(const double A[3][3], rl_vec3 u, rl_vec3 w)
+{
+    return u.x * (A[0][0] * w.x + A[0][1] * w.y + A[0][2] * w.z) + u.y * (A[1][0] * w.x + A[1][1] * w.y + A[1][2] * w.z) +
+           u.z * (A[2][0] * w.x + A[2][1] * w.y + A[2][2] * w.z);
+}
+
+static bool certain_miss(const rl_quadric *Q, rl_ray r, double ma, double mb, double mc)
+{
+    const double tiny = 0x1p-1000, g2 = 64 * U * U;
+    double a = form(Q->A, r.v, r.v), b = form(Q->A, r.v, r.q) + rl_v3_dot(Q->b, r.v);
+    double c = form(Q->A, r.q, r.q) + 2 * rl_v3_dot(Q->b, r.q) - Q->D;
+    double Ea = 32 * U * ma + tiny, Eb = 32 * U * mb + tiny, Ec = 32 * U * mc + tiny;
+    if (!(fabs(a) > 2 * Ea))
+        return false;
+    double fa = fabs(a) + Ea, fb = fabs(b) + Eb, fc = fabs(c) + Ec;
+    double d = b * b - a * c;
+    double Ed = 2 * fb * Eb + Eb * Eb + fa * Ec + fc * Ea + Ea * Ec + 3 * U * (b * b + fabs(a * c)) + tiny;
+    double ed = 2 * fb * (g2 * mb) + fa * (g2 * mc) + fc * (g2 * ma) + 8 * U * U * (fb * fb + fa * fc) + tiny;
+    return d + 2 * Ed + 4 * ed < 0;
+}
+
 int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
 {
     assert(Q && t && err && tangent);
@@ -333,7 +366,7 @@ int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], 
         *tangent = false;
     double ma, mb, mc;
     line_mags(Q, r, &ma, &mb, &mc);
-    if (!isfinite(ma) || !isfinite(mb) || !isfinite(mc))
+    if (!isfinite(ma) || !isfinite(mb) || !isfinite(mc) || certain_miss(Q, r, ma, mb, mc))
         return 0;
     dd a = dd_form(Q->A, r.v, r.v);
     dd b = dd_add(dd_form(Q->A, r.v, r.q), dd_dot(Q->b, r.v));
