@@ -21,12 +21,22 @@ static rl_quadric make(double A[3][3], rl_vec3 b, double D)
     return Q;
 }
 
+/* The sum of uu[i] A[i][j] vv[j] from 0, i then j, one term at a time:
+ * written out, since a tracer's every quadric solve takes three of these
+ * (the loop's counters were a fifth of it); the same operations in the
+ * same order, so the same double. */
 static double vAv(const double A[3][3], rl_vec3 u, rl_vec3 v)
 {
-    double uu[3] = {u.x, u.y, u.z}, vv[3] = {v.x, v.y, v.z}, s = 0;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            s += uu[i] * A[i][j] * vv[j];
+    double s = 0;
+    s += u.x * A[0][0] * v.x;
+    s += u.x * A[0][1] * v.y;
+    s += u.x * A[0][2] * v.z;
+    s += u.y * A[1][0] * v.x;
+    s += u.y * A[1][1] * v.y;
+    s += u.y * A[1][2] * v.z;
+    s += u.z * A[2][0] * v.x;
+    s += u.z * A[2][1] * v.y;
+    s += u.z * A[2][2] * v.z;
     return s;
 }
 
@@ -309,17 +319,24 @@ static dd dd_sqrt(dd a)
     return dd_norm(s, e.hi / (2 * s));
 }
 
-/* u F11 w in double-double. */
+/* u F11 w in double-double: the nonzero entries' terms from {0, 0}, i then
+ * j, written out as vAv is. */
+#define DD_TERM(s, ui, a, wj) ((a) != 0 ? dd_add(s, dd_mul_d(dd_prod(ui, a), wj)) : (s))
 static dd dd_form(const double A[3][3], rl_vec3 u, rl_vec3 w)
 {
-    double uu[3] = {u.x, u.y, u.z}, ww[3] = {w.x, w.y, w.z};
     dd s = {0, 0};
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            if (A[i][j] != 0)
-                s = dd_add(s, dd_mul_d(dd_prod(uu[i], A[i][j]), ww[j]));
+    s = DD_TERM(s, u.x, A[0][0], w.x);
+    s = DD_TERM(s, u.x, A[0][1], w.y);
+    s = DD_TERM(s, u.x, A[0][2], w.z);
+    s = DD_TERM(s, u.y, A[1][0], w.x);
+    s = DD_TERM(s, u.y, A[1][1], w.y);
+    s = DD_TERM(s, u.y, A[1][2], w.z);
+    s = DD_TERM(s, u.z, A[2][0], w.x);
+    s = DD_TERM(s, u.z, A[2][1], w.y);
+    s = DD_TERM(s, u.z, A[2][2], w.z);
     return s;
 }
+#undef DD_TERM
 
 static dd dd_dot(rl_vec3 a, rl_vec3 b)
 {
