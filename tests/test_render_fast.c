@@ -40,6 +40,7 @@
 
 #include "render_impl.h"
 #include "rl_geom.h"
+#include "rl_method.h"
 #include "rl_povgen.h"
 #include "rl_quadric.h"
 #include "trace_box.h"
@@ -468,6 +469,42 @@ static void test_any_hit_scaled(void **state)
     rl_scene_free(s);
 }
 
+/* Every closed-form kind of every_kind: line_hits with the resolved
+ * settings, with none, and with odd ones, the same hits. */
+static void test_closed_forms_read_no_settings(void **state)
+{
+    (void)state;
+    test_seed("closed forms settings");
+    rl_scene *s = test_scene(every_kind);
+    rl_solve_opts odd = {rl_method_find("march"), 0.5, 1e-3, 3, 4, RL_STOP_ON_DELTA, -1};
+    long compared = 0;
+    for (int k = 0; k < s->nobjects; k++) {
+        const rl_object *o = &s->objects[k];
+        const rl_surface_type *t = rl_surface_type_of(o->kind);
+        if (t->family != RL_FAMILY_CLOSED)
+            continue;
+        for (int i = 0; i < 2000; i++) {
+            rl_ray r = {rand_in(8), rl_v3_scale(rand_in(1), test_log_range(1e-3, 1e3))};
+            rl_trace_opts to = {.tmin = test_uniform() < 0.5 ? 0 : 0.5, .first_only = test_uniform() < 0.5};
+            rl_solve_opts resolved, none = {0};
+            rl_trace_resolve_opts(s, o, &to, &resolved);
+            rl_hit h0[RL_MAX_HITS], h1[RL_MAX_HITS], h2[RL_MAX_HITS];
+            memset(h0, 0, sizeof h0), memset(h1, 0, sizeof h1), memset(h2, 0, sizeof h2);
+            int n0 = t->line_hits(o, r, &resolved, &to, h0, RL_MAX_HITS, NULL);
+            int n1 = t->line_hits(o, r, &none, &to, h1, RL_MAX_HITS, NULL);
+            int n2 = t->line_hits(o, r, &odd, &to, h2, RL_MAX_HITS, NULL);
+            assert_int_equal(n0, n1);
+            assert_int_equal(n0, n2);
+            assert_memory_equal(h0, h1, sizeof h0);
+            assert_memory_equal(h0, h2, sizeof h0);
+            compared += n0;
+        }
+    }
+    printf("  %ld hits of closed forms, the same with any settings\n", compared);
+    assert_true(compared > 1000);
+    rl_scene_free(s);
+}
+
 /* ---- the quadric's roots as they were: double-double only ---- */
 
 #define U (DBL_EPSILON / 2)
@@ -713,6 +750,7 @@ int main(void)
         cmocka_unit_test(test_object_changed),
         cmocka_unit_test(test_shadows_same),
         cmocka_unit_test(test_any_hit_scaled),
+        cmocka_unit_test(test_closed_forms_read_no_settings),
         cmocka_unit_test(test_quadric_roots_same),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

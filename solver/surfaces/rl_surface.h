@@ -11,7 +11,9 @@
  *       the roots on the line (closed forms) or on the ray's span inside the
  *       object's box (numeric kinds) with t >= opts->tmin, sorted by t, each
  *       with point, raw normal, error bound and flags; at most max.  cfg is
- *       resolved (rl_trace_resolve_opts): its method solves this kind.
+ *       resolved (rl_trace_resolve_opts): its method solves this kind.  A
+ *       closed-form kind (family RL_FAMILY_CLOSED) reads nothing of cfg,
+ *       and the tracer does not resolve one for it.
  *   any_hit(o, ray, cfg, tmin, tmax, st)  is there a valid hit (bounds
  *       applied) with tmin <= t < tmax, which may stop at the first one; on
  *       the ray as given (rl_scene_any_hit, the scene's shadow query, asks

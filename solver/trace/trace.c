@@ -58,9 +58,11 @@ int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts 
 {
     assert(s && k >= 0 && k < s->nobjects && hits && max >= 0);
     const rl_object *o = &s->objects[k];
-    rl_solve_opts cfg;
-    rl_trace_resolve_opts(s, o, opts, &cfg);
-    int n = rl_trace_scaled(rl_surface_type_of(o->kind), o, r, &cfg, opts, hits, max, st);
+    const rl_surface_type *type = rl_surface_type_of(o->kind);
+    rl_solve_opts cfg = {0};
+    if (type->family != RL_FAMILY_CLOSED) /* a closed form reads no setting (rl_surface.h) */
+        rl_trace_resolve_opts(s, o, opts, &cfg);
+    int n = rl_trace_scaled(type, o, r, &cfg, opts, hits, max, st);
     rl_hits_flag(o, hits, n, opts ? opts->tmin : 0);
     for (int i = 0; i < n; i++)
         hits[i].obj = k;
