@@ -13,6 +13,7 @@ typedef struct rctx {
     const rl_render_opts *o;
     rl_render_tree *tree;
     uint64_t sig;
+    bool want_sig;            /* the caller asked for sig: else no hashing */
     const int *pixel_marks;   /* the primary ray's marks (rl_render_pixel_marks), NULL: all */
     int npixel_marks;
 } rctx;
@@ -30,6 +31,8 @@ typedef struct path {
 
 static void mix(rctx *c, uint64_t v)
 {
+    if (!c->want_sig)
+        return;
     uint64_t z = c->sig ^ (v + 0x9e3779b97f4a7c15ULL);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
@@ -258,10 +261,15 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
     return col;
 }
 
+static double clip01(double x)
+{
+    return x > 0 ? (x < 1 ? x : 1) : 0;
+}
+
 rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render_opts *o, rl_render_tree *tree,
                         uint64_t *sig)
 {
-    rctx c = {rs, o, tree, 0, NULL, 0};
+    rctx c = {rs, o, tree, 0, sig != NULL, NULL, 0};
     c.pixel_marks = rl_render_pixel_marks(rs, i, j, &c.npixel_marks);
     if (tree)
         tree->n = 0;
@@ -271,6 +279,7 @@ rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render
     rl_vec3 col = trace(&c, r, &pa);
     if (sig)
         *sig = c.sig;
-    /* POV-Ray clips each channel to [0, 1] when it writes the file */
-    return rl_v3(fmin(fmax(col.x, 0), 1), fmin(fmax(col.y, 0), 1), fmin(fmax(col.z, 0), 1));
+    /* POV-Ray clips each channel to [0, 1] when it writes the file (NaN to
+     * 0, as fmax(NaN, 0) did; compared, not fmin and fmax: those are calls) */
+    return rl_v3(clip01(col.x), clip01(col.y), clip01(col.z));
 }
