@@ -10,7 +10,10 @@
  *       radii from a mark's axis, along it and across it; and every pixel's
  *       primary ray with only its tile's marks (rl_render_pixel_marks)
  *       against the old test over all of them, at sizes up to 640 x 480,
- *       with marks through and beside the eye.
+ *       with marks through and beside the eye; every pixel's first hit with
+ *       only its tile's objects (rl_render_pixel_objects) against the full
+ *       scene loop, objects in front of, around and behind the eye, near
+ *       and 10^4 away.
  *   boxes: rl_trace_box_skip (the widened box kept in the object) against
  *       the box computed per call, for every object of every scene in
  *       scenes/, on rays through the boxes' corners and faces; and an
@@ -240,6 +243,70 @@ static void test_pixel_marks_same(void **state)
     printf("  %ld pixels, %ld on a mark, %.1f%% of the marks tested, the same bits\n", rays, hits,
            100.0 * (double)kept / (double)marks);
     assert_true(hits > 1000 && kept < marks / 2);
+}
+
+/* Random spheres, boxed quadrics, polygons and planes around a camera,
+ * some behind it and some around it: every pixel's first hit over its
+ * tile's objects is the full loop's, bit for bit. */
+static void test_pixel_objects_same(void **state)
+{
+    (void)state;
+    test_seed("render pixel objects");
+    static const int sizes[][2] = {{64, 48}, {97, 61}, {160, 120}, {31, 200}};
+    long rays = 0, hits = 0, kept = 0, all = 0;
+    for (int sc = 0; sc < 12; sc++) {
+        char text[16384];
+        double far = sc % 4 == 3 ? 1e4 : 1;
+        int n = snprintf(text, sizeof text, "camera { position %.17g %.17g %.17g  look_at 0 0 0  fov %g }\n",
+                         test_range(-8, 8) * far, test_range(-4, 8) * far, test_range(6, 14) * far, test_range(20, 70));
+        for (int i = 0; i < 24; i++) {
+            rl_vec3 c = rand_in(10);
+            double r = test_range(0.2, 2);
+            if (i % 4 == 0)
+                n += snprintf(text + n, sizeof text - (size_t)n, "object s%d { sphere center %.17g %.17g %.17g radius %.17g }\n",
+                              i, c.x, c.y, c.z, r);
+            else if (i % 4 == 1)
+                n += snprintf(text + n, sizeof text - (size_t)n,
+                              "object c%d { cylinder center %.17g %.17g %.17g axis 0 1 0 radius %.17g\n box %.17g %.17g "
+                              "%.17g %.17g %.17g %.17g }\n",
+                              i, c.x, c.y, c.z, r, c.x - r, c.y - 1, c.z - r, c.x + r, c.y + 1, c.z + r);
+            else if (i % 4 == 2)
+                n += snprintf(text + n, sizeof text - (size_t)n,
+                              "object p%d { polygon vertex %.17g %.17g %.17g vertex %.17g %.17g %.17g vertex %.17g %.17g %.17g }\n",
+                              i, c.x, c.y, c.z, c.x + r, c.y, c.z, c.x, c.y + r, c.z + r);
+            else if (i == 3)
+                n += snprintf(text + n, sizeof text - (size_t)n, "object ground { plane point 0 -6 0 normal 0 1 0 }\n");
+            else
+                n += snprintf(text + n, sizeof text - (size_t)n, "object e%d { ellipsoid center %.17g %.17g %.17g radii %.17g 1 0.5 }\n",
+                              i, c.x, c.y, c.z, r);
+        }
+        rl_scene *s = test_scene(text);
+        rl_render_scene rs;
+        prepare(s, sizes[sc % 4][0], sizes[sc % 4][1], &rs);
+        for (int j = 0; j < rs.view.h; j++)
+            for (int i = 0; i < rs.view.w; i++, rays++) {
+                rl_ray r;
+                rl_view_ray(&rs.view, i, j, &r);
+                const unsigned char *set = rl_render_pixel_objects(&rs, i, j);
+                assert_non_null(set);
+                rl_hit h0, h1;
+                memset(&h0, 0, sizeof h0), memset(&h1, 0, sizeof h1);
+                bool a = rl_render_first_hit(s, r, RL_RENDER_MIN_DEPTH, &h0);
+                bool b = rl_render_first_hit_in(s, r, RL_RENDER_MIN_DEPTH, set, &h1);
+                if (a != b || (a && memcmp(&h0, &h1, sizeof h0)))
+                    fail_msg("scene %d pixel %d %d: full loop %d (object %d t %.17g), tile's objects %d (object %d)", sc, i,
+                             j, a, h0.obj, h0.t, b, h1.obj);
+                hits += a;
+                for (int k = 0; k < s->nobjects; k++)
+                    kept += set[k] != 0;
+                all += s->nobjects;
+            }
+        rl_render_release(&rs);
+        rl_scene_free(s);
+    }
+    printf("  %ld pixels, %ld hits, %.1f%% of the objects asked, the same hits\n", rays, hits,
+           100.0 * (double)kept / (double)all);
+    assert_true(hits > rays / 4 && kept < all / 2);
 }
 
 /* ---- the box test as it was, the box computed per call ---- */
@@ -746,6 +813,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_marks_same),
         cmocka_unit_test(test_pixel_marks_same),
+        cmocka_unit_test(test_pixel_objects_same),
         cmocka_unit_test(test_boxes_same),
         cmocka_unit_test(test_object_changed),
         cmocka_unit_test(test_shadows_same),

@@ -19,6 +19,20 @@ rl_look rl_render_look(const rl_scene *s, int k);
  * goes through. */
 bool rl_render_transmits(const rl_scene *s);
 
+/* Tiles of pixels (render_tiles.c).  rl_render_tile_cone: the pyramid of
+ * the lines through pixels i0..i1-1, j0..j1-1 (corner directions d, unit,
+ * and the planes' inward unit normals n); false when degenerate.
+ * rl_render_pixel_objects: which objects the primary ray of pixel (i, j)
+ * may meet (set[k] != 0), for rl_scene_first_hit_in; NULL: all.  The rest
+ * is the cache rl_render_prepare makes and rl_render_release frees. */
+typedef struct rl_tile_cone {
+    rl_vec3 d[4], n[4];
+} rl_tile_cone;
+bool rl_render_tile_cone(const rl_view *v, int i0, int j0, int i1, int j1, rl_tile_cone *tc);
+const unsigned char *rl_render_pixel_objects(const rl_render_scene *rs, int i, int j);
+rl_status rl_render_tiles_prepare(rl_render_scene *rs);
+void rl_render_tiles_release(rl_render_scene *rs);
+
 /* Marks (render_marks.c).  rl_render_mark_hit: the nearest mark hit beyond
  * tmin along r (unit direction), over the marks idx[0..n-1] (ascending) or
  * all of them (idx NULL).  rl_render_pixel_marks: the marks the primary ray
@@ -32,8 +46,10 @@ void rl_render_marks_release(rl_render_scene *rs);
 /* Direction to light l from p (unit) and the distance a shadow ray runs. */
 void rl_render_light_ray(const rl_render_light *l, rl_vec3 p, rl_vec3 *L, double *dist);
 
-/* First scene hit beyond tmin (r unit). */
+/* First scene hit beyond tmin (r unit), over the objects with set[k]
+ * (set NULL: all). */
 bool rl_render_first_hit(const rl_scene *s, rl_ray r, double tmin, rl_hit *h);
+bool rl_render_first_hit_in(const rl_scene *s, rl_ray r, double tmin, const unsigned char *set, rl_hit *h);
 
 /* POV-Ray's greyscale weights (colour.h) and the largest component. */
 static inline double rl_render_grey(rl_vec3 c) { return 0.297 * c.x + 0.589 * c.y + 0.114 * c.z; }

@@ -171,36 +171,6 @@ bool rl_render_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, const 
     return found;
 }
 
-/* The lines through the pixels i0..i1-1, j0..j1-1 of the view: the double
- * pyramid of the tile's outer pixel edges, d[k] its corner directions
- * (unit) and n[k] its planes' unit normals, pointing in.  Each pixel's ray
- * (through its centre: rl_view_ray) lies half a pixel inside, far more than
- * the planes' rounding (their normals are cross products of directions a
- * tile apart: good to u / (the tile's angle)).  False when a plane is
- * degenerate. */
-typedef struct tile_cone {
-    rl_vec3 d[4], n[4];
-} tile_cone;
-
-static bool tile_cone_of(const rl_view *v, int i0, int j0, int i1, int j1, tile_cone *tc)
-{
-    double x[4] = {(double)i0 / v->w - 0.5, (double)i1 / v->w - 0.5, (double)i1 / v->w - 0.5, (double)i0 / v->w - 0.5};
-    double y[4] = {0.5 - (double)j0 / v->h, 0.5 - (double)j0 / v->h, 0.5 - (double)j1 / v->h, 0.5 - (double)j1 / v->h};
-    rl_vec3 centre = rl_v3(0, 0, 0);
-    for (int k = 0; k < 4; k++) {
-        tc->d[k] = rl_v3_norm(rl_v3_add(v->direction, rl_v3_add(rl_v3_scale(v->right, x[k]), rl_v3_scale(v->up, y[k]))));
-        centre = rl_v3_add(centre, tc->d[k]);
-    }
-    for (int k = 0; k < 4; k++) {
-        rl_vec3 c = rl_v3_cross(tc->d[k], tc->d[(k + 1) % 4]);
-        double l = rl_v3_len(c);
-        if (!(l > 0 && l < INFINITY) || !(rl_v3_len(tc->d[k]) > 0.5))
-            return false;
-        tc->n[k] = rl_v3_scale(c, (rl_v3_dot(c, centre) < 0 ? -1 : 1) / l);
-    }
-    return true;
-}
-
 /* Whether a primary ray of the tile may meet mark p; false only where the
  * test per ray is certain to say no.  Two ways:
  *   sphere: each ray's line lies in the double pyramid (the lines run both
@@ -213,7 +183,7 @@ static bool tile_cone_of(const rl_view *v, int i0, int j0, int i1, int j1, tile_
  *   direction of the pyramid (a combination of the corners with weights
  *   >= 0: d.m > c sum >= c |d|), so every line passes the axis farther
  *   than 2.05 r and far_line returns true (wedge_of). */
-static bool tile_keeps(const mark_pre *p, const tile_cone *tc)
+static bool tile_keeps(const mark_pre *p, const rl_tile_cone *tc)
 {
     const from_origin *o = &p->at_eye;
     if (p->c > 0 && p->c < 1) {
@@ -264,8 +234,8 @@ static void tile_lists(const rl_render_scene *rs, struct rl_render_mark_cache *m
         int i0 = (int)(k % (size_t)mc->tx) * mc->tile, j0 = (int)(k / (size_t)mc->tx) * mc->tile;
         int i1 = i0 + mc->tile < rs->view.w ? i0 + mc->tile : rs->view.w;
         int j1 = j0 + mc->tile < rs->view.h ? j0 + mc->tile : rs->view.h;
-        tile_cone tc;
-        bool planes = tile_cone_of(&rs->view, i0, j0, i1, j1, &tc);
+        rl_tile_cone tc;
+        bool planes = rl_render_tile_cone(&rs->view, i0, j0, i1, j1, &tc);
         mc->start[k] = (int)n;
         for (int m = 0; m < rs->nmarks && mc->idx; m++) {
             if (planes && !tile_keeps(&mc->pre[m], &tc))

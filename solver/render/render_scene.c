@@ -133,7 +133,7 @@ rl_status rl_render_prepare(const rl_scene *s, const rl_view *v, rl_vec3 lo, rl_
             return RL_EINVAL;
         }
     rs->nmarks = rl_render_ray_marks(s, v, rs->radius, lo, rs->marks, s->nrays);
-    if (rl_render_marks_prepare(rs) != RL_OK) {
+    if (rl_render_marks_prepare(rs) != RL_OK || rl_render_tiles_prepare(rs) != RL_OK) {
         rl_render_release(rs);
         return RL_ENOMEM;
     }
@@ -147,6 +147,7 @@ void rl_render_release(rl_render_scene *rs)
     free(rs->lights);
     free(rs->marks);
     rl_render_marks_release(rs);
+    rl_render_tiles_release(rs);
     rs->lights = NULL;
     rs->marks = NULL;
     rs->nlights = rs->nmarks = 0;

@@ -16,6 +16,7 @@ typedef struct rctx {
     bool want_sig;            /* the caller asked for sig: else no hashing */
     const int *pixel_marks;   /* the primary ray's marks (rl_render_pixel_marks), NULL: all */
     int npixel_marks;
+    const unsigned char *pixel_objects;   /* its objects (rl_render_pixel_objects), NULL: all */
 } rctx;
 
 /* Where a ray is on its path: what POV-Ray's ticket and ray carry. */
@@ -61,6 +62,12 @@ bool rl_render_first_hit(const rl_scene *s, rl_ray r, double tmin, rl_hit *h)
 {
     rl_trace_opts to = {.tmin = tmin, .first_only = true};
     return rl_scene_first_hit(s, r, &to, h, NULL);
+}
+
+bool rl_render_first_hit_in(const rl_scene *s, rl_ray r, double tmin, const unsigned char *set, rl_hit *h)
+{
+    rl_trace_opts to = {.tmin = tmin, .first_only = true};
+    return rl_scene_first_hit_in(s, r, &to, set, h, NULL);
 }
 
 /* The shadow query: the light is hidden by the first opaque surface on the
@@ -228,9 +235,9 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
         return black;
     }
     rl_hit h;
-    bool hit = rl_render_first_hit(c->rs->s, r, RL_RENDER_MIN_DEPTH, &h);
-    double tm;
     bool primary = pa->kind == RL_RAY_PRIMARY;
+    bool hit = rl_render_first_hit_in(c->rs->s, r, RL_RENDER_MIN_DEPTH, primary ? c->pixel_objects : NULL, &h);
+    double tm;
     if (rl_render_mark_hit(c->rs, r, RL_RENDER_MIN_DEPTH, primary ? c->pixel_marks : NULL, c->npixel_marks, &tm) &&
         (!hit || tm < h.t)) {
         add_node(c, pa, r, -1, tm, RL_END_MARK);
@@ -269,8 +276,9 @@ static double clip01(double x)
 rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render_opts *o, rl_render_tree *tree,
                         uint64_t *sig)
 {
-    rctx c = {rs, o, tree, 0, sig != NULL, NULL, 0};
+    rctx c = {rs, o, tree, 0, sig != NULL, NULL, 0, NULL};
     c.pixel_marks = rl_render_pixel_marks(rs, i, j, &c.npixel_marks);
+    c.pixel_objects = rl_render_pixel_objects(rs, i, j);
     if (tree)
         tree->n = 0;
     rl_ray r;

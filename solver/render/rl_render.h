@@ -4,7 +4,8 @@
  *
  *   rl_render_prepare(s, view, lo, hi, &rs)   lights (a default one beside
  *       the camera when the scene has none), the scene's rays as thin flat
- *       marks (and what their test needs of each, once), the extent;
+ *       marks (and what their test needs of each, once), the extent, the
+ *       objects each tile of pixels can see;
  *       release with rl_render_release (NULL-safe fields)
  *   rl_render_opts_default(&o)                depth 10, threshold 1/255
  *   rl_render_opts_scene(scene, &o)           those, then the scene's render { }
@@ -80,8 +81,10 @@ typedef struct rl_render_mark {
     double r;
 } rl_render_mark;
 
-/* What the mark test needs, derived once by rl_render_prepare (render_marks.c). */
+/* What the mark test needs, and which objects each tile of pixels can
+ * see, derived once by rl_render_prepare (render_marks.c, render_tiles.c). */
 struct rl_render_mark_cache;
+struct rl_render_object_tiles;
 
 typedef struct rl_render_scene {
     const rl_scene *s;
@@ -90,7 +93,8 @@ typedef struct rl_render_scene {
     int nlights;
     rl_render_mark *marks;
     int nmarks;
-    struct rl_render_mark_cache *mark_cache;   /* private to solver/render/ */
+    struct rl_render_mark_cache *mark_cache;     /* private to solver/render/ */
+    struct rl_render_object_tiles *object_tiles; /* private to solver/render/ */
     rl_vec3 lo, hi;    /* extent of the scene's finite parts */
     double radius;     /* half its diagonal */
     bool transmits;    /* some object is a body: shadow rays pass through it */

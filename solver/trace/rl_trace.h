@@ -25,6 +25,11 @@
  *       opts->tmin <= t < tmax (a shadow ray: tmax the light's distance):
  *       rl_scene_first_hit's answer on the same ray (every root through the
  *       same rescaling, below), stopping at the first object that has one
+ *   rl_trace_skip_box(o, &lo, &hi)   the box the queries test o against
+ *       before its roots (computed at o's first query, widened past
+ *       rounding): a line that misses it, or meets it only before tmin or
+ *       after the best hit so far, does not ask o's solver; false when o has
+ *       none (o is always asked)
  *   rl_trace_resolve_opts(s, obj, opts, &out)   what a solver will actually
  *       use: the caller's settings over the object's over the scene's; a
  *       method applies only to the kinds it solves (a mixed scene takes
@@ -79,6 +84,7 @@ int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
                         rl_trace_stats *st);
 bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st);
 rl_ray rl_hit_spawn(const rl_hit *h, rl_vec3 dir);
+bool rl_trace_skip_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi);
 void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace_opts *opts, rl_solve_opts *out);
 
 #endif

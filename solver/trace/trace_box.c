@@ -11,6 +11,8 @@
  * object's first query, by the same expressions (the same doubles). */
 #include "trace_box.h"
 
+#include "rl_trace.h"
+
 #include <math.h>
 
 #include "rl_geom.h"
@@ -52,4 +54,18 @@ int rl_trace_box_state_(const rl_object *o)
         st = w->trace_box.state;
     }
     return st;
+}
+
+bool rl_trace_skip_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi)
+{
+    int st;
+#pragma omp atomic read seq_cst
+    st = ((rl_object *)o)->trace_box.state;
+    if (st == RL_TRACE_BOX_UNKNOWN)
+        st = rl_trace_box_state_(o);
+    if (st != RL_TRACE_BOX_SOME)
+        return false;
+    *lo = o->trace_box.lo;
+    *hi = o->trace_box.hi;
+    return true;
 }
