@@ -230,8 +230,10 @@ static int render_image(const rl_render_scene *rs, rargs *a)
     }
     progress p = {.quiet = a->quiet};
     clock_gettime(CLOCK_MONOTONIC, &p.t0);
-    a->ro.progress = on_progress;
-    a->ro.progress_ctx = &p;
+    if (!a->quiet) { /* --quiet prints none: no callback, no lock per tile */
+        a->ro.progress = on_progress;
+        a->ro.progress_ctx = &p;
+    }
     rl_status st = rl_render_image(rs, &a->ro, rgb, NULL);
     if (p.shown)
         fprintf(stderr, "\rrender: %d rows in %.1f s%30s\n", h, since(&p.t0), "");
