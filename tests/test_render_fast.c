@@ -24,7 +24,9 @@
  *       glass and on one object of every kind, lights at and around the
  *       distances of the hits; rl_scene_any_hit against rl_scene_first_hit
  *       on rays rescaled by 2^+-200 and moved 1e20 along their line (the
- *       tracer's rescaling applies to both).
+ *       tracer's rescaling applies to both); half the shadow rays start on
+ *       a surface, some grazing it; a kind's behind entry never hides a
+ *       root at or past tmin.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -462,6 +464,18 @@ static void shadows_of_scene(const rl_scene *s, int nrays, long *rays, long *lit
         rl_vec3 q = rl_v3_add(mid, rl_v3(test_range(-1, 1) * half.x, test_range(-1, 1) * half.y,
                                          test_range(-1, 1) * half.z));
         rl_vec3 L = rl_v3_norm(rl_v3(test_range(-1, 1), test_range(-1, 1), test_range(-1, 1)));
+        rl_hit on;
+        rl_ray to_surface = {q, rl_v3_norm(rl_v3_sub(mid, q))};
+        if (i % 2 && rl_render_first_hit(s, to_surface, RL_RENDER_MIN_DEPTH, &on)) {
+            /* from a surface, as a render's shadow rays start: some lights
+             * grazing it (the render spawns none below n.L = 1e-10) */
+            q = on.p;
+            rl_vec3 n = rl_v3_dot(on.n, to_surface.v) > 0 ? rl_v3_scale(on.n, -1) : on.n;
+            if (rl_v3_dot(n, L) < 0)
+                L = rl_v3_scale(L, -1);
+            if (i % 6 == 1) /* grazing */
+                L = rl_v3_norm(rl_v3_madd(rl_v3_madd(L, n, -rl_v3_dot(L, n)), n, test_log_range(1e-10, 1e-3)));
+        }
         /* the light at, just before and just after the first hit, or far */
         rl_hit h;
         rl_ray r = {q, L};
@@ -499,6 +513,42 @@ static void test_shadows_same(void **state)
     rl_scene_free(s);
     printf("  %ld shadow rays, %ld lit, the same answers\n", rays, lit);
     assert_true(lit > rays / 10 && lit < rays - rays / 10);
+}
+
+/* A kind's behind entry is true only where line_hits has no root at or
+ * past tmin: rays from points on the surfaces (as shadow rays start) and
+ * from anywhere, at every scale. */
+static void test_behind_means_no_root(void **state)
+{
+    (void)state;
+    test_seed("behind");
+    rl_scene *s = test_scene(every_kind);
+    long asked = 0, behind = 0;
+    for (int k = 0; k < s->nobjects; k++) {
+        const rl_object *o = &s->objects[k];
+        const rl_surface_type *t = rl_surface_type_of(o->kind);
+        for (int i = 0; i < 3000; i++, asked++) {
+            rl_ray r = {rand_in(8), rl_v3_scale(rl_v3_norm(rand_in(1)), test_log_range(1e-3, 1e3))};
+            rl_hit h[RL_MAX_HITS];
+            rl_trace_opts to = {.tmin = 0, .first_only = false};
+            if (i % 2 && rl_object_line_hits(s, k, r, &to, h, RL_MAX_HITS, NULL) > 0) /* from the surface */
+                r = (rl_ray){h[0].p, rl_v3_norm(rand_in(1))};
+            double tmin = i % 3 == 0 ? RL_RENDER_SHADOW_TOL : i % 3 == 1 ? 0 : test_range(-1, 3);
+            if (!t->behind(o, r, tmin))
+                continue;
+            behind++;
+            rl_solve_opts cfg;
+            rl_trace_opts all = {.tmin = tmin, .first_only = false};
+            rl_trace_resolve_opts(s, o, &all, &cfg);
+            int n = t->line_hits(o, r, &cfg, &all, h, RL_MAX_HITS, NULL);
+            for (int j = 0; j < n; j++)
+                if (!(h[j].t < tmin))
+                    fail_msg("%s: behind, but a root at t %.17g >= tmin %.17g", t->name, h[j].t, tmin);
+        }
+    }
+    printf("  %ld rays, %ld behind, no root at or past tmin\n", asked, behind);
+    assert_true(behind > asked / 20);
+    rl_scene_free(s);
 }
 
 /* Rays at every scale through one object of every kind: the any-hit query
@@ -817,6 +867,7 @@ int main(void)
         cmocka_unit_test(test_boxes_same),
         cmocka_unit_test(test_object_changed),
         cmocka_unit_test(test_shadows_same),
+        cmocka_unit_test(test_behind_means_no_root),
         cmocka_unit_test(test_any_hit_scaled),
         cmocka_unit_test(test_closed_forms_read_no_settings),
         cmocka_unit_test(test_quadric_roots_same),

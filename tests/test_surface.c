@@ -24,7 +24,7 @@ static void test_surface_table_full(void **state)
     for (int k = 0; k < RL_SURF_KIND_COUNT; k++) {
         const rl_surface_type *t = rl_surface_type_of((rl_surface_kind)k);
         if (!t || !t->name || !t->line_hits || !t->any_hit || !t->residual || !t->box || !t->edge_dist ||
-            !t->grad_bound || !t->params)
+            !t->grad_bound || !t->params || !t->behind)
             fail_msg("surface kind %d (%s) has an empty entry in the solver's table", k, t && t->name ? t->name : "?");
         if (!pg_kinds[k].declare)
             fail_msg("surface kind %d (%s) has no POV-Ray writer (povgen/pg_shapes.c)", k, t->name);

@@ -34,6 +34,10 @@
  *       kind has parameters (parametric; explicit as [x f(x,z) z] over its
  *       box; an ellipsoid or sphere as Example 1.13's p(t, tau), t in
  *       [0, pi], tau in [0, 2 pi) periodic, normal outward); false otherwise
+ *   behind(o, ray, tmin)        true only when line_hits on this ray reports
+ *                               no root at t >= tmin: a quick look (a
+ *                               plane's one root), false wherever that
+ *                               would take a solve
  *   family                      which methods solve it (rl_method.h)
  *   surface                     false for casters that rays pass through
  *                               (polylines, points)
@@ -101,6 +105,7 @@ typedef struct rl_surface_type {
     bool (*edge_dist)(const rl_object *o, rl_vec3 p, double *dist);
     bool (*grad_bound)(const rl_object *o, rl_vec3 lo, rl_vec3 hi, double *g);
     bool (*params)(const rl_object *o, rl_param_fn *fn);
+    bool (*behind)(const rl_object *o, rl_ray r, double tmin);
 } rl_surface_type;
 
 const rl_surface_type *rl_surface_type_of(rl_surface_kind kind);

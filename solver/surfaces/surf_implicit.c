@@ -236,7 +236,7 @@ static bool explicit_params(const rl_object *o, rl_param_fn *fn)
 
 const rl_surface_type rl_surf_implicit = {
     "implicit", RL_FAMILY_ROOT, true, implicit_hits, rl_surface_any_hit, implicit_residual, rl_surface_no_box,
-    rl_surface_no_edges, implicit_grad_bound, rl_surface_no_params};
+    rl_surface_no_edges, implicit_grad_bound, rl_surface_no_params, rl_surface_no_behind};
 const rl_surface_type rl_surf_explicit = {
     "explicit", RL_FAMILY_ROOT, true, implicit_hits, rl_surface_any_hit, implicit_residual, rl_surface_no_box,
-    rl_surface_no_edges, implicit_grad_bound, explicit_params};
+    rl_surface_no_edges, implicit_grad_bound, explicit_params, rl_surface_no_behind};

@@ -208,4 +208,4 @@ static bool parametric_grad_bound(const rl_object *o, rl_vec3 lo, rl_vec3 hi, do
 
 const rl_surface_type rl_surf_parametric = {
     "parametric", RL_FAMILY_PARAM, true, parametric_hits, rl_surface_any_hit, rl_surface_no_residual,
-    parametric_box, rl_surface_no_edges, parametric_grad_bound, parametric_params};
+    parametric_box, rl_surface_no_edges, parametric_grad_bound, parametric_params, rl_surface_no_behind};

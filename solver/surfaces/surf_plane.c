@@ -26,6 +26,14 @@ static int polygon_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, 
     return n;
 }
 
+/* plane_hits' one root (a polygon's, before its outline), without the hit:
+ * for a ray leaving the plane it lies at t ~ 0, behind a shadow ray's tmin. */
+static bool plane_behind(const rl_object *o, rl_ray r, double tmin)
+{
+    double t, err;
+    return !rl_plane_hit(o->plane.p0, o->plane.N, r, &t, &err) || t < tmin;
+}
+
 static bool plane_residual(const rl_object *o, rl_vec3 p, double *f, double *dist)
 {
     rl_vec3 n = rl_v3_norm(o->plane.N);
@@ -63,7 +71,7 @@ static bool polygon_edges(const rl_object *o, rl_vec3 p, double *dist)
 
 const rl_surface_type rl_surf_plane = {
     "plane", RL_FAMILY_CLOSED, true, plane_hits, rl_surface_any_hit, plane_residual, rl_surface_no_box,
-    rl_surface_no_edges, rl_surface_no_grad_bound, rl_surface_no_params};
+    rl_surface_no_edges, rl_surface_no_grad_bound, rl_surface_no_params, plane_behind};
 const rl_surface_type rl_surf_polygon = {
     "polygon", RL_FAMILY_CLOSED, true, polygon_hits, rl_surface_any_hit, plane_residual, polygon_box,
-    polygon_edges, rl_surface_no_grad_bound, rl_surface_no_params};
+    polygon_edges, rl_surface_no_grad_bound, rl_surface_no_params, plane_behind};

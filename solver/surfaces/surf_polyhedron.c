@@ -60,10 +60,10 @@ static bool mesh_edges(const rl_object *o, rl_vec3 p, double *dist)
 
 const rl_surface_type rl_surf_polyhedron = {
     "polyhedron", RL_FAMILY_CLOSED, true, polyhedron_hits, rl_surface_any_hit, rl_surface_no_residual, mesh_box,
-    mesh_edges, rl_surface_no_grad_bound, rl_surface_no_params};
+    mesh_edges, rl_surface_no_grad_bound, rl_surface_no_params, rl_surface_no_behind};
 const rl_surface_type rl_surf_polyline = {
     "polyline", RL_FAMILY_CLOSED, false, no_hits, rl_surface_any_hit, rl_surface_no_residual, mesh_box,
-    rl_surface_no_edges, rl_surface_no_grad_bound, rl_surface_no_params};
+    rl_surface_no_edges, rl_surface_no_grad_bound, rl_surface_no_params, rl_surface_no_behind};
 const rl_surface_type rl_surf_points = {
     "points", RL_FAMILY_CLOSED, false, no_hits, rl_surface_any_hit, rl_surface_no_residual, mesh_box,
-    rl_surface_no_edges, rl_surface_no_grad_bound, rl_surface_no_params};
+    rl_surface_no_edges, rl_surface_no_grad_bound, rl_surface_no_params, rl_surface_no_behind};

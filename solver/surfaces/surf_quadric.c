@@ -265,4 +265,4 @@ static bool quadric_params(const rl_object *o, rl_param_fn *fn)
 
 const rl_surface_type rl_surf_quadric = {
     "quadric", RL_FAMILY_CLOSED, true, quadric_hits, rl_surface_any_hit, quadric_residual, quadric_box,
-    rl_surface_no_edges, rl_surface_no_grad_bound, quadric_params};
+    rl_surface_no_edges, rl_surface_no_grad_bound, quadric_params, rl_surface_no_behind};

@@ -126,6 +126,12 @@ bool rl_surface_no_params(const rl_object *o, rl_param_fn *fn)
     return false;
 }
 
+bool rl_surface_no_behind(const rl_object *o, rl_ray r, double tmin)
+{
+    (void)o, (void)r, (void)tmin;
+    return false;
+}
+
 bool rl_surface_hull(const rl_vec3 *pts, int n, rl_vec3 *lo, rl_vec3 *hi)
 {
     if (n < 1)

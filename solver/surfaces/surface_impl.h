@@ -34,6 +34,7 @@ bool rl_surface_no_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi);
 bool rl_surface_no_edges(const rl_object *o, rl_vec3 p, double *dist);
 bool rl_surface_no_grad_bound(const rl_object *o, rl_vec3 lo, rl_vec3 hi, double *g);
 bool rl_surface_no_params(const rl_object *o, rl_param_fn *fn);
+bool rl_surface_no_behind(const rl_object *o, rl_ray r, double tmin);
 bool rl_surface_hull(const rl_vec3 *pts, int n, rl_vec3 *lo, rl_vec3 *hi);
 /* Distance from p to the closed outline verts[idx[0..n-1]] (idx NULL: 0..n-1). */
 double rl_surface_outline_dist(const rl_vec3 *verts, const int *idx, int n, rl_vec3 p);

@@ -86,7 +86,10 @@ int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
  * given, so a rescaled direction or a non-finite result could answer
  * otherwise than rl_scene_first_hit does on the same ray.  The answer is
  * the first hit's, t < tmax, with an early exit and the box test over
- * [tmin, tmax]. */
+ * [tmin, tmax].  An object whose roots are all behind tmin (the kind's
+ * behind entry: a shadow ray leaving a plane) has no valid one, whatever
+ * sanitizing adds (an undecided root is never valid): passed by without
+ * its hits. */
 bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st)
 {
     assert(s);
@@ -96,7 +99,8 @@ bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, do
     q.first_only = true;
     rl_hit buf[RL_MAX_HITS];
     for (int k = 0; k < s->nobjects; k++) {
-        if (rl_trace_box_skip(&s->objects[k], r, q.tmin, tmax))
+        const rl_object *o = &s->objects[k];
+        if (rl_trace_box_skip(o, r, q.tmin, tmax) || rl_trace_behind(rl_surface_type_of(o->kind), o, r, q.tmin))
             continue;
         int n = rl_object_line_hits(s, k, r, &q, buf, RL_MAX_HITS, st);
         for (int i = 0; i < n; i++)

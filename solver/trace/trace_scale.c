@@ -108,6 +108,12 @@ static void map_back(rl_hit *h, int e, double s)
     h->err_t = eb < DBL_MIN && et > 0 ? nextafter(eb, INFINITY) : eb;
 }
 
+bool rl_trace_behind(const rl_surface_type *type, const rl_object *o, rl_ray r, double tmin)
+{
+    double mv = max_abs(r.v);
+    return mv >= 0x1p-32 && mv < 0x1p32 && max_abs(r.q) < SHIFT_FROM && type->behind(o, r, tmin);
+}
+
 int rl_trace_scaled(const rl_surface_type *type, const rl_object *o, rl_ray r, rl_solve_opts *cfg,
                     const rl_trace_opts *opts, rl_hit *hits, int max, rl_trace_stats *st)
 {
