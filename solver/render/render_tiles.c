@@ -45,6 +45,29 @@ bool rl_render_tile_cone(const rl_view *v, int i0, int j0, int i1, int j1, rl_ti
 }
 
 
+/* An object's box as the tiles test it: its corners from the eye and the
+ * margin delta (box_outside); none when the tracer tests no box for it. */
+typedef struct eye_box {
+    bool some;
+    rl_vec3 c[8];
+    double delta;
+} eye_box;
+
+static void eye_box_of(const rl_object *o, rl_vec3 eye, eye_box *b)
+{
+    rl_vec3 lo, hi;
+    b->some = rl_trace_skip_box(o, &lo, &hi);
+    if (!b->some)
+        return;
+    double far = 0;
+    for (int m = 0; m < 8; m++) {
+        b->c[m] = rl_v3_sub(rl_v3(m & 1 ? hi.x : lo.x, m & 2 ? hi.y : lo.y, m & 4 ? hi.z : lo.z), eye);
+        far = fmax(far, rl_v3_len(b->c[m]));
+    }
+    b->delta = 1e-6 * (1 + fabs(lo.x) + fabs(lo.y) + fabs(lo.z) + fabs(hi.x) + fabs(hi.y) + fabs(hi.z) + 8 * far);
+    b->some = b->delta < INFINITY;
+}
+
 /* Whether every primary ray of the tile has the tracer skip the box lo..hi
  * (rl_trace_skip_box's: a line that misses it, or meets it only before
  * tmin).  True when all 8 corners lie more than delta outside one face of
@@ -55,21 +78,12 @@ bool rl_render_tile_cone(const rl_view *v, int i0, int j0, int i1, int j1, rl_ti
  * ending before 0, which ends more than its margin 1e-9 (|t0| + |t1|) <=
  * 2e-9 (D + |box|) before any tmin >= 0: skipped.  The plane distances'
  * own rounding (~1e-12 D) is far inside delta. */
-static bool box_outside(const rl_tile_cone *tc, rl_vec3 eye, rl_vec3 lo, rl_vec3 hi)
+static bool box_outside(const rl_tile_cone *tc, const eye_box *b)
 {
-    rl_vec3 c[8];
-    double far = 0;
-    for (int m = 0; m < 8; m++) {
-        c[m] = rl_v3_sub(rl_v3(m & 1 ? hi.x : lo.x, m & 2 ? hi.y : lo.y, m & 4 ? hi.z : lo.z), eye);
-        far = fmax(far, rl_v3_len(c[m]));
-    }
-    double delta = 1e-6 * (1 + fabs(lo.x) + fabs(lo.y) + fabs(lo.z) + fabs(hi.x) + fabs(hi.y) + fabs(hi.z) + 8 * far);
-    if (!(delta < INFINITY))
-        return false;
     for (int k = 0; k < 4; k++) {
         int out = 0;
         for (int m = 0; m < 8; m++)
-            out += rl_v3_dot(tc->n[k], c[m]) < -delta;
+            out += rl_v3_dot(tc->n[k], b->c[m]) < -b->delta;
         if (out == 8)
             return true;
     }
@@ -87,19 +101,18 @@ static void tile_grid(const rl_render_scene *rs, int per_tile, int *t, int *tx, 
     *ty = (h + *t - 1) / *t;
 }
 
-static void tile_objects(const rl_render_scene *rs, struct rl_render_object_tiles *ot, size_t k)
+static void tile_objects(const rl_render_scene *rs, struct rl_render_object_tiles *ot, const eye_box *boxes,
+                         size_t k)
 {
-    const rl_scene *s = rs->s;
-    unsigned char *keep = ot->keep + k * (size_t)s->nobjects;
+    int n = rs->s->nobjects;
+    unsigned char *keep = ot->keep + k * (size_t)n;
     int i0 = (int)(k % (size_t)ot->tx) * ot->tile, j0 = (int)(k / (size_t)ot->tx) * ot->tile;
     int i1 = i0 + ot->tile < rs->view.w ? i0 + ot->tile : rs->view.w;
     int j1 = j0 + ot->tile < rs->view.h ? j0 + ot->tile : rs->view.h;
     rl_tile_cone tc;
     bool cone = rl_render_tile_cone(&rs->view, i0, j0, i1, j1, &tc);
-    for (int o = 0; o < s->nobjects; o++) {
-        rl_vec3 lo, hi;
-        keep[o] = !(cone && rl_trace_skip_box(&s->objects[o], &lo, &hi) && box_outside(&tc, rs->view.location, lo, hi));
-    }
+    for (int o = 0; o < n; o++)
+        keep[o] = !(cone && boxes[o].some && box_outside(&tc, &boxes[o]));
 }
 
 /* None (every object for every primary ray) for an orthographic view,
@@ -114,12 +127,16 @@ rl_status rl_render_tiles_prepare(rl_render_scene *rs)
     tile_grid(rs, rs->s->nobjects, &ot->tile, &ot->tx, &ot->ty);
     size_t ntiles = (size_t)ot->tx * (size_t)ot->ty;
     ot->keep = malloc(ntiles * (size_t)rs->s->nobjects);
-    if (!ot->keep) {
-        free(ot);
+    eye_box *boxes = malloc((size_t)rs->s->nobjects * sizeof *boxes);
+    if (!ot->keep || !boxes) {
+        free(ot->keep), free(ot), free(boxes);
         return RL_OK;
     }
+    for (int o = 0; o < rs->s->nobjects; o++)
+        eye_box_of(&rs->s->objects[o], rs->view.location, &boxes[o]);
     for (size_t k = 0; k < ntiles; k++)
-        tile_objects(rs, ot, k);
+        tile_objects(rs, ot, boxes, k);
+    free(boxes);
     rs->object_tiles = ot;
     return RL_OK;
 }
