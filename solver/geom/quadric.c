@@ -21,12 +21,22 @@ static rl_quadric make(double A[3][3], rl_vec3 b, double D)
     return Q;
 }
 
+/* The sum of uu[i] A[i][j] vv[j] from 0, i then j, one term at a time:
+ * written out, since a tracer's every quadric solve takes three of these
+ * (the loop's counters were a fifth of it); the same operations in the
+ * same order, so the same double. */
 static double vAv(const double A[3][3], rl_vec3 u, rl_vec3 v)
 {
-    double uu[3] = {u.x, u.y, u.z}, vv[3] = {v.x, v.y, v.z}, s = 0;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            s += uu[i] * A[i][j] * vv[j];
+    double s = 0;
+    s += u.x * A[0][0] * v.x;
+    s += u.x * A[0][1] * v.y;
+    s += u.x * A[0][2] * v.z;
+    s += u.y * A[1][0] * v.x;
+    s += u.y * A[1][1] * v.y;
+    s += u.y * A[1][2] * v.z;
+    s += u.z * A[2][0] * v.x;
+    s += u.z * A[2][1] * v.y;
+    s += u.z * A[2][2] * v.z;
     return s;
 }
 
@@ -309,21 +319,61 @@ static dd dd_sqrt(dd a)
     return dd_norm(s, e.hi / (2 * s));
 }
 
-/* u F11 w in double-double. */
+/* u F11 w in double-double: the nonzero entries' terms from {0, 0}, i then
+ * j, written out as vAv is. */
+#define DD_TERM(s, ui, a, wj) ((a) != 0 ? dd_add(s, dd_mul_d(dd_prod(ui, a), wj)) : (s))
 static dd dd_form(const double A[3][3], rl_vec3 u, rl_vec3 w)
 {
-    double uu[3] = {u.x, u.y, u.z}, ww[3] = {w.x, w.y, w.z};
     dd s = {0, 0};
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++)
-            if (A[i][j] != 0)
-                s = dd_add(s, dd_mul_d(dd_prod(uu[i], A[i][j]), ww[j]));
+    s = DD_TERM(s, u.x, A[0][0], w.x);
+    s = DD_TERM(s, u.x, A[0][1], w.y);
+    s = DD_TERM(s, u.x, A[0][2], w.z);
+    s = DD_TERM(s, u.y, A[1][0], w.x);
+    s = DD_TERM(s, u.y, A[1][1], w.y);
+    s = DD_TERM(s, u.y, A[1][2], w.z);
+    s = DD_TERM(s, u.z, A[2][0], w.x);
+    s = DD_TERM(s, u.z, A[2][1], w.y);
+    s = DD_TERM(s, u.z, A[2][2], w.z);
     return s;
 }
+#undef DD_TERM
 
 static dd dd_dot(rl_vec3 a, rl_vec3 b)
 {
     return dd_add(dd_add(dd_prod(a.x, b.x), dd_prod(a.y, b.y)), dd_prod(a.z, b.z));
+}
+
+/* Whether the double-double path below is certain to find no root: the
+ * line misses the quadric by more than plain doubles can blur.  Most rays
+ * that meet a quadric's box miss the quadric, and this costs a tenth of
+ * that path.  The coefficients a, b, c in doubles carry at most 16 u of
+ * their magnitudes ma, mb, mc (13 terms, 3-products and sums: gamma_16;
+ * line_mags' own sums are within gamma_11 of the exact ones); Ea = 32 u ma
+ * covers both, 2^-1000 any underflow.  Then |a| > 2 Ea keeps the path off
+ * its linear branches (|a.hi| > 64 u^2 ma there), and d = b^2 - a c below
+ * -2 Ed - 4 ed', Ed bounding the doubles' d against the exact one and ed'
+ * the path's own tolerance ed (from |a| + Ea, ...), puts the path's d.hi
+ * below -ed: its miss.  Non-finite values fail the tests (no verdict). */
+/* u A w in doubles, written out (a loop was a third of it). */
+static double form(const double A[3][3], rl_vec3 u, rl_vec3 w)
+{
+    return u.x * (A[0][0] * w.x + A[0][1] * w.y + A[0][2] * w.z) + u.y * (A[1][0] * w.x + A[1][1] * w.y + A[1][2] * w.z) +
+           u.z * (A[2][0] * w.x + A[2][1] * w.y + A[2][2] * w.z);
+}
+
+static bool certain_miss(const rl_quadric *Q, rl_ray r, double ma, double mb, double mc)
+{
+    const double tiny = 0x1p-1000, g2 = 64 * U * U;
+    double a = form(Q->A, r.v, r.v), b = form(Q->A, r.v, r.q) + rl_v3_dot(Q->b, r.v);
+    double c = form(Q->A, r.q, r.q) + 2 * rl_v3_dot(Q->b, r.q) - Q->D;
+    double Ea = 32 * U * ma + tiny, Eb = 32 * U * mb + tiny, Ec = 32 * U * mc + tiny;
+    if (!(fabs(a) > 2 * Ea))
+        return false;
+    double fa = fabs(a) + Ea, fb = fabs(b) + Eb, fc = fabs(c) + Ec;
+    double d = b * b - a * c;
+    double Ed = 2 * fb * Eb + Eb * Eb + fa * Ec + fc * Ea + Ea * Ec + 3 * U * (b * b + fabs(a * c)) + tiny;
+    double ed = 2 * fb * (g2 * mb) + fa * (g2 * mc) + fc * (g2 * ma) + 8 * U * U * (fb * fb + fa * fc) + tiny;
+    return d + 2 * Ed + 4 * ed < 0;
 }
 
 int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], bool *tangent)
@@ -333,7 +383,7 @@ int rl_quadric_roots(const rl_quadric *Q, rl_ray r, double t[2], double err[2], 
         *tangent = false;
     double ma, mb, mc;
     line_mags(Q, r, &ma, &mb, &mc);
-    if (!isfinite(ma) || !isfinite(mb) || !isfinite(mc))
+    if (!isfinite(ma) || !isfinite(mb) || !isfinite(mc) || certain_miss(Q, r, ma, mb, mc))
         return 0;
     dd a = dd_form(Q->A, r.v, r.v);
     dd b = dd_add(dd_form(Q->A, r.v, r.q), dd_dot(Q->b, r.v));

@@ -53,6 +53,14 @@ rl_look rl_render_look(const rl_scene *s, int k)
     return lk;
 }
 
+bool rl_render_transmits(const rl_scene *s)
+{
+    for (int k = 0; k < s->nobjects; k++)
+        if (rl_render_look(s, k).body)
+            return true;
+    return false;
+}
+
 rl_render_light rl_render_default_light(const rl_view *v, double radius)
 {
     rl_render_light l = {.far = false, .color = rl_v3(1, 1, 1)};
@@ -105,6 +113,7 @@ rl_status rl_render_prepare(const rl_scene *s, const rl_view *v, rl_vec3 lo, rl_
     rs->view = *v;
     rs->lo = lo;
     rs->hi = hi;
+    rs->transmits = rl_render_transmits(s);
     rs->radius = 0.5 * rl_v3_len(rl_v3_sub(hi, lo));
     if (!(rs->radius > 0)) /* as povgen */
         rs->radius = 1;
@@ -124,6 +133,10 @@ rl_status rl_render_prepare(const rl_scene *s, const rl_view *v, rl_vec3 lo, rl_
             return RL_EINVAL;
         }
     rs->nmarks = rl_render_ray_marks(s, v, rs->radius, lo, rs->marks, s->nrays);
+    if (rl_render_marks_prepare(rs) != RL_OK || rl_render_tiles_prepare(rs) != RL_OK) {
+        rl_render_release(rs);
+        return RL_ENOMEM;
+    }
     return RL_OK;
 }
 
@@ -133,6 +146,8 @@ void rl_render_release(rl_render_scene *rs)
         return;
     free(rs->lights);
     free(rs->marks);
+    rl_render_marks_release(rs);
+    rl_render_tiles_release(rs);
     rs->lights = NULL;
     rs->marks = NULL;
     rs->nlights = rs->nmarks = 0;
@@ -163,56 +178,6 @@ rl_vec3 rl_render_sky(rl_vec3 dir, int *cell)
     static const double a[3] = {RL_RENDER_SKY_A}, b[3] = {RL_RENDER_SKY_B};
     const double *c = (v & 1) ? b : a;
     return rl_v3(c[0], c[1], c[2]);
-}
-
-/* The capped cylinder lies inside the sphere about its middle of radius
- * len / 2 + r (its rims are sqrt(len^2 / 4 + r^2) from the middle): a line
- * farther than that from the middle cannot meet it.  Every pixel tests
- * every mark, so this cheap test was most of a closed-form scene's render. */
-static bool misses_sphere(const rl_render_mark *m, rl_ray r)
-{
-    rl_vec3 w = rl_v3_sub(rl_v3_scale(rl_v3_add(m->a, m->b), 0.5), r.q);
-    double R = (0.5 * rl_v3_len(rl_v3_sub(m->b, m->a)) + m->r) * (1 + 1e-6);
-    double wv = rl_v3_dot(w, r.v), vv = rl_v3_dot(r.v, r.v);
-    return vv > 0 && rl_v3_dot(w, w) - wv * (wv / vv) > R * R;
-}
-
-static bool cyl_hit(const rl_render_mark *m, rl_ray r, double tmin, double *best)
-{
-    if (misses_sphere(m, r))
-        return false;
-    rl_vec3 ax = rl_v3_sub(m->b, m->a);
-    double len = rl_v3_len(ax);
-    rl_vec3 u = rl_v3_scale(ax, 1 / len), oc = rl_v3_sub(r.q, m->a);
-    double ov = rl_v3_dot(oc, u), vv = rl_v3_dot(r.v, u);
-    rl_vec3 vp = rl_v3_madd(r.v, u, -vv), op = rl_v3_madd(oc, u, -ov);
-    double A = rl_v3_dot(vp, vp), B = rl_v3_dot(op, vp), C = rl_v3_dot(op, op) - m->r * m->r;
-    bool found = false;
-    double d = B * B - A * C;
-    if (A > 0 && d >= 0) {
-        for (int k = -1; k <= 1; k += 2) {
-            double t = (-B + k * sqrt(d)) / A, sa = ov + vv * t;
-            if (t > tmin && t < *best && sa >= 0 && sa <= len)
-                *best = t, found = true;
-        }
-    }
-    for (int k = 0; k < 2 && vv != 0; k++) { /* the caps */
-        double t = ((k ? len : 0) - ov) / vv;
-        rl_vec3 p = rl_v3_madd(op, vp, t);
-        if (t > tmin && t < *best && rl_v3_dot(p, p) <= m->r * m->r)
-            *best = t, found = true;
-    }
-    return found;
-}
-
-bool rl_render_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, double *t)
-{
-    double best = INFINITY;
-    bool found = false;
-    for (int i = 0; i < rs->nmarks; i++)
-        found |= cyl_hit(&rs->marks[i], r, tmin, &best);
-    *t = best;
-    return found;
 }
 
 const char *rl_render_end_name(rl_render_end e)

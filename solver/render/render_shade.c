@@ -13,6 +13,10 @@ typedef struct rctx {
     const rl_render_opts *o;
     rl_render_tree *tree;
     uint64_t sig;
+    bool want_sig;            /* the caller asked for sig: else no hashing */
+    const int *pixel_marks;   /* the primary ray's marks (rl_render_pixel_marks), NULL: all */
+    int npixel_marks;
+    const unsigned char *pixel_objects;   /* its objects (rl_render_pixel_objects), NULL: all */
 } rctx;
 
 /* Where a ray is on its path: what POV-Ray's ticket and ray carry. */
@@ -28,6 +32,8 @@ typedef struct path {
 
 static void mix(rctx *c, uint64_t v)
 {
+    if (!c->want_sig)
+        return;
     uint64_t z = c->sig ^ (v + 0x9e3779b97f4a7c15ULL);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
@@ -58,16 +64,30 @@ bool rl_render_first_hit(const rl_scene *s, rl_ray r, double tmin, rl_hit *h)
     return rl_scene_first_hit(s, r, &to, h, NULL);
 }
 
-/* The shadow query (one function, so that its opaque part can move to an
- * any-hit entry of the surface table): the light is hidden by the first
- * opaque surface on the way; a body lets it through filtered by C T at each
- * crossing, without bending it (POV-Ray's TracePointLightShadowRay: the
- * search restarts at each body's surface and skips SHADOW_TOLERANCE). */
-bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, double absorb, rl_vec3 *filter,
-                      int *crossings)
+bool rl_render_first_hit_in(const rl_scene *s, rl_ray r, double tmin, const unsigned char *set, rl_hit *h)
+{
+    rl_trace_opts to = {.tmin = tmin, .first_only = true};
+    return rl_scene_first_hit_in(s, r, &to, set, h, NULL);
+}
+
+/* The shadow query: the light is hidden by the first opaque surface on the
+ * way; a body lets it through filtered by C T at each crossing, without
+ * bending it (POV-Ray's TracePointLightShadowRay: the search restarts at
+ * each body's surface and skips SHADOW_TOLERANCE).  transmits: some object
+ * of the scene is a body (rl_render_transmits).  When none is, the walk
+ * ends at its first hit, hidden when that is short of the light: that is
+ * an any-hit query over [tol, dist - tol), which stops at the first object
+ * with a hit there instead of finding the nearest. */
+static bool shadow(const rl_scene *s, bool transmits, rl_vec3 q, rl_vec3 L, double dist, double absorb,
+                   rl_vec3 *filter, int *crossings)
 {
     *filter = rl_v3(1, 1, 1);
     *crossings = 0;
+    if (!transmits) {
+        rl_trace_opts to = {.tmin = RL_RENDER_SHADOW_TOL, .first_only = true};
+        rl_ray r = {q, L};
+        return !rl_scene_any_hit(s, r, &to, dist - RL_RENDER_SHADOW_TOL, NULL);
+    }
     for (int k = 0; k < 64; k++) {
         rl_hit h;
         rl_ray r = {q, L};
@@ -88,6 +108,12 @@ bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, doub
     return false;
 }
 
+bool rl_render_shadow(const rl_scene *s, rl_vec3 q, rl_vec3 L, double dist, double absorb, rl_vec3 *filter,
+                      int *crossings)
+{
+    return shadow(s, rl_render_transmits(s), q, L, dist, absorb, filter, crossings);
+}
+
 /* Ambient, emission and every light's Lambert term (POV-Ray's
  * ComputeDiffuseLight: lights with n^ o l^ below EPSILON are behind). */
 static rl_vec3 local(rctx *c, const rl_hit *h, rl_vec3 n, const rl_look *lk, const path *pa)
@@ -106,7 +132,7 @@ static rl_vec3 local(rctx *c, const rl_hit *h, rl_vec3 n, const rl_look *lk, con
             continue;
         rl_vec3 fil;
         int cross;
-        bool lit = rl_render_shadow(c->rs->s, h->p, L, dist, c->o->absorb, &fil, &cross);
+        bool lit = shadow(c->rs->s, c->rs->transmits, h->p, L, dist, c->o->absorb, &fil, &cross);
         rl_vec3 term = rl_render_mul(rl_v3_scale(rl_render_mul(lk->C, l->color), kd * cosang), fil);
         path sp = *pa;
         sp.kind = RL_RAY_SHADOW;
@@ -209,9 +235,11 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
         return black;
     }
     rl_hit h;
-    bool hit = rl_render_first_hit(c->rs->s, r, RL_RENDER_MIN_DEPTH, &h);
+    bool primary = pa->kind == RL_RAY_PRIMARY;
+    bool hit = rl_render_first_hit_in(c->rs->s, r, RL_RENDER_MIN_DEPTH, primary ? c->pixel_objects : NULL, &h);
     double tm;
-    if (rl_render_mark_hit(c->rs, r, RL_RENDER_MIN_DEPTH, &tm) && (!hit || tm < h.t)) {
+    if (rl_render_mark_hit(c->rs, r, RL_RENDER_MIN_DEPTH, primary ? c->pixel_marks : NULL, c->npixel_marks, &tm) &&
+        (!hit || tm < h.t)) {
         add_node(c, pa, r, -1, tm, RL_END_MARK);
         return rl_v3(RL_RENDER_MARK_COLOR);
     }
@@ -240,10 +268,17 @@ static rl_vec3 trace(rctx *c, rl_ray r, const path *pa)
     return col;
 }
 
+static double clip01(double x)
+{
+    return x > 0 ? (x < 1 ? x : 1) : 0;
+}
+
 rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render_opts *o, rl_render_tree *tree,
                         uint64_t *sig)
 {
-    rctx c = {rs, o, tree, 0};
+    rctx c = {rs, o, tree, 0, sig != NULL, NULL, 0, NULL};
+    c.pixel_marks = rl_render_pixel_marks(rs, i, j, &c.npixel_marks);
+    c.pixel_objects = rl_render_pixel_objects(rs, i, j);
     if (tree)
         tree->n = 0;
     rl_ray r;
@@ -252,6 +287,7 @@ rl_vec3 rl_render_pixel(const rl_render_scene *rs, int i, int j, const rl_render
     rl_vec3 col = trace(&c, r, &pa);
     if (sig)
         *sig = c.sig;
-    /* POV-Ray clips each channel to [0, 1] when it writes the file */
-    return rl_v3(fmin(fmax(col.x, 0), 1), fmin(fmax(col.y, 0), 1), fmin(fmax(col.z, 0), 1));
+    /* POV-Ray clips each channel to [0, 1] when it writes the file (NaN to
+     * 0, as fmax(NaN, 0) did; compared, not fmin and fmax: those are calls) */
+    return rl_v3(clip01(col.x), clip01(col.y), clip01(col.z));
 }

@@ -4,7 +4,9 @@
  *
  *   rl_render_prepare(s, view, lo, hi, &rs)   lights (a default one beside
  *       the camera when the scene has none), the scene's rays as thin flat
- *       marks, the extent; release with rl_render_release (NULL-safe fields)
+ *       marks (and what their test needs of each, once), the extent, the
+ *       objects each tile of pixels can see;
+ *       release with rl_render_release (NULL-safe fields)
  *   rl_render_opts_default(&o)                depth 10, threshold 1/255
  *   rl_render_opts_scene(scene, &o)           those, then the scene's render { }
  *   rl_render_pixel(rs, i, j, o, tree, &sig)  colour of pixel (i, j) through
@@ -38,7 +40,8 @@
  * opaque object inside a body is not faded where it is seen).
  * Shadow rays are hard: a light is hidden by the first opaque surface hit
  * between SHADOW_TOLERANCE (1e-3) and the light; a body on the way lets it
- * through filtered by C T at each crossing, unbent (rl_render_shadow).
+ * through filtered by C T at each crossing, unbent (rl_render_shadow; in a
+ * scene without bodies any hit on the way hides it: rl_scene_any_hit).
  * Marks (the scene's rays) are flat colour and cast no shadow.
  */
 #ifndef RL_RENDER_H
@@ -78,6 +81,11 @@ typedef struct rl_render_mark {
     double r;
 } rl_render_mark;
 
+/* What the mark test needs, and which objects each tile of pixels can
+ * see, derived once by rl_render_prepare (render_marks.c, render_tiles.c). */
+struct rl_render_mark_cache;
+struct rl_render_object_tiles;
+
 typedef struct rl_render_scene {
     const rl_scene *s;
     rl_view view;
@@ -85,8 +93,11 @@ typedef struct rl_render_scene {
     int nlights;
     rl_render_mark *marks;
     int nmarks;
+    struct rl_render_mark_cache *mark_cache;     /* private to solver/render/ */
+    struct rl_render_object_tiles *object_tiles; /* private to solver/render/ */
     rl_vec3 lo, hi;    /* extent of the scene's finite parts */
     double radius;     /* half its diagonal */
+    bool transmits;    /* some object is a body: shadow rays pass through it */
 } rl_render_scene;
 
 typedef struct rl_render_opts {

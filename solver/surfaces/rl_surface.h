@@ -11,10 +11,14 @@
  *       the roots on the line (closed forms) or on the ray's span inside the
  *       object's box (numeric kinds) with t >= opts->tmin, sorted by t, each
  *       with point, raw normal, error bound and flags; at most max.  cfg is
- *       resolved (rl_trace_resolve_opts): its method solves this kind.
+ *       resolved (rl_trace_resolve_opts): its method solves this kind.  A
+ *       closed-form kind (family RL_FAMILY_CLOSED) reads nothing of cfg,
+ *       and the tracer does not resolve one for it.
  *   any_hit(o, ray, cfg, tmin, tmax, st)  is there a valid hit (bounds
- *       applied) with tmin <= t < tmax: the shadow query, which may stop at
- *       the first one
+ *       applied) with tmin <= t < tmax, which may stop at the first one; on
+ *       the ray as given (rl_scene_any_hit, the scene's shadow query, asks
+ *       line_hits through the tracer's rescaling instead, so that it
+ *       answers as the first-hit query does)
  *   residual(o, p, &f, &dist)   the surface's equation at p and the first
  *       order distance |f| / |grad f|; false for kinds with no equation in p
  *       alone (parametric, meshes, curves)
@@ -30,6 +34,10 @@
  *       kind has parameters (parametric; explicit as [x f(x,z) z] over its
  *       box; an ellipsoid or sphere as Example 1.13's p(t, tau), t in
  *       [0, pi], tau in [0, 2 pi) periodic, normal outward); false otherwise
+ *   behind(o, ray, tmin)        true only when line_hits on this ray reports
+ *                               no root at t >= tmin: a quick look (a
+ *                               plane's one root), false wherever that
+ *                               would take a solve
  *   family                      which methods solve it (rl_method.h)
  *   surface                     false for casters that rays pass through
  *                               (polylines, points)
@@ -97,6 +105,7 @@ typedef struct rl_surface_type {
     bool (*edge_dist)(const rl_object *o, rl_vec3 p, double *dist);
     bool (*grad_bound)(const rl_object *o, rl_vec3 lo, rl_vec3 hi, double *g);
     bool (*params)(const rl_object *o, rl_param_fn *fn);
+    bool (*behind)(const rl_object *o, rl_ray r, double tmin);
 } rl_surface_type;
 
 const rl_surface_type *rl_surface_type_of(rl_surface_kind kind);

@@ -36,13 +36,15 @@ void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace
      * by the kinds it solves (the scene parser refuses a mismatch on an
      * object; the command line and `solver { }` may name one for some kinds
      * of a mixed scene). */
-    c->method = method_for(u->method, fam);
-    if (!c->method)
-        c->method = method_for(ob->method, fam);
-    if (!c->method)
-        c->method = method_for(d->method, fam);
-    if (!c->method && fam != RL_FAMILY_CLOSED)
-        c->method = rl_method_default();
+    if (fam != RL_FAMILY_CLOSED) { /* no method solves a closed form: it stays NULL */
+        c->method = method_for(u->method, fam);
+        if (!c->method)
+            c->method = method_for(ob->method, fam);
+        if (!c->method)
+            c->method = method_for(d->method, fam);
+        if (!c->method)
+            c->method = rl_method_default();
+    }
     c->dt = first_pos(u->dt, ob->dt, d->dt);
     c->eps = first_pos(u->eps, ob->eps, d->eps);
     c->nu = first_posi(u->nu, ob->nu, d->nu);
@@ -56,9 +58,11 @@ int rl_object_line_hits(const rl_scene *s, int k, rl_ray r, const rl_trace_opts 
 {
     assert(s && k >= 0 && k < s->nobjects && hits && max >= 0);
     const rl_object *o = &s->objects[k];
-    rl_solve_opts cfg;
-    rl_trace_resolve_opts(s, o, opts, &cfg);
-    int n = rl_trace_scaled(rl_surface_type_of(o->kind), o, r, &cfg, opts, hits, max, st);
+    const rl_surface_type *type = rl_surface_type_of(o->kind);
+    rl_solve_opts cfg = {0};
+    if (type->family != RL_FAMILY_CLOSED) /* a closed form reads no setting (rl_surface.h) */
+        rl_trace_resolve_opts(s, o, opts, &cfg);
+    int n = rl_trace_scaled(type, o, r, &cfg, opts, hits, max, st);
     rl_hits_flag(o, hits, n, opts ? opts->tmin : 0);
     for (int i = 0; i < n; i++)
         hits[i].obj = k;
@@ -76,18 +80,35 @@ int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
     return n;
 }
 
+/* Each object's first valid root from the same path as the first-hit
+ * query (options resolved, rl_trace_scaled's rescaling and sanitizing, the
+ * bounds flagged), not the table's any_hit: that entry sees the ray as
+ * given, so a rescaled direction or a non-finite result could answer
+ * otherwise than rl_scene_first_hit does on the same ray.  The answer is
+ * the first hit's, t < tmax, with an early exit and the box test over
+ * [tmin, tmax].  An object whose roots are all behind tmin (the kind's
+ * behind entry: a shadow ray leaving a plane) has no valid one, whatever
+ * sanitizing adds (an undecided root is never valid): passed by without
+ * its hits. */
 bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st)
 {
     assert(s);
-    double tmin = opts ? opts->tmin : 0;
+    rl_trace_opts q = {{0}, 0, true};
+    if (opts)
+        q = *opts;
+    q.first_only = true;
+    rl_hit buf[RL_MAX_HITS];
     for (int k = 0; k < s->nobjects; k++) {
         const rl_object *o = &s->objects[k];
-        rl_solve_opts cfg;
-        if (rl_trace_box_skip(o, r, tmin, tmax))
+        if (rl_trace_box_skip(o, r, q.tmin, tmax) || rl_trace_behind(rl_surface_type_of(o->kind), o, r, q.tmin))
             continue;
-        rl_trace_resolve_opts(s, o, opts, &cfg);
-        if (rl_surface_type_of(o->kind)->any_hit(o, r, &cfg, tmin, tmax, st))
-            return true;
+        int n = rl_object_line_hits(s, k, r, &q, buf, RL_MAX_HITS, st);
+        for (int i = 0; i < n; i++)
+            if (rl_hit_valid(&buf[i])) {
+                if (buf[i].t < tmax)
+                    return true;
+                break; /* sorted: this object's first hit is past tmax */
+            }
     }
     return false;
 }
