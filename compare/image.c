@@ -240,6 +240,12 @@ static int write_run(write_ctx *c, const rl_image *img, int bits)
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                  PNG_FILTER_TYPE_DEFAULT);
     png_set_gAMA_fixed(c->png, c->info, PNG_FP_1); /* linear */
+    /* Speed over size: the adaptive filter choice and zlib's default level
+     * were half of a whole quadric render (bench: docs/benchmarks.md); the
+     * decoded samples are the same at any level, and one fixed filter (Up:
+     * smooth renders repeat their rows) compresses nearly as well. */
+    png_set_compression_level(c->png, 1);
+    png_set_filter(c->png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
     png_write_info(c->png, c->info);
 
     size_t per_row = (size_t)img->width * (size_t)img->channels;
