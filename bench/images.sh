@@ -50,3 +50,28 @@ for spec in example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics
     echo "images: $name $size raylab accel $acc: $r"
   done
 done
+
+# Thread scaling of raylab render: wall seconds, median of 5 runs taken in
+# turn at 1 and 2 threads (OUT/threads.csv: scene,size,threads,wall_s).
+wall() {
+  s=$(date +%s.%N); "$@" > /dev/null 2>&1 || { echo fail; return; }
+  e=$(date +%s.%N); echo "$s $e" | awk '{ printf "%.4f\n", $2 - $1 }'
+}
+tcsv="$OUT/threads.csv"
+echo "scene,size,threads,wall_s" > "$tcsv"
+for spec in example-1.7:640x480 quadrics:640x480; do
+  name=${spec%%:*} size=${spec#*:}
+  [ -f "scenes/$name.rl" ] || continue
+  : > "$tmp/t1"; : > "$tmp/t2"
+  for i in 1 2 3 4 5; do
+    for n in 1 2; do
+      wall "$RAYLAB" render "scenes/$name.rl" -o "$tmp/r.png" --width "${size%x*}" --height "${size#*x}" \
+        --threads $n --quiet >> "$tmp/t$n"
+    done
+  done
+  for n in 1 2; do
+    m=$(sort -n "$tmp/t$n" | sed -n 3p)
+    echo "$name,$size,$n,$m" >> "$tcsv"
+    echo "images: $name $size raylab render --threads $n: median wall $m s"
+  done
+done

@@ -39,6 +39,16 @@ r="$OUT/report.md"
         printf "| %s | %s | %s | %s | %s | %s | %s |\n", f[1], f[2], f[3], f[4], f[5], f[6], ratio } }' "$OUT/images.csv"
     echo
   fi
+  if [ -f "$OUT/threads.csv" ]; then
+    echo "## raylab render from 1 to 2 threads (wall seconds, median of 5)"
+    echo
+    echo "| scene | size | threads | wall s | speed-up over 1 thread |"
+    echo "|---|---|---:|---:|---:|"
+    awk -F, 'NR > 1 { if ($3 == 1) one[$1] = $4
+      printf "| %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, (one[$1] > 0 && $4 > 0) ? sprintf("%.2f", one[$1] / $4) : "-" }' \
+      "$OUT/threads.csv"
+    echo
+  fi
   for f in "$OUT"/logs/*.txt; do
     [ -f "$f" ] || continue
     echo "## $(basename "$f" .txt)"
