@@ -58,3 +58,9 @@ expect book.t = 4.553155 tol 5e-7
 expect book.t = 4.55315542775781461 tol 1e-14
 expect book.root[1] = 4.55315542775781461 tol 1e-14
 expect book.hit = 0.89368914448437078 0.54468445722421854 -0.91063108555156292 tol 1e-14
+
+# A probe that starts just above the surface's peak f(0, 0) = 1 and meets
+# it about 0.01 along, within the first 1 % of its path through the box: a
+# search that started late, or skipped the start of the box, misses it
+# (POV-Ray does not).
+ray near 0 1.01 0  0.3 -1 0.2

@@ -35,7 +35,9 @@
 # `accuracy` (read from the probe SDL); a closed-form quadric hit of the
 # quadrics scene to QUAD_TOL (1e-11: ten times the largest tolerance compare
 # allows there today, 1.07e-12; POV-Ray's double-precision closed form
-# rounds to about 1e-14 at this scene's unit scale).
+# rounds to about 1e-14 at this scene's unit scale); a parametric hit of
+# Example 1.8 to PARAM_TOL (1e-2: ten times the largest there today, 9.0e-4,
+# POV-Ray's patch size at accuracy 1e-6 over the surface's gradient).
 # usage: sh tests/compare-doctored.sh RAYLAB WORKDIR
 set -u
 RAYLAB=$1 WORK=$2
@@ -45,7 +47,7 @@ dir=$WORK/quadrics
 bad=0
 
 DOCTOR=${DOCTOR:-$(dirname "$RAYLAB")/tests/tool_doctor}
-QUAD_TOL=1e-11 NORMAL_FLOOR=1e-9
+QUAD_TOL=1e-11 PARAM_TOL=1e-2 NORMAL_FLOOR=1e-9
 
 # expect_fail LABEL SCENE OUT ARGS...: compare must exit 2
 expect_fail() {
@@ -144,6 +146,32 @@ for f in 10 0.5; do
   expect_metric "normal turned by $f x $NORMAL_FLOOR rad" $want "$scene" "$dir/doctored-n$f.txt" \
     "probes normal angle / tolerance" --probe-file "$dir/doctored-n$f.hits"
 done
+# every hit moved by 10x its kind's limit: then no ray with a hit may agree
+# (a tolerance loosened on some rays only lets those agree)
+# all_moved LABEL SCENE DIR D: the probe output of DIR with every hit moved
+all_moved() {
+  label=$1 sc=$2 pd=$3
+  awk -v d="$4" 'FNR == NR { if (FNR > 1) { gsub(/,/, " "); split($0, a, " "); n = sqrt(a[4]^2 + a[5]^2 + a[6]^2)
+      vx[FNR - 1] = a[4] / n; vy[FNR - 1] = a[5] / n; vz[FNR - 1] = a[6] / n } next }
+    $1 != "miss" { $1 = sprintf("%.15f", $1 + d * vx[FNR]); $2 = sprintf("%.15f", $2 + d * vy[FNR])
+      $3 = sprintf("%.15f", $3 + d * vz[FNR]) } { print }' "$pd/probe.rays" "$pd/pov/probe.hits" > "$pd/doctored-all.hits"
+  nmiss=$(grep -c '^miss' "$pd/doctored-all.hits")
+  "$RAYLAB" compare "$sc" --probe-file "$pd/doctored-all.hits" > "$pd/doctored-all.txt" 2>&1
+  agree=$(sed -n 's/^  [A-Z]*  probes  *disagreements  *\([0-9]*\) of .*/\1/p' "$pd/doctored-all.txt")
+  if [ -n "$agree" ] && [ "$agree" -le "$nmiss" ]; then
+    echo "doctored $label: every hit moved by $4, none agrees ($agree rays agree, $nmiss POV-Ray misses), as it must"
+  else
+    echo "doctored $label: every hit moved by $4, yet ${agree:-?} rays agree (only the $nmiss misses may)"; bad=1
+  fi
+}
+all_moved "quadrics probes" "$scene" "$dir" "$(awk -v t=$QUAD_TOL 'BEGIN { print 10 * t }')"
+if [ -f "$WORK/example-1.8/pov/probe.hits" ]; then
+  all_moved "Example 1.8 probes (parametric)" scenes/example-1.8.rl "$WORK/example-1.8" \
+    "$(awk -v t=$PARAM_TOL 'BEGIN { print 10 * t }')"
+elif [ -d "$WORK/example-1.8" ]; then
+  echo "doctored: no Example 1.8 probe output"; bad=1
+fi
+
 # an isosurface hit (Example 1.7) at 10x and 0.5x POV-Ray's accuracy, and a miss
 id=$WORK/example-1.7 ih=$WORK/example-1.7/pov/probe.hits
 if [ ! -d "$id" ]; then
@@ -236,6 +264,15 @@ for sp in quadrics:shadow:0:10 example-1.12:mirror:1:10,0.5 example-1.13:refract
       "$p differing pixels off band" --image "$p=$sd/doctored-$edge.png"
   done
 done
+# POV-Ray black where the solver predicts a clear mirror: the middle of the
+# 1.12 mirror mask cleared must FAIL the count of differing pixels (a mask
+# that took the solver's word for those pixels would not).
+md=$WORK/example-1.12
+if [ -f "$md/pov/mirror.png" ]; then
+  "$DOCTOR" "$md/pov/mirror.png" "$md/doctored-cleared.png" clear-middle 0 &&
+  expect_metric "mirror mask of example-1.12 with its middle rendered black" fail scenes/example-1.12.rl \
+    "$md/doctored-cleared.txt" "mirror differing pixels off band" --image "mirror=$md/doctored-cleared.png"
+fi
 # The position pass: one sample of the centre pixel 10 quanta off.
 if [ -f "$dir/pov/position.png" ] && [ -f "$dir/pov/object.png" ]; then
   size=$(awk '$1 == "position" { print $2 }' "$dir/needs") w=${size%x*} h=${size#*x}

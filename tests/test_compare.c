@@ -467,10 +467,31 @@ static void test_json_and_baseline(void **state)
     done(dir, &r, back);
 }
 
+/* Every blame but a proven POV-Ray defect FAILs the disagreement check, an
+ * unproven one too (rl_compare.h: "neither side could be proven: FAIL"). */
+static void test_blame_checks(void **state)
+{
+    (void)state;
+    for (int b = RL_BLAME_POVRAY; b <= RL_BLAME_UNKNOWN; b++) {
+        int nblame[5] = {0};
+        nblame[b] = 1;
+        rl_cmp_result r;
+        memset(&r, 0, sizeof r);
+        rl_cmp_add_blame_checks(&r, "probes", "disagreements", nblame, "1 of 2 rays disagree", "rays", "");
+        assert_true(r.nchecks == 2);
+        rl_verdict want = b == RL_BLAME_POVRAY ? RL_PASS : RL_FAIL;
+        if (r.checks[0].verdict != want)
+            fail_msg("blame %d: disagreements verdict %d, want %d", b, r.checks[0].verdict, want);
+        assert_int_equal(r.checks[1].verdict, b == RL_BLAME_POVRAY ? RL_WARN : RL_PASS);
+        rl_cmp_result_free(&r);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_stats_known),
+        cmocka_unit_test(test_blame_checks),
         cmocka_unit_test(test_probe_lines),
         cmocka_unit_test(test_probes_agree),
         cmocka_unit_test(test_probes_doctored),

@@ -110,7 +110,11 @@ def scratch_copy(keep):
 
 
 def merge(args):
-    files = [a for a in args[args.index("--merge") + 1:] if not a.startswith("--")]
+    files = []
+    for a in args[args.index("--merge") + 1:]:
+        if a.startswith("--"):
+            break
+        files.append(a)
     report = args[args.index("--report") + 1] if "--report" in args else "mutate-report.md"
     rows, secs = [], 0
     for f in files:
