@@ -22,24 +22,10 @@
 static const double PI_D = 3.141592653589793;        /* the double below pi */
 #define BIG_ARG 1e15 /* beyond this x/pi has no fractional digits to trust */
 
-/* The next double towards +inf (x not NaN, not -inf): nextafter's
- * result bit for bit, by stepping the IEEE 754 pattern, because the libm
- * call was a fifth of an interval evaluation's time. */
-static double step_up(double x)
-{
-    if (x == 0)
-        return 4.9406564584124654e-324;
-    if (x == INFINITY)
-        return x;  /* the least subnormal, as nextafter(+-0, inf) */
-    uint64_t b;
-    memcpy(&b, &x, sizeof b);
-    b += x > 0 ? 1 : -1;  /* the magnitude grows above 0 and shrinks below */
-    memcpy(&x, &b, sizeof b);
-    return x;
-}
-
-static double dn(double x) { return x == INFINITY || isnan(x) ? x : -step_up(-x); }
-static double up(double x) { return x == -INFINITY || isnan(x) ? x : step_up(x); }
+/* Outward by one ulp, as rl_interval.h's + - * round (nextafter bit for
+ * bit: the libm call was a fifth of an interval evaluation's time). */
+static double dn(double x) { return rl_iv_dn_(x); }
+static double up(double x) { return rl_iv_up_(x); }
 static double dn2(double x) { return dn(dn(x)); }
 static double up2(double x) { return up(up(x)); }
 static double fmin_d(double a, double b) { return a < b ? a : b; }
@@ -49,48 +35,6 @@ static double clampd(double x, double lo, double hi) { return x < lo ? lo : x > 
 static rl_interval entire(void) { return rl_iv(-INFINITY, INFINITY); }
 
 rl_interval rl_iv_empty(void) { return rl_iv(INFINITY, -INFINITY); }
-
-rl_interval rl_iv_add(rl_interval a, rl_interval b)
-{
-    if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
-        return rl_iv_empty();
-    if (b.lo == 0 && b.hi == 0)  /* exact: keeps forward-mode zero partials tight */
-        return a;
-    if (a.lo == 0 && a.hi == 0)
-        return b;
-    double lo = a.lo + b.lo, hi = a.hi + b.hi;
-    return rl_iv(isnan(lo) ? -INFINITY : dn(lo), isnan(hi) ? INFINITY : up(hi));
-}
-
-rl_interval rl_iv_neg(rl_interval a)
-{
-    if (rl_iv_is_empty(a))
-        return rl_iv_empty();
-    return rl_iv(-a.hi, -a.lo);
-}
-
-rl_interval rl_iv_sub(rl_interval a, rl_interval b) { return rl_iv_add(a, rl_iv_neg(b)); }
-
-static double mul0(double a, double b)
-{
-    double p = a * b;
-    return isnan(p) ? 0.0 : p; /* 0 * inf: the bound of the set is 0 */
-}
-
-rl_interval rl_iv_mul(rl_interval a, rl_interval b)
-{
-    if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
-        return rl_iv_empty();
-    if ((a.lo == 0 && a.hi == 0) || (b.lo == 0 && b.hi == 0))
-        return rl_iv_point(0);  /* exact, even times an unbounded interval */
-    double p[4] = {mul0(a.lo, b.lo), mul0(a.lo, b.hi), mul0(a.hi, b.lo), mul0(a.hi, b.hi)};
-    double lo = p[0], hi = p[0];
-    for (int i = 1; i < 4; i++) {
-        lo = fmin_d(lo, p[i]);
-        hi = fmax_d(hi, p[i]);
-    }
-    return rl_iv(dn(lo), up(hi));
-}
 
 /* Quotient of bounds where 0/0 and inf/inf cannot occur by construction. */
 static rl_interval div_nozero(rl_interval a, rl_interval b)

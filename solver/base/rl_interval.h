@@ -15,7 +15,10 @@
 #ifndef RL_INTERVAL_H
 #define RL_INTERVAL_H
 
+#include <math.h>
 #include <stdbool.h>
+#include <stdint.h>
+#include <string.h>
 
 typedef struct rl_interval { double lo, hi; } rl_interval;
 
@@ -31,11 +34,7 @@ static inline double rl_iv_width(rl_interval a) { return a.hi - a.lo; }
 double rl_iv_width3(const rl_interval c[3]);
 
 rl_interval rl_iv_empty(void);
-rl_interval rl_iv_add(rl_interval a, rl_interval b);
-rl_interval rl_iv_sub(rl_interval a, rl_interval b);
-rl_interval rl_iv_mul(rl_interval a, rl_interval b);
 rl_interval rl_iv_div(rl_interval a, rl_interval b);
-rl_interval rl_iv_neg(rl_interval a);
 rl_interval rl_iv_sqr(rl_interval a);
 rl_interval rl_iv_powi(rl_interval a, int n);      /* integer power, n may be < 0 */
 rl_interval rl_iv_pow(rl_interval a, rl_interval b); /* real power, a > 0 part only */
@@ -54,5 +53,73 @@ rl_interval rl_iv_min(rl_interval a, rl_interval b);
 rl_interval rl_iv_max(rl_interval a, rl_interval b);
 rl_interval rl_iv_hull(rl_interval a, rl_interval b);
 rl_interval rl_iv_intersect(rl_interval a, rl_interval b);
+
+/* + - * and negation are defined here, inline: they are most of every
+ * interval evaluation (a third of Example 1.7's render was the calls to
+ * them in interval.c), and inline the compiler keeps the bounds in
+ * registers.  The arithmetic is interval.c's as it was, operation for
+ * operation and in the same order, so every bound is the same double. */
+
+/* The next double towards +inf (x not NaN, not -inf): nextafter's result
+ * bit for bit, by stepping the IEEE 754 pattern. */
+static inline double rl_iv_step_up_(double x)
+{
+    if (x == 0)
+        return 4.9406564584124654e-324;  /* the least subnormal, as nextafter(+-0, inf) */
+    if (x == INFINITY)
+        return x;
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    b += x > 0 ? 1 : (uint64_t)-1;  /* the magnitude grows above 0 and shrinks below */
+    memcpy(&x, &b, sizeof b);
+    return x;
+}
+
+static inline double rl_iv_dn_(double x) { return x == INFINITY || isnan(x) ? x : -rl_iv_step_up_(-x); }
+static inline double rl_iv_up_(double x) { return x == -INFINITY || isnan(x) ? x : rl_iv_step_up_(x); }
+
+static inline rl_interval rl_iv_empty_(void) { return rl_iv(INFINITY, -INFINITY); }
+
+static inline rl_interval rl_iv_add(rl_interval a, rl_interval b)
+{
+    if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
+        return rl_iv_empty_();
+    if (b.lo == 0 && b.hi == 0)  /* exact: keeps forward-mode zero partials tight */
+        return a;
+    if (a.lo == 0 && a.hi == 0)
+        return b;
+    double lo = a.lo + b.lo, hi = a.hi + b.hi;
+    return rl_iv(isnan(lo) ? -INFINITY : rl_iv_dn_(lo), isnan(hi) ? INFINITY : rl_iv_up_(hi));
+}
+
+static inline rl_interval rl_iv_neg(rl_interval a)
+{
+    if (rl_iv_is_empty(a))
+        return rl_iv_empty_();
+    return rl_iv(-a.hi, -a.lo);
+}
+
+static inline rl_interval rl_iv_sub(rl_interval a, rl_interval b) { return rl_iv_add(a, rl_iv_neg(b)); }
+
+static inline double rl_iv_mul0_(double a, double b)
+{
+    double p = a * b;
+    return isnan(p) ? 0.0 : p; /* 0 * inf: the bound of the set is 0 */
+}
+
+static inline rl_interval rl_iv_mul(rl_interval a, rl_interval b)
+{
+    if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
+        return rl_iv_empty_();
+    if ((a.lo == 0 && a.hi == 0) || (b.lo == 0 && b.hi == 0))
+        return rl_iv_point(0);  /* exact, even times an unbounded interval */
+    double p1 = rl_iv_mul0_(a.lo, b.hi), p2 = rl_iv_mul0_(a.hi, b.lo), p3 = rl_iv_mul0_(a.hi, b.hi);
+    double lo = rl_iv_mul0_(a.lo, b.lo), hi = lo;
+    /* the order of interval.c's loop, which decides the sign of a zero bound */
+    lo = lo < p1 ? lo : p1, hi = hi > p1 ? hi : p1;
+    lo = lo < p2 ? lo : p2, hi = hi > p2 ? hi : p2;
+    lo = lo < p3 ? lo : p3, hi = hi > p3 ? hi : p3;
+    return rl_iv(rl_iv_dn_(lo), rl_iv_up_(hi));
+}
 
 #endif
