@@ -88,6 +88,8 @@ rl_interval rl_iv_sqr(rl_interval a)
 /* x^n, n >= 1, as an enclosure of the point x (square and multiply). */
 static rl_interval powi_point(double x, long n)
 {
+    if (n == 2)  /* x^2, the common case: the loop's two steps, unrolled */
+        return rl_iv_mul(rl_iv_point(1), rl_iv_sqr(rl_iv_point(x)));
     rl_interval r = rl_iv_point(1), b = rl_iv_point(x);
     while (n > 0) {
         if (n & 1)
