@@ -115,38 +115,51 @@ rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interv
     return rl_expr_eval_iv_flags(e, vars, grad, NULL);
 }
 
-/* One operator on the value stack, its enclosure checked when flags is set. */
-static rl_interval apply_checked(rl_expr_op op, int arg, rl_interval a, rl_interval b, int *flags)
+/* The value alone: a third of Example 1.7's render is these evaluations
+ * (the point enclosures that prove a root).  The operators it meets most
+ * are called here directly, not through rl_expr_apply_iv's switch behind a
+ * call per instruction; each is the same interval function on the same
+ * operands, so the enclosure is the same to the bit. */
+static rl_interval eval_value(const rl_expr *e, const rl_interval *vars, int *flags)
 {
-    rl_interval r = rl_expr_apply_iv(op, arg, a, b);
-    if (flags)
-        *flags |= rl_expr_iv_check(op, a, b, r);
-    return r;
+    rl_interval st[RL_EXPR_STACK];
+    int sp = 0;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        if (in->arity == 0) {
+            st[sp++] = in->op == RL_OP_NUM ? in->num_iv : vars[in->arg];
+            continue;
+        }
+        rl_interval a, b = pt(0), r;
+        if (in->arity == 1) {
+            a = st[sp - 1];
+        } else {
+            sp--;
+            a = st[sp - 1], b = st[sp];
+        }
+        switch (in->op) {
+        case RL_OP_ADD: r = rl_iv_add(a, b); break;
+        case RL_OP_SUB: r = rl_iv_sub(a, b); break;
+        case RL_OP_MUL: r = rl_iv_mul(a, b); break;
+        case RL_OP_NEG: r = rl_iv_neg(a); break;
+        case RL_OP_POWI: r = rl_iv_powi(a, in->arg); break;
+        case RL_OP_EXP: r = rl_iv_exp(a); break;
+        case RL_OP_COS: r = rl_iv_cos(a); break;
+        case RL_OP_SIN: r = rl_iv_sin(a); break;
+        default: r = rl_expr_apply_iv(in->op, in->arg, a, b); break;
+        }
+        if (flags)
+            *flags |= rl_expr_iv_check(in->op, a, b, r);
+        st[sp - 1] = r;
+    }
+    return st[0];
 }
 
 rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags)
 {
     if (flags)
         *flags = 0;
-    if (!grad) {
-        rl_interval st[RL_EXPR_STACK];
-        int sp = 0;
-        for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-            switch (in->arity) {
-            case 0:
-                st[sp++] = in->op == RL_OP_NUM ? in->num_iv : vars[in->arg];
-                break;
-            case 1:
-                st[sp - 1] = apply_checked(in->op, in->arg, st[sp - 1], pt(0), flags);
-                break;
-            default:
-                sp--;
-                st[sp - 1] = apply_checked(in->op, in->arg, st[sp - 1], st[sp], flags);
-                break;
-            }
-        }
-        return st[0];
-    }
+    if (!grad)
+        return eval_value(e, vars, flags);
     ivdual st[RL_EXPR_STACK];
     int sp = 0, nv = e->nvars;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
