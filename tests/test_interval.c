@@ -17,6 +17,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "rl_interval.h"
 
@@ -230,6 +231,35 @@ static void test_tightness(void **state_)
     assert_true(rl_iv_is_empty(rl_iv_intersect(rl_iv(1, 2), rl_iv(3, 4))));
 }
 
+static bool same_bits(rl_interval a, rl_interval b)
+{
+    return memcmp(&a, &b, sizeof a) == 0 || (rl_iv_is_empty(a) && rl_iv_is_empty(b));
+}
+
+/* rl_iv_mul_point claims rl_iv_mul's bounds with a point factor bit for
+ * bit (the ray coordinates of every enclosure of h(t) use it): random and
+ * special factors (signed zeros, infinities, NaN), both orders. */
+static void test_mul_point_same_bits(void **state_)
+{
+    (void)state_;
+    const double sp[] = {0.0, -0.0, 1, -1, 0.5, -3e-310, 1e308, -INFINITY, INFINITY, NAN};
+    const rl_interval si[] = {rl_iv(0, 0), rl_iv(-0.0, 0), rl_iv(-0.0, 2), rl_iv(-1, -0.0), rl_iv(-INFINITY, 0),
+                              rl_iv(0, INFINITY), rl_iv(-INFINITY, INFINITY), rl_iv(1e308, 1e308),
+                              rl_iv(-2, 3), rl_iv_empty()};
+    int n = (int)(sizeof sp / sizeof sp[0]), m = (int)(sizeof si / sizeof si[0]);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < m; j++) {
+            assert_true(same_bits(rl_iv_mul_point(sp[i], si[j]), rl_iv_mul(rl_iv_point(sp[i]), si[j])));
+            assert_true(same_bits(rl_iv_mul_point(sp[i], si[j]), rl_iv_mul(si[j], rl_iv_point(sp[i]))));
+        }
+    for (int k = 0; k < CASES; k++) {
+        rl_interval a = random_interval(), b = random_interval();
+        double v = random_point(b);
+        assert_true(same_bits(rl_iv_mul_point(v, a), rl_iv_mul(rl_iv_point(v), a)));
+        assert_true(same_bits(rl_iv_mul_point(v, a), rl_iv_mul(a, rl_iv_point(v))));
+    }
+}
+
 int main(void)
 {
     const char *env = getenv("RAYLAB_SEED");
@@ -243,6 +273,7 @@ int main(void)
         cmocka_unit_test(test_periodic_any_width),
         cmocka_unit_test(test_special_results),
         cmocka_unit_test(test_tightness),
+        cmocka_unit_test(test_mul_point_same_bits),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

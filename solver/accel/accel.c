@@ -154,7 +154,7 @@ bool slab_span(const ray_ctx *c, const double *lo, const double *hi, const int *
 
 rl_interval ray_coord_iv(const ray_ctx *c, int k, double a, double b)
 {
-    return rl_iv_add(rl_iv_point(c->q[k]), rl_iv_mul(rl_iv_point(c->v[k]), rl_iv(a, b)));
+    return rl_iv_add(rl_iv_point(c->q[k]), rl_iv_mul_point(c->v[k], rl_iv(a, b)));
 }
 
 static void (*const spans_of[])(const void *, const ray_ctx *, double, double, span_list *) = {

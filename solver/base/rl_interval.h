@@ -122,4 +122,18 @@ static inline rl_interval rl_iv_mul(rl_interval a, rl_interval b)
     return rl_iv(rl_iv_dn_(lo), rl_iv_up_(hi));
 }
 
+/* rl_iv_mul(rl_iv_point(v), a), bound for bound (either order of the
+ * factors): of its four products two are repeats, and the zero sign its
+ * ordered min and max may pick is lost in the outward step.  Why: a ray's
+ * coordinates q + v t are this product, three per enclosure of h(t). */
+static inline rl_interval rl_iv_mul_point(double v, rl_interval a)
+{
+    if (isnan(v) || rl_iv_is_empty(a))
+        return rl_iv_empty_();
+    if (v == 0 || (a.lo == 0 && a.hi == 0))
+        return rl_iv_point(0);
+    double p = rl_iv_mul0_(v, a.lo), q = rl_iv_mul0_(v, a.hi);
+    return p < q ? rl_iv(rl_iv_dn_(p), rl_iv_up_(q)) : rl_iv(rl_iv_dn_(q), rl_iv_up_(p));
+}
+
 #endif

@@ -41,14 +41,14 @@ static double h_der(void *ctx, double t, double *dh)
 
 static rl_interval lin(double q, double v, rl_interval t)
 {
-    return rl_iv_add(rl_iv_point(q), rl_iv_mul(rl_iv_point(v), t));
+    return rl_iv_add(rl_iv_point(q), rl_iv_mul_point(v, t));
 }
 
 static rl_interval dot_iv(const rl_interval *g, const double *w, int n)
 {
-    rl_interval s = rl_iv_mul(g[0], rl_iv_point(w[0]));
+    rl_interval s = rl_iv_mul_point(w[0], g[0]);
     for (int i = 1; i < n; i++)
-        s = rl_iv_add(s, rl_iv_mul(g[i], rl_iv_point(w[i])));
+        s = rl_iv_add(s, rl_iv_mul_point(w[i], g[i]));
     return s;
 }
 
