@@ -10,7 +10,8 @@
  * Division by an interval holding 0 gives the whole line [-inf, +inf] (or a
  * half-line where the signs are known).  Periodic functions are correct over
  * any width (sin of a wide interval is [-1, 1]).
- * Implementation: solver/base/interval.c.
+ * Implementation: solver/base/interval.c; + - *, negation and the product
+ * with a point factor (rl_iv_mul_point) inline below.
  */
 #ifndef RL_INTERVAL_H
 #define RL_INTERVAL_H
