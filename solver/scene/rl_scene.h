@@ -13,6 +13,10 @@
  *                                       or bounds once it has been queried: drops
  *                                       what the solver derived from them (accel,
  *                                       trace_box), to be derived again
+ *   rl_scene_changed(s)                 after editing objects of s once it has
+ *                                       been queried: rl_object_changed for each
+ *                                       and drops the tracer's object hierarchy
+ *                                       (trace_bvh), which spans them all
  *   rl_quantity_name(q), rl_quantity_find(name, len)   expect quantities
  *   rl_scene_ior(s, k)                  the one refractive-index rule
  *
@@ -259,6 +263,9 @@ typedef struct rl_scene {
         int depth;
         double threshold, absorb;
     } render;
+    /* The tracer's object hierarchy (solver/trace/trace_bvh.c), derived
+     * from the objects' boxes at the first query; state 0: not yet */
+    struct { int state; void *tree; } trace_bvh;
 } rl_scene;
 
 rl_status rl_scene_load(const char *path, rl_scene **out, rl_diag *diag);
@@ -269,6 +276,7 @@ int rl_scene_find_material(const rl_scene *s, const char *name);
 int rl_scene_find_light(const rl_scene *s, const char *name);
 int rl_scene_find_ray(const rl_scene *s, const char *name);
 void rl_object_changed(rl_object *o);
+void rl_scene_changed(rl_scene *s);
 
 /* The quantity's name in expects, and back (-1: no such quantity). */
 const char *rl_quantity_name(rl_quantity q);

@@ -78,6 +78,7 @@ void rl_scene_free(rl_scene *s)
     free(s->effects);
     free(s->consts);
     free(s->file);
+    free(s->trace_bvh.tree);
     free(s);
 }
 
@@ -86,6 +87,15 @@ void rl_object_changed(rl_object *o)
     free(o->accel);
     o->accel = NULL;
     o->trace_box.state = 0;
+}
+
+void rl_scene_changed(rl_scene *s)
+{
+    for (int i = 0; i < s->nobjects; i++)
+        rl_object_changed(&s->objects[i]);
+    free(s->trace_bvh.tree);
+    s->trace_bvh.tree = NULL;
+    s->trace_bvh.state = 0;
 }
 
 #define FIND(fn, arr, count)                                  \
