@@ -30,6 +30,13 @@
  *       rounding): a line that misses it, or meets it only before tmin or
  *       after the best hit so far, does not ask o's solver; false when o has
  *       none (o is always asked)
+ *   A scene of more than 8 objects with a box (RL_TRACE_BVH_MIN) answers
+ *       the first-hit and any-hit queries through a bounding volume
+ *       hierarchy over those boxes (trace_bvh.c: built at the scene's first
+ *       query, rl_scene_changed drops it), with the same answers bit for
+ *       bit, ties of t going to the lowest object index as in the loop;
+ *       `accel off` (command line over `solver { }`) keeps the loop.  The
+ *       counts in st are of the work done, which the hierarchy lessens.
  *   rl_trace_resolve_opts(s, obj, opts, &out)   what a solver will actually
  *       use: the caller's settings over the object's over the scene's; a
  *       method applies only to the kinds it solves (a mixed scene takes

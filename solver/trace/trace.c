@@ -9,6 +9,7 @@
 
 #include "surface_impl.h"
 #include "trace_box.h"
+#include "trace_bvh.h"
 #include "trace_impl.h"
 
 static const rl_method *method_for(const rl_method *m, rl_family fam)
@@ -97,6 +98,9 @@ bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, do
     if (opts)
         q = *opts;
     q.first_only = true;
+    const rl_trace_bvh *b = rl_trace_bvh_of(s, &q);
+    if (b) /* the same answer: whether some object has one, in any order */
+        return rl_trace_bvh_any(s, b, r, &q, tmax, st);
     rl_hit buf[RL_MAX_HITS];
     for (int k = 0; k < s->nobjects; k++) {
         const rl_object *o = &s->objects[k];

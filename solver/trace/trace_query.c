@@ -18,6 +18,7 @@
 
 #include "surface_impl.h"
 #include "trace_box.h"
+#include "trace_bvh.h"
 
 static bool valid(const rl_hit *h)
 {
@@ -53,6 +54,42 @@ static void spans_before(rl_spans *sp, double t, rl_trace_stats *st)
         st->undecided += m;
 }
 
+static void stats_add(rl_trace_stats *a, const rl_trace_stats *b)
+{
+    a->evals += b->evals, a->iv_evals += b->iv_evals, a->iters += b->iters, a->steps += b->steps;
+    a->divisions += b->divisions, a->starts += b->starts, a->rejected += b->rejected;
+    a->unresolved += b->unresolved, a->undecided += b->undecided;
+}
+
+/* The hierarchy's first hit (trace_bvh.h), when it gives the loop's whole
+ * answer: always without spans; with them only when no object it asked had
+ * an undecided root before its hit, so that the loop would report no span
+ * either (an object the hierarchy passes by, like one the loop's box test
+ * skips, hides none before the hit).  Otherwise false, the counts of the
+ * attempt dropped, and the loop answers: its spans and their order are
+ * its own.  *done: the answer is in *found. */
+static bool first_hit_bvh(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, const unsigned char *set,
+                          rl_hit *hit, rl_spans *spans, rl_trace_stats *st, bool *found)
+{
+    const rl_trace_bvh *b = rl_trace_bvh_of(s, opts);
+    if (!b)
+        return false;
+    rl_trace_stats mine = {0};
+    bool unresolved = false;
+    rl_hit h;
+    *found = rl_trace_bvh_first(s, b, r, opts, set, &h, &unresolved, spans ? &mine : st);
+    if (spans && unresolved)
+        return false;
+    if (*found)
+        *hit = h;
+    if (spans) {
+        spans->n = 0;
+        if (st)
+            stats_add(st, &mine);
+    }
+    return true;
+}
+
 /* The first valid hit over the objects k with set[k] (set NULL: all). */
 static bool first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, const unsigned char *set,
                       rl_hit *hit, rl_spans *spans, rl_trace_stats *st)
@@ -61,6 +98,8 @@ static bool first_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, co
     rl_hit buf[RL_MAX_HITS];
     bool found = false;
     double tmin = opts ? opts->tmin : 0;
+    if (first_hit_bvh(s, r, opts, set, hit, spans, st, &found))
+        return found;
     if (spans)
         spans->n = 0;
     for (int k = 0; k < s->nobjects; k++) {
