@@ -6,8 +6,11 @@
 #   RAYLAB=build/raylab sh bench/images.sh OUT
 # Example 1.8 is rendered at 160x120 (its POV-Ray render takes about a
 # minute there, so 640x480 would take a quarter of an hour per accuracy).
-# The raylab image is rendered with the structures on and off.  A render
-# that fails or outlasts POV_TIMEOUT is written as "fail".
+# The raylab image is rendered with the structures on and off (`solver {
+# accel off }` also turns off the tracer's object hierarchy).  spheres-1000
+# is not in scenes/: bench/spheres.sh writes it (1000 spheres over a plane,
+# the hierarchy's case).  A render that fails or outlasts POV_TIMEOUT is
+# written as "fail".
 set -u
 RAYLAB=${RAYLAB:-build/raylab}
 OUT=${1:-bench}
@@ -29,10 +32,12 @@ cpu() {
   fi
 }
 
-for spec in example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics:640x480; do
+sh bench/spheres.sh "$tmp/spheres-1000.rl" 1000 || exit 1
+for spec in example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics:640x480 spheres-1000:640x480; do
   name=${spec%%:*} size=${spec#*:}
   w=${size%x*} h=${size#*x}
   scene=scenes/$name.rl
+  [ -f "$scene" ] || scene=$tmp/$name.rl
   [ -f "$scene" ] || continue
   "$RAYLAB" povgen "$scene" --pass beauty --size "$size" -o "$tmp/in.pov" > /dev/null || continue
   if grep -q "accuracy " "$tmp/in.pov"; then accs="0.001 0.000001 0.000000001"; else accs="closed"; fi
