@@ -12,8 +12,9 @@
  *       against the old test over all of them, at sizes up to 640 x 480,
  *       with marks through and beside the eye; every pixel's first hit with
  *       only its tile's objects (rl_render_pixel_objects) against the full
- *       scene loop, objects in front of, around and behind the eye, near
- *       and 10^4 away.
+ *       scene loop (`accel off`), and the object hierarchy's (no tiles
+ *       then) against it, objects in front of, around and behind the eye,
+ *       near and 10^4 away.
  *   boxes: rl_trace_box_skip (the widened box kept in the object) against
  *       the box computed per call, for every object of every scene in
  *       scenes/, on rays through the boxes' corners and faces; and an
@@ -282,8 +283,17 @@ static void test_pixel_objects_same(void **state)
                 n += snprintf(text + n, sizeof text - (size_t)n, "object e%d { ellipsoid center %.17g %.17g %.17g radii %.17g 1 0.5 }\n",
                               i, c.x, c.y, c.z, r);
         }
+        /* the tiles serve the plain loop; with the object hierarchy on
+         * (more than 8 boxed objects) there are none, and its hits are the
+         * loop's */
+        rl_scene *tree = test_scene(text);
+        snprintf(text + n, sizeof text - (size_t)n, "solver { accel off }\n");
         rl_scene *s = test_scene(text);
         rl_render_scene rs;
+        prepare(tree, sizes[sc % 4][0], sizes[sc % 4][1], &rs);
+        assert_true(rl_scene_bvh_on(tree, NULL));
+        assert_null(rl_render_pixel_objects(&rs, 0, 0));
+        rl_render_release(&rs);
         prepare(s, sizes[sc % 4][0], sizes[sc % 4][1], &rs);
         for (int j = 0; j < rs.view.h; j++)
             for (int i = 0; i < rs.view.w; i++, rays++) {
@@ -298,6 +308,12 @@ static void test_pixel_objects_same(void **state)
                 if (a != b || (a && memcmp(&h0, &h1, sizeof h0)))
                     fail_msg("scene %d pixel %d %d: full loop %d (object %d t %.17g), tile's objects %d (object %d)", sc, i,
                              j, a, h0.obj, h0.t, b, h1.obj);
+                rl_hit h2;
+                memset(&h2, 0, sizeof h2);
+                bool c = rl_render_first_hit(tree, r, RL_RENDER_MIN_DEPTH, &h2);
+                if (a != c || (a && memcmp(&h0, &h2, sizeof h0)))
+                    fail_msg("scene %d pixel %d %d: full loop %d (object %d t %.17g), hierarchy %d (object %d)", sc, i,
+                             j, a, h0.obj, h0.t, c, h2.obj);
                 hits += a;
                 for (int k = 0; k < s->nobjects; k++)
                     kept += set[k] != 0;
@@ -305,6 +321,7 @@ static void test_pixel_objects_same(void **state)
             }
         rl_render_release(&rs);
         rl_scene_free(s);
+        rl_scene_free(tree);
     }
     printf("  %ld pixels, %ld hits, %.1f%% of the objects asked, the same hits\n", rays, hits,
            100.0 * (double)kept / (double)all);

@@ -116,10 +116,14 @@ static void tile_objects(const rl_render_scene *rs, struct rl_render_object_tile
 }
 
 /* None (every object for every primary ray) for an orthographic view,
- * whose rays do not share an origin, or when memory runs out. */
+ * whose rays do not share an origin, when memory runs out, or when the
+ * tracer's object hierarchy answers the scene's queries: it passes by the
+ * same objects a tile would leave out (both only skip what the box test
+ * would), and the tiles x objects tests cost a third of a 1000-sphere
+ * render. */
 rl_status rl_render_tiles_prepare(rl_render_scene *rs)
 {
-    if (rs->view.ortho || rs->s->nobjects == 0 || rs->view.w <= 0 || rs->view.h <= 0)
+    if (rs->view.ortho || rs->s->nobjects == 0 || rs->view.w <= 0 || rs->view.h <= 0 || rl_scene_bvh_on(rs->s, NULL))
         return RL_OK;
     struct rl_render_object_tiles *ot = calloc(1, sizeof *ot);
     if (!ot)

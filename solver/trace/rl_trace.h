@@ -37,6 +37,8 @@
  *       bit, ties of t going to the lowest object index as in the loop;
  *       `accel off` (command line over `solver { }`) keeps the loop.  The
  *       counts in st are of the work done, which the hierarchy lessens.
+ *   rl_scene_bvh_on(s, opts)   whether those queries with opts (NULL: the
+ *       scene's settings) take the hierarchy, building it if not yet
  *   rl_trace_resolve_opts(s, obj, opts, &out)   what a solver will actually
  *       use: the caller's settings over the object's over the scene's; a
  *       method applies only to the kinds it solves (a mixed scene takes
@@ -91,6 +93,7 @@ int rl_scene_line_roots(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, 
                         rl_trace_stats *st);
 bool rl_scene_any_hit(const rl_scene *s, rl_ray r, const rl_trace_opts *opts, double tmax, rl_trace_stats *st);
 rl_ray rl_hit_spawn(const rl_hit *h, rl_vec3 dir);
+bool rl_scene_bvh_on(const rl_scene *s, const rl_trace_opts *opts);
 bool rl_trace_skip_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi);
 void rl_trace_resolve_opts(const rl_scene *s, const rl_object *o, const rl_trace_opts *opts, rl_solve_opts *out);
 

@@ -153,6 +153,11 @@ const rl_trace_bvh *rl_trace_bvh_of(const rl_scene *s, const rl_trace_opts *opts
     return st == RL_TRACE_BOX_SOME ? w->trace_bvh.tree : NULL;
 }
 
+bool rl_scene_bvh_on(const rl_scene *s, const rl_trace_opts *opts)
+{
+    return rl_trace_bvh_of(s, opts) != NULL;
+}
+
 /* Whether a line may meet an object under nd in [tmin, tmax]; *enter its
  * entry less the margin (the order of visit, and the cut-off later). */
 static bool node_meets(const bvh_node *nd, rl_ray r, double tmin, double tmax, double *enter)
