@@ -57,6 +57,9 @@ static rl_status fx_eval(fx_cmp *c, rl_diag *d)
     tmp.effects = &e, tmp.neffects = 1;
     char why[256] = "";
     rl_status st = rl_fx_run_eval(&tmp, 0, 0, 0, &c->run, why, sizeof why);
+    /* a tracer hierarchy built in the copy (not in the scene) is the copy's */
+    if (tmp.trace_bvh.tree != c->s->trace_bvh.tree)
+        free(tmp.trace_bvh.tree);
     if (st != RL_OK) {
         rl_diag_set(d, e.line, e.col, "effect %s: %s", e.name, why);
         return st;
