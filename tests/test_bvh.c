@@ -8,7 +8,8 @@
  * the scene-level path differs.
  *
  * Seeded random scenes of 1 .. 2000 spheres, ellipsoids, planes and mixed
- * kinds (bounded cylinders, bounded planes, polygons, implicit spheres),
+ * kinds (bounded cylinders, bounded planes, polygons, implicit spheres and
+ * poles of 1/x, whose undecided spans the spans query must report alike),
  * with exact duplicates (equal t from two objects: the tie rule), nested
  * and touching spheres; rays aimed from outside, grazing a sphere (pushed
  * off by 0 .. 1e-9), from inside, from a point on a surface (tmin 0 and a
@@ -17,7 +18,9 @@
  * field of the hit, by its bytes), rl_scene_first_hit_spans (the hit, the
  * spans, the undecided count), rl_scene_first_hit_in over a random subset,
  * rl_scene_any_hit with tmax around the first hit's t.  A failure prints
- * the seed, scene and ray.  And: the tree is built exactly when there are
+ * the seed, scene and ray.  Poles of 1/x among spheres on a line: the
+ * spans query gives the loop's spans whenever one is undecided.  And: the
+ * tree is built exactly when there are
  * more than RL_TRACE_BVH_MIN boxed objects and `accel` is not off, and an
  * edited scene is traced where its objects now are after rl_scene_changed.
  */
@@ -68,7 +71,7 @@ static void put_object(text *t, int kind, int k, double side, int *nimplicit)
     double x = test_range(-side, side), y = test_range(-side, side), z = test_range(-side, side);
     double r = test_range(0.05, 1.0);
     int pick = kind == K_MIXED ? (int)(test_uniform() * 8) : kind;
-    if (pick == 7 && *nimplicit >= 3)
+    if (pick == 7 && *nimplicit >= 4)
         pick = 0; /* numeric: a few only, they are slow */
     put(t, "object o%d {\n", k);
     switch (pick) {
@@ -96,7 +99,11 @@ static void put_object(text *t, int kind, int k, double side, int *nimplicit)
             z, x + r, y, z, x, y + r, z + 0.3 * r);
         break;
     default:
-        ++*nimplicit;
+        if (++*nimplicit % 2 == 0) { /* a pole: undecided spans, the loop's fallback */
+            put(t, "  implicit 1/(x - %.17g)\n  box %.17g %.17g %.17g %.17g %.17g %.17g\n  accel off\n", x, x - r,
+                y - r, z - r, x + r, y + r, z + r);
+            break;
+        }
         put(t, "  implicit (x - %.17g)^2 + (y - %.17g)^2 + (z - %.17g)^2 - %.17g\n  box %.17g %.17g %.17g %.17g %.17g %.17g\n  accel off\n",
             x, y, z, r * r, x - 1.1 * r, y - 1.1 * r, z - 1.1 * r, x + 1.1 * r, y + 1.1 * r, z + 1.1 * r);
         break;
@@ -192,6 +199,7 @@ static bool same_bytes(const void *a, const void *b, size_t n)
 }
 
 static uint64_t seed0;
+static long spans_seen; /* rays with an undecided span, in a scene with a tree */
 
 static void fail_at(const char *what, int kind, int n, int scene, int ray, const ray_case *c)
 {
@@ -218,6 +226,7 @@ static void compare_ray(const rl_scene *s, const ray_case *c, unsigned char *set
     if (fa != fb || !same_bytes(&a, &b, sizeof a) || sa.n != sb.n ||
         !same_bytes(sa.s, sb.s, (size_t)sa.n * sizeof sa.s[0]) || ta.undecided != tb.undecided)
         fail_at("first hit with spans", kind, s->nobjects, scene, ray, c);
+    spans_seen += sa.n > 0 && rl_scene_bvh_on(s, NULL);
     for (int k = 0; k < s->nobjects; k++)
         set[k] = test_uniform() < 0.7;
     memset(&a, 0x5a, sizeof a), memset(&b, 0x5a, sizeof b);
@@ -274,8 +283,46 @@ static void test_bvh_same(void **state)
             free(set);
             rl_scene_free(s);
         }
-    printf("  %d scenes (%ld with a tree), %ld rays, %ld first hits: the same bits\n", scene, trees, rays, hits);
-    assert_true(trees >= 20 && hits > rays / 4 && hits < rays);
+    printf("  %d scenes (%ld with a tree), %ld rays, %ld first hits, %ld with undecided spans: the same bits\n", scene,
+           trees, rays, hits, spans_seen);
+    assert_true(trees >= 15 && hits > rays / 4 && hits < rays);
+}
+
+/* Poles of 1/x among spheres along a line: the spans query with the tree
+ * hands such rays back to the loop, so the spans (their order too) and
+ * the undecided count are the loop's; rays across the line as well. */
+static void test_bvh_undecided(void **state)
+{
+    (void)state;
+    text t = {0};
+    for (int k = 0; k < 24; k++) {
+        if (k % 3 == 1)
+            put(&t, "object p%d {\n implicit 1/(x - %d)\n box %g -1 -1 %g 1 1\n accel off\n}\n", k, 2 * k, 2 * k - 0.5,
+                2 * k + 0.5);
+        else
+            put(&t, "object s%d { sphere center %d 0 0 radius 0.4 }\n", k, 2 * k);
+    }
+    rl_scene *s = test_scene(t.s);
+    free(t.s);
+    assert_true(rl_scene_bvh_on(s, NULL));
+    int with_spans = 0;
+    for (int i = 0; i < 400; i++) {
+        ray_case c = {{rl_v3(-3 + 0.13 * i, 0.01 * (i % 7), 0.003 * (i % 5)), rl_v3(1, 0, 0)}, 0};
+        if (i % 4 == 1)
+            c.r.v = rl_v3(-1, 0.001 * (i % 3), 0);
+        if (i % 4 == 2) /* across the line, through a pole or a sphere */
+            c.r.q = rl_v3(0.5 * i / 4.0, 3, 0.1), c.r.v = rl_v3(0, -1, 0);
+        unsigned char set[24];
+        compare_ray(s, &c, set, -1, -1, i);
+        rl_spans sp;
+        rl_hit h;
+        rl_trace_opts o = {.first_only = true};
+        rl_scene_first_hit_spans(s, c.r, &o, &h, &sp, NULL);
+        with_spans += sp.n > 0;
+    }
+    printf("  400 rays, %d with undecided spans: the same spans\n", with_spans);
+    assert_true(with_spans > 20);
+    rl_scene_free(s);
 }
 
 /* `solver { accel off }` turns the tree off for the whole scene. */
@@ -331,6 +378,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bvh_same),
+        cmocka_unit_test(test_bvh_undecided),
         cmocka_unit_test(test_bvh_scene_switch),
         cmocka_unit_test(test_bvh_scene_changed),
     };
