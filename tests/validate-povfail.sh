@@ -44,6 +44,9 @@ chmod +x "$T/bin/povray"
 echo "sentinel baseline" > "$T/baseline.json"
 export REAL_POVRAY="$REAL" FAKE_SCENE=example-1.9 POV_CACHE="$T/cache" BASELINE="$T/baseline.json"
 export SCENES="scenes/example-1.9.rl scenes/example-1.10.rl" VALIDATE_SELFTEST=0 RAYLAB
+# the self-test picks its own scenes: a shard's SHARD (make validate SHARD=i/N)
+# would leave example-1.9 out of them
+unset SHARD
 bad=0
 fail() { echo "povfail $1: $2"; bad=1; }
 
