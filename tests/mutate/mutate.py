@@ -11,7 +11,7 @@ that fails, and the report names the failing test programs or scenes.
 Survivors listed as `equivalent:` in the file (with the argument why) are
 reported as such and do not count against the score.
 
-    python3 tests/mutate/mutate.py [--only ID,ID] [--shard I/N] [--keep] [--both] [--report FILE]
+    python3 tests/mutate/mutate.py [--list FILE] [--only ID,ID] [--shard I/N] [--keep] [--both] [--report FILE]
     python3 tests/mutate/mutate.py --merge A.json B.json ... [--report FILE]
 
 --shard I/N seeds only the I-th of every N mutants (in list order), in its
@@ -145,7 +145,10 @@ def main():
         only = set(args[args.index("--only") + 1].split(","))
     if "--report" in args:
         report = args[args.index("--report") + 1]
-    muts = parse_mutants(os.path.join(HERE, "mutants.txt"))
+    # --list FILE: another list in the same format (faults written by someone
+    # who has not read this one, for an estimate not tuned to the checks)
+    lst = args[args.index("--list") + 1] if "--list" in args else os.path.join(HERE, "mutants.txt")
+    muts = parse_mutants(lst)
     if only:
         muts = [m for m in muts if m["id"] in only]
     if "--shard" in args:
