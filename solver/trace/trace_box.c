@@ -58,12 +58,7 @@ int rl_trace_box_state_(const rl_object *o)
 
 bool rl_trace_skip_box(const rl_object *o, rl_vec3 *lo, rl_vec3 *hi)
 {
-    int st;
-#pragma omp atomic read seq_cst
-    st = ((rl_object *)o)->trace_box.state;
-    if (st == RL_TRACE_BOX_UNKNOWN)
-        st = rl_trace_box_state_(o);
-    if (st != RL_TRACE_BOX_SOME)
+    if (rl_trace_box_state(o) != RL_TRACE_BOX_SOME)
         return false;
     *lo = o->trace_box.lo;
     *hi = o->trace_box.hi;

@@ -8,8 +8,8 @@
  *       The widened box is computed at the object's first query and kept in
  *       o->trace_box (safe from several threads at once); rl_object_changed
  *       drops it.  Inline: scene queries ask it per ray and object.
- *   rl_trace_box_state_(o)   o->trace_box.state, computing the box first if
- *       it is not yet (the slow path of rl_trace_box_skip)
+ *   rl_trace_box_state(o)    o->trace_box.state, computing the box first if
+ *       it is not yet (rl_trace_box_state_, the slow path)
  */
 #ifndef TRACE_BOX_H
 #define TRACE_BOX_H
@@ -25,14 +25,18 @@ enum { RL_TRACE_BOX_UNKNOWN, RL_TRACE_BOX_NONE, RL_TRACE_BOX_SOME };
 
 int rl_trace_box_state_(const rl_object *o);
 
-static inline bool rl_trace_box_skip(const rl_object *o, rl_ray r, double tmin, double tmax)
+/* o->trace_box.state, read atomically; computed first when still unknown. */
+static inline int rl_trace_box_state(const rl_object *o)
 {
     int st;
 #pragma omp atomic read seq_cst
     st = ((rl_object *)o)->trace_box.state;
-    if (st == RL_TRACE_BOX_UNKNOWN)
-        st = rl_trace_box_state_(o);
-    if (st != RL_TRACE_BOX_SOME)
+    return st == RL_TRACE_BOX_UNKNOWN ? rl_trace_box_state_(o) : st;
+}
+
+static inline bool rl_trace_box_skip(const rl_object *o, rl_ray r, double tmin, double tmax)
+{
+    if (rl_trace_box_state(o) != RL_TRACE_BOX_SOME)
         return false;
     double t0, t1;
     if (!rl_bounds_box_span(o->trace_box.lo, o->trace_box.hi, r, &t0, &t1))
