@@ -18,15 +18,6 @@
 #include "rl_render.h"
 #include "util.h"
 
-/* A scene prepared as raylab render prepares it, at w x h. */
-static void prepare(const rl_scene *s, int w, int h, rl_render_scene *rs)
-{
-    rl_view v;
-    rl_vec3 lo, hi;
-    assert_int_equal(rl_povgen_view(s, w, h, &v), RL_OK);
-    rl_povgen_extent(s, &lo, &hi);
-    assert_int_equal(rl_render_prepare(s, &v, lo, hi, rs), RL_OK);
-}
 
 /* The centre pixel of a 9 x 9 picture from [0 0 10] towards the origin:
  * its ray runs exactly along the camera's axis (-z). */
@@ -42,7 +33,7 @@ static void centre_pixel(const char *objects, centre_px *out)
     snprintf(text, sizeof text, "%scamera { position 0 0 10  look_at 0 0 0  fov 30  size 9 9 }\n", objects);
     rl_scene *s = test_scene(text);
     rl_render_scene rs;
-    prepare(s, 9, 9, &rs);
+    test_render_prepare(s, 9, 9, &rs);
     rl_render_opts o;
     rl_render_opts_default(&o);
     out->t = (rl_render_tree){out->nodes, 0, 48};
@@ -147,7 +138,7 @@ static void test_tree_example_1_9(void **state)
     (void)state;
     rl_scene *s = load("scenes/example-1.9.rl");
     rl_render_scene rs;
-    prepare(s, 160, 120, &rs);
+    test_render_prepare(s, 160, 120, &rs);
     rl_render_opts o;
     rl_render_opts_default(&o);
     rl_render_node *nodes = malloc(4096 * sizeof *nodes);
@@ -229,7 +220,7 @@ static void test_threads_identical(void **state)
     (void)state;
     rl_scene *s = load("scenes/example-1.9.rl");
     rl_render_scene rs;
-    prepare(s, 64, 48, &rs);
+    test_render_prepare(s, 64, 48, &rs);
     size_t n = 64 * 48;
     float *a = malloc(n * 3 * sizeof *a), *b = malloc(n * 3 * sizeof *b);
     uint64_t *sa = malloc(n * sizeof *sa), *sb = malloc(n * sizeof *sb);
@@ -253,7 +244,7 @@ static void test_energy_never_increases(void **state)
     for (size_t k = 0; k < sizeof scenes / sizeof scenes[0]; k++) {
         rl_scene *s = load(scenes[k]);
         rl_render_scene rs;
-        prepare(s, 40, 30, &rs);
+        test_render_prepare(s, 40, 30, &rs);
         rl_render_opts o;
         rl_render_opts_default(&o);
         for (int j = 0; j < 30; j++)
@@ -284,7 +275,7 @@ static void test_forward_caustic(void **state)
     (void)state;
     rl_scene *s = load("scenes/caustic.rl");
     rl_render_scene rs;
-    prepare(s, 80, 60, &rs);
+    test_render_prepare(s, 80, 60, &rs);
     float *rgb = malloc(80 * 60 * 3 * sizeof *rgb);
     rl_forward_opts fo = {.rays = 400000, .seed = test_seed("forward"), .depth = 10, .threshold = 1.0 / 255};
     rl_forward_stats st;

@@ -102,14 +102,6 @@ static bool ref_mark_hit(const rl_render_scene *rs, rl_ray r, double tmin, doubl
 
 /* ---- scenes ---- */
 
-static void prepare(const rl_scene *s, int w, int h, rl_render_scene *rs)
-{
-    rl_view v;
-    rl_vec3 lo, hi;
-    assert_int_equal(rl_povgen_view(s, w, h, &v), RL_OK);
-    rl_povgen_extent(s, &lo, &hi);
-    assert_int_equal(rl_render_prepare(s, &v, lo, hi, rs), RL_OK);
-}
 
 static rl_vec3 rand_in(double h)
 {
@@ -176,7 +168,7 @@ static void test_marks_same(void **state)
         snprintf(text + n, sizeof text - (size_t)n, "}\n");
         rl_scene *s = test_scene(text);
         rl_render_scene rs;
-        prepare(s, 64, 48, &rs);
+        test_render_prepare(s, 64, 48, &rs);
         assert_true(rs.nmarks > 20);
         for (int i = 0; i < 20000; i++, rays++) {
             const rl_render_mark *m = &rs.marks[i % rs.nmarks];
@@ -237,7 +229,7 @@ static void test_pixel_marks_same(void **state)
         snprintf(text + n, sizeof text - (size_t)n, "}\n");
         rl_scene *s = test_scene(text);
         rl_render_scene rs;
-        prepare(s, sizes[sc % 5][0], sizes[sc % 5][1], &rs);
+        test_render_prepare(s, sizes[sc % 5][0], sizes[sc % 5][1], &rs);
         pixels_same(&rs, &rays, &hits, &kept);
         marks += (long)rs.nmarks * rs.view.w * rs.view.h;
         rl_render_release(&rs);
@@ -290,11 +282,11 @@ static void test_pixel_objects_same(void **state)
         snprintf(text + n, sizeof text - (size_t)n, "solver { accel off }\n");
         rl_scene *s = test_scene(text);
         rl_render_scene rs;
-        prepare(tree, sizes[sc % 4][0], sizes[sc % 4][1], &rs);
+        test_render_prepare(tree, sizes[sc % 4][0], sizes[sc % 4][1], &rs);
         assert_true(rl_scene_bvh_on(tree, NULL));
         assert_null(rl_render_pixel_objects(&rs, 0, 0));
         rl_render_release(&rs);
-        prepare(s, sizes[sc % 4][0], sizes[sc % 4][1], &rs);
+        test_render_prepare(s, sizes[sc % 4][0], sizes[sc % 4][1], &rs);
         for (int j = 0; j < rs.view.h; j++)
             for (int i = 0; i < rs.view.w; i++, rays++) {
                 rl_ray r;

@@ -9,12 +9,16 @@
  *                       and removed with its contents at exit
  *   test_rmtree(dir)    remove a scratch directory and what it holds; the
  *                       exit status of rm
+ *   test_render_prepare(s, w, h, &rs)   the scene prepared as raylab render
+ *                       prepares it, at w x h (povgen's view and extent);
+ *                       aborts when it cannot be
  */
 #ifndef RL_TEST_UTIL_H
 #define RL_TEST_UTIL_H
 
 #include <stdint.h>
 
+#include "rl_render.h"
 #include "rl_scene.h"
 
 uint64_t test_seed(const char *name);
@@ -25,5 +29,6 @@ double test_log_range(double lo, double hi);
 rl_scene *test_scene(const char *text);
 const char *test_tmpdir(void);
 int test_rmtree(const char *dir);
+void test_render_prepare(const rl_scene *s, int w, int h, rl_render_scene *rs);
 
 #endif
