@@ -88,12 +88,14 @@ expect_metric() {
   fi
 }
 
-# move_hit HITS RAYS K D: the probe output with its K-th hit moved by D along
-# its ray (the unit direction of line K + 1 of the ray list)
+# move_hit HITS RAYS K D: the probe output with its K-th hit (K = all: every
+# hit) moved by D along its ray (the unit direction of line K + 1 of the ray
+# list)
 move_hit() {
-  awk -v k="$3" -v d="$4" 'FNR == NR { if (FNR == k + 1) { gsub(/,/, " "); split($0, v, " ") } next }
-    FNR == k { n = sqrt(v[4] ^ 2 + v[5] ^ 2 + v[6] ^ 2)
-      for (i = 1; i <= 3; i++) $i = sprintf("%.15f", $i + d * v[i + 3] / n) } { print }' "$2" "$1"
+  awk -v k="$3" -v d="$4" 'FNR == NR { if (FNR > 1) { gsub(/,/, " "); split($0, a, " ")
+      n = sqrt(a[4] ^ 2 + a[5] ^ 2 + a[6] ^ 2); for (i = 1; i <= 3; i++) v[FNR - 1, i] = a[i + 3] / n } next }
+    (k == "all" || FNR == k) && $1 != "miss" { for (i = 1; i <= 3; i++) $i = sprintf("%.15f", $i + d * v[FNR, i]) }
+    { print }' "$2" "$1"
 }
 # turn_normal HITS K A: the K-th hit's normal turned by the angle A
 turn_normal() {
@@ -112,8 +114,11 @@ awk 'done != 1 && $1 != "miss" { $1 = sprintf("%.15f", $1 + 1e-2); done = 1 } { 
   "$dir/pov/probe.hits" > "$dir/doctored.hits"
 expect_fail "probe file (one hit moved by 1e-2)" "$scene" "$dir/doctored-probe.txt" --probe-file "$dir/doctored.hits"
 
-tol=$("$RAYLAB" compare "$scene" --probe-file "$dir/pov/probe.hits" 2>/dev/null |
-  sed -n 's/.*solver err = [^ ]* \.\. \([^;]*\);.*/\1/p')
+# compare's own tolerances on the true probe output: the largest (tol) and the
+# smallest (lo, for the 0.5x inputs below)
+"$RAYLAB" compare "$scene" --probe-file "$dir/pov/probe.hits" > "$dir/probe-compare.txt" 2>/dev/null
+tol=$(sed -n 's/.*solver err = [^ ]* \.\. \([^;]*\);.*/\1/p' "$dir/probe-compare.txt")
+lo=$(sed -n 's/.*solver err = \([^ ]*\) \.\. .*/\1/p' "$dir/probe-compare.txt")
 if [ -n "$tol" ]; then
   awk -v d="$tol" 'done != 1 && $1 != "miss" { $1 = sprintf("%.15f", $1 + 10 * d); done = 1 } { print }' \
     "$dir/pov/probe.hits" > "$dir/doctored10.hits"
@@ -129,8 +134,6 @@ expect_fail "probe file (a miss in place of the first hit)" "$scene" "$dir/docto
 # Probe metrics at their limits.  A hit off by more than its tolerance is a
 # disagreement (cmp_probes.c), so that is the check the 10x inputs must fail.
 hits=$dir/pov/probe.hits k=$(first_hit "$hits")
-lo=$("$RAYLAB" compare "$scene" --probe-file "$hits" 2>/dev/null |
-  sed -n 's/.*solver err = \([^ ]*\) \.\. .*/\1/p')
 move_hit "$hits" "$dir/probe.rays" "$k" "$(awk -v t=$QUAD_TOL 'BEGIN { print 10 * t }')" > "$dir/doctored-q10.hits"
 expect_metric "quadric hit moved by 10 x $QUAD_TOL" fail "$scene" "$dir/doctored-q10.txt" \
   "probes disagreements" --probe-file "$dir/doctored-q10.hits"
@@ -151,10 +154,7 @@ done
 # all_moved LABEL SCENE DIR D: the probe output of DIR with every hit moved
 all_moved() {
   label=$1 sc=$2 pd=$3
-  awk -v d="$4" 'FNR == NR { if (FNR > 1) { gsub(/,/, " "); split($0, a, " "); n = sqrt(a[4]^2 + a[5]^2 + a[6]^2)
-      vx[FNR - 1] = a[4] / n; vy[FNR - 1] = a[5] / n; vz[FNR - 1] = a[6] / n } next }
-    $1 != "miss" { $1 = sprintf("%.15f", $1 + d * vx[FNR]); $2 = sprintf("%.15f", $2 + d * vy[FNR])
-      $3 = sprintf("%.15f", $3 + d * vz[FNR]) } { print }' "$pd/probe.rays" "$pd/pov/probe.hits" > "$pd/doctored-all.hits"
+  move_hit "$pd/pov/probe.hits" "$pd/probe.rays" all "$4" > "$pd/doctored-all.hits"
   nmiss=$(grep -c '^miss' "$pd/doctored-all.hits")
   "$RAYLAB" compare "$sc" --probe-file "$pd/doctored-all.hits" > "$pd/doctored-all.txt" 2>&1
   agree=$(sed -n 's/^  [A-Z]*  probes  *disagreements  *\([0-9]*\) of .*/\1/p' "$pd/doctored-all.txt")

@@ -214,8 +214,7 @@ def write_report(rows, path, secs):
                  sum(1 for r in rows if r[1] == "equivalent"), sum(1 for r in rows if r[1] == "STALE"), score, secs),
              "", "| id | class | fault | result | killed by / why | POV-Ray comparison alone |", "|---|---|---|---|---|---|"]
     for m, res, by in rows:
-        pv = {None: "", True: "caught", "scenes": "caught", "doctored": "caught (doctored inputs)",
-              False: "missed"}[m.get("pov")]
+        pv = {None: "", "scenes": "caught", "doctored": "caught (doctored inputs)", False: "missed"}[m.get("pov")]
         lines.append("| %s | %s | %s | %s | %s | %s |" % (m["id"], m["class"], m["what"], res, by.replace("|", "/"), pv))
     judged = [r for r in counted if r[0].get("pov") is not None]
     if judged:
