@@ -49,6 +49,18 @@ r="$OUT/report.md"
       "$OUT/threads.csv"
     echo
   fi
+  if [ -f "$OUT/passes.csv" ]; then
+    echo "## POV-Ray passes: the ones the checks need against all (bench/passes.sh, CPU seconds, one run)"
+    echo
+    echo "| scene | passes needed | of | POV-Ray s needed | POV-Ray s all | all / needed |"
+    echo "|---|---:|---:|---:|---:|---:|"
+    awk -F, 'NR > 1 { if (!($1 in all)) order[++n] = $1; all[$1] += $4; na[$1]++
+        if ($3 == "yes") { need[$1] += $4; nn[$1]++ } }
+      END { for (i = 1; i <= n; i++) { k = order[i]
+        printf "| %s | %d | %d | %.2f | %.2f | %s |\n", k, nn[k], na[k], need[k], all[k],
+          (need[k] > 0 ? sprintf("%.1f", all[k] / need[k]) : "-") } }' "$OUT/passes.csv"
+    echo
+  fi
   for f in "$OUT"/logs/*.txt; do
     [ -f "$f" ] || continue
     echo "## $(basename "$f" .txt)"
