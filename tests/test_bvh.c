@@ -17,7 +17,9 @@
  * 2^+-40 (the tracer's rescaling).  Per ray: rl_scene_first_hit (every
  * field of the hit, by its bytes), rl_scene_first_hit_spans (the hit, the
  * spans, the undecided count), rl_scene_first_hit_in over a random subset,
- * rl_scene_any_hit with tmax around the first hit's t.  A failure prints
+ * rl_scene_any_hit with tmax around the first hit's t, rl_scene_all_hits_spans
+ * (also against the valid roots of rl_scene_line_roots, which asks every
+ * object without a box test).  A failure prints
  * the seed, scene and ray.  Poles of 1/x among spheres on a line: the
  * spans query gives the loop's spans whenever one is undecided.  And: the
  * tree is built exactly when there are
@@ -208,6 +210,40 @@ static void fail_at(const char *what, int kind, int n, int scene, int ray, const
              c->r.v.z, c->tmin);
 }
 
+#define ALL_MAX 4096
+static rl_hit all_a[ALL_MAX], all_b[ALL_MAX], roots[ALL_MAX];
+
+/* The every-hit query: the tree's answer is the loop's, byte for byte, and
+ * the loop's (which passes by objects whose box the line meets only before
+ * tmin) holds exactly the valid roots of every object, asked without any
+ * box test (rl_scene_line_roots). */
+static void compare_all(const rl_scene *s, const ray_case *c, int kind, int scene, int ray)
+{
+    rl_trace_opts tree = {.tmin = c->tmin}, loop = tree;
+    loop.solve.accel = -1;
+    rl_spans sa, sb;
+    memset(all_a, 0x5a, sizeof all_a), memset(all_b, 0x5a, sizeof all_b);
+    memset(&sa, 0x5a, sizeof sa), memset(&sb, 0x5a, sizeof sb);
+    int na = rl_scene_all_hits_spans(s, c->r, &tree, all_a, ALL_MAX, &sa, NULL);
+    int nb = rl_scene_all_hits_spans(s, c->r, &loop, all_b, ALL_MAX, &sb, NULL);
+    if (na != nb || !same_bytes(all_a, all_b, (size_t)na * sizeof all_a[0]) || sa.n != sb.n ||
+        !same_bytes(sa.s, sb.s, (size_t)sa.n * sizeof sa.s[0]))
+        fail_at("all hits", kind, s->nobjects, scene, ray, c);
+    int nr = rl_scene_line_roots(s, c->r, &tree, roots, ALL_MAX, NULL), valid = 0;
+    for (int i = 0; i < nr; i++) {
+        if (!rl_hit_valid(&roots[i]))
+            continue;
+        valid++;
+        bool in = false;
+        for (int j = 0; j < nb && !in; j++)
+            in = same_bytes(&roots[i], &all_b[j], sizeof roots[i]);
+        if (!in)
+            fail_at("all hits against every root", kind, s->nobjects, scene, ray, c);
+    }
+    if (nr < ALL_MAX && valid != nb)
+        fail_at("all hits against every root (count)", kind, s->nobjects, scene, ray, c);
+}
+
 /* Every query on one ray, the tree's answer against the loop's. */
 static void compare_ray(const rl_scene *s, const ray_case *c, unsigned char *set, int kind, int scene, int ray)
 {
@@ -241,6 +277,7 @@ static void compare_ray(const rl_scene *s, const ray_case *c, unsigned char *set
     for (int i = 0; i < 5; i++)
         if (rl_scene_any_hit(s, c->r, &tree, tmaxes[i], NULL) != rl_scene_any_hit(s, c->r, &loop, tmaxes[i], NULL))
             fail_at("any hit", kind, s->nobjects, scene, ray, c);
+    compare_all(s, c, kind, scene, ray);
 }
 
 static int boxed(const rl_scene *s)

@@ -30,8 +30,11 @@
  *       rounding): a line that misses it, or meets it only before tmin or
  *       after the best hit so far, does not ask o's solver; false when o has
  *       none (o is always asked)
+ *       (the every-hit query uses the same test over [tmin, inf); only
+ *       rl_scene_line_roots, which reports roots outside the bounds too,
+ *       asks every object)
  *   A scene of more than 8 objects with a box (RL_TRACE_BVH_MIN) answers
- *       the first-hit and any-hit queries through a bounding volume
+ *       the first-hit, any-hit and every-hit queries through a bounding volume
  *       hierarchy over those boxes (trace_bvh.c: built at the scene's first
  *       query, rl_scene_changed drops it), with the same answers bit for
  *       bit, ties of t going to the lowest object index as in the loop;

@@ -24,6 +24,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "rl_geom.h"
 #include "surface_impl.h"
@@ -293,4 +294,28 @@ bool rl_trace_bvh_any(const rl_scene *s, const rl_trace_bvh *b, rl_ray r, const 
                 return true;
     }
     return false;
+}
+
+void rl_trace_bvh_meets(const rl_scene *s, const rl_trace_bvh *b, rl_ray r, double tmin, unsigned char *mark)
+{
+    memset(mark, 0, (size_t)s->nobjects);
+    for (int i = 0; i < b->nfree; i++)
+        mark[b->free_objs[i]] = 1;
+    walk w = {s, b, r, NULL, tmin, NULL, NULL, NULL, false, false};
+    entry stack[STACK];
+    int sp = 0;
+    double e;
+    if (node_meets(&b->nodes[0], r, tmin, INFINITY, &e))
+        stack[sp++] = (entry){0, e};
+    while (sp > 0) {
+        const bvh_node *nd = &b->nodes[stack[--sp].node];
+        if (nd->count == 0) {
+            sp = push_children(&w, nd, INFINITY, stack, sp);
+            continue;
+        }
+        for (int i = 0; i < nd->count; i++) {
+            int k = b->idx[nd->first + i];
+            mark[k] = !rl_trace_box_skip(&s->objects[k], r, tmin, INFINITY);
+        }
+    }
 }

@@ -1,5 +1,5 @@
 /* trace_bvh.h: a bounding volume hierarchy over a scene's object boxes,
- * for the first-hit and any-hit queries of scenes with many objects
+ * for the first-hit, any-hit and every-hit queries of scenes with many objects
  * (trace_bvh.c).  Private to the tracer.
  *
  *   rl_trace_bvh_of(s, opts)   the scene's hierarchy, or NULL when the
@@ -19,6 +19,12 @@
  *       have a span to report).
  *   rl_trace_bvh_any(s, b, r, q, tmax, st)   rl_scene_any_hit's answer:
  *       some object's first valid root (q->first_only set) has t < tmax.
+ *   rl_trace_bvh_meets(s, b, r, tmin, mark)   for the every-hit query:
+ *       mark[k] = 1 for each object the plain loop would ask (every object
+ *       without a box, and each boxed one rl_trace_box_skip over
+ *       [tmin, inf) does not pass by), 0 for the others; mark holds
+ *       s->nobjects bytes.  The loop then asks the marked ones in index
+ *       order, so its output is the plain loop's, byte for byte.
  *
  * Objects without a box (planes, unbounded kinds) are asked on every ray,
  * first.  An object is asked only when the plain loop's own box test
@@ -44,5 +50,6 @@ bool rl_trace_bvh_first(const rl_scene *s, const rl_trace_bvh *b, rl_ray r, cons
                         const unsigned char *set, rl_hit *hit, bool *unresolved, rl_trace_stats *st);
 bool rl_trace_bvh_any(const rl_scene *s, const rl_trace_bvh *b, rl_ray r, const rl_trace_opts *q, double tmax,
                       rl_trace_stats *st);
+void rl_trace_bvh_meets(const rl_scene *s, const rl_trace_bvh *b, rl_ray r, double tmin, unsigned char *mark);
 
 #endif

@@ -165,7 +165,19 @@ int rl_scene_all_hits_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *op
     all.first_only = false;
     if (spans)
         spans->n = 0;
+    /* An object whose box the line meets only before tmin has no valid hit
+     * and nothing undecided to say (its box encloses all it could report),
+     * as in the first-hit loop; with many objects the hierarchy marks the
+     * ones to ask, in index order as here (mark_buf, or malloc'd). */
+    unsigned char mark_buf[256], *mark = NULL;
+    const rl_trace_bvh *b = rl_trace_bvh_of(s, &all);
+    if (b)
+        mark = s->nobjects <= (int)sizeof mark_buf ? mark_buf : malloc((size_t)s->nobjects);
+    if (mark)
+        rl_trace_bvh_meets(s, b, r, all.tmin, mark);
     for (int k = 0; k < s->nobjects; k++) {
+        if (mark ? !mark[k] : rl_trace_box_skip(&s->objects[k], r, all.tmin, INFINITY))
+            continue;
         int n = rl_object_line_hits(s, k, r, &all, buf, RL_MAX_HITS, st);
         for (int i = 0; i < n; i++) {
             if (buf[i].flags & RL_HIT_UNRESOLVED)
@@ -176,6 +188,8 @@ int rl_scene_all_hits_spans(const rl_scene *s, rl_ray r, const rl_trace_opts *op
                 span_add(spans, &buf[i], all.tmin);  /* the list is full: say where the rest is */
         }
     }
+    if (mark != mark_buf)
+        free(mark);
     rl_hits_sort(hits, m);
     if (spans)
         qsort(spans->s, (size_t)spans->n, sizeof spans->s[0], cmp_span);
