@@ -317,7 +317,7 @@ static void test_span_list_covers(void **state)
 {
     (void)state;
     rl_accel_span s[RL_ACCEL_MAX_SPANS];
-    span_list l = {s, 0, RL_ACCEL_MAX_SPANS, 0, 100};
+    span_list l = {s, 0, RL_ACCEL_MAX_SPANS, 0, 100, 100};
     span_add(&l, 10, 20);
     span_add(&l, 5, 6);  /* before the last one: not inside it */
     assert_true(list_covers(&l, 10, 20));
@@ -325,7 +325,7 @@ static void test_span_list_covers(void **state)
     for (int run = 0; run < 2000; run++) {
         rl_accel_span in[64];
         int max = run % 4 == 0 ? 1 + run % 7 : RL_ACCEL_MAX_SPANS, m = 1 + run % 64;
-        span_list r = {s, 0, max, test_range(-1, 1), test_range(99, 101)};
+        span_list r = {s, 0, max, test_range(-1, 1), test_range(99, 101), INFINITY};
         double t = test_range(-2, 2);
         for (int i = 0; i < m; i++) {
             t += test_range(-0.5, 2);  /* mostly front to back */

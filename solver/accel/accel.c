@@ -77,8 +77,14 @@ bool rl_accel_info_of(const rl_object *o, rl_accel_info *info)
 
 void span_add(span_list *l, double a, double b)
 {
+    span_add_flags(l, a, b, 0);
+}
+
+void span_add_flags(span_list *l, double a, double b, int flags)
+{
+    int sign = SPAN_POS | SPAN_NEG;
     if (a < l->t0)
-        a = l->t0;
+        a = l->t0, flags &= ~sign;
     if (b > l->t1)
         b = l->t1;
     if (!(a <= b))
@@ -96,6 +102,7 @@ void span_add(span_list *l, double a, double b)
             b = fmax(b, l->s[l->n].t1);
         }
         l->s[l->n].t0 = a;
+        l->s[l->n].flags = 0;
         l->s[l->n++].t1 = b;
         return;
     }
@@ -106,16 +113,21 @@ void span_add(span_list *l, double a, double b)
         double c = 0.5 * a + 0.5 * last->t1;
         if (c <= last->t0 || l->n >= l->max) {
             last->t1 = b;
+            last->flags = 0;
             return;
         }
         last->t1 = c;
+        if (c != a)
+            flags &= ~sign;
         a = c;
     }
     if (l->n < l->max) {
         l->s[l->n].t0 = a;
+        l->s[l->n].flags = flags;
         l->s[l->n++].t1 = b;
     } else {
         last->t1 = l->t1;  /* full: the last span takes the rest, which is safe */
+        last->flags = 0;
     }
 }
 
@@ -160,13 +172,15 @@ rl_interval ray_coord_iv(const ray_ctx *c, int k, double a, double b)
 static void (*const spans_of[])(const void *, const ray_ctx *, double, double, span_list *) = {
     NULL, accel_height_spans, accel_octree_spans};
 
-int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_span *spans, int max)
+/* The spans of [t0, t1] (rl_accel_spans) from at most max of them; *stop
+ * is t1, or where a resumable traversal stopped, full (the spans then
+ * cover [t0, *stop], and *stop > t0). */
+static int spans_from(const accel_hdr *h, rl_ray r, double t0, double t1, rl_accel_span *spans, int max,
+                      double *stop)
 {
-    const accel_hdr *h = get(o);
-    if (!h)
-        return -1;
     ray_ctx c = {{r.q.x, r.q.y, r.q.z}, {r.v.x, r.v.y, r.v.z}, t0, t1};
-    span_list l = {spans, 0, max, t0, t1};
+    span_list l = {spans, 0, max, t0, t1, t1};
+    *stop = t1;
     if (max <= 0 || !(t0 <= t1))
         return 0;
     double a, b;
@@ -179,9 +193,27 @@ int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_
     if (a > t0)
         span_add(&l, t0, a);
     spans_of[h->type](h, &c, a, b, &l);
+    if (l.stop < t1 && l.n > 0) {
+        *stop = l.stop;
+        return l.n;
+    }
     if (b < t1)
         span_add(&l, b, t1);
     return l.n;
+}
+
+int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_span *spans, int max)
+{
+    const accel_hdr *h = get(o);
+    if (!h)
+        return -1;
+    double stop;
+    int n = spans_from(h, r, t0, t1, spans, max, &stop);
+    if (stop < t1) {  /* full: the last span takes the rest, which is safe */
+        spans[n - 1].t1 = t1;
+        spans[n - 1].flags = 0;
+    }
+    return n;
 }
 
 /* The box [t - err, t + err] a root claims, as its readers compute it. */
@@ -285,12 +317,15 @@ static int join_shared(const rl_root_method *m, const rl_root_fn *fn, const rl_r
     return n - 1 + j + k - 1;
 }
 
+/* The spans a first-hit query asks the resumable traversal (height) for
+ * at once: it mostly ends in the first few, and the rest is not walked. */
+#define FIRST_CHUNK 16
+
 int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, const rl_root_method *m,
                         const rl_root_fn *fn, double t0, double t1, const rl_root_opts *ro, rl_root *roots,
                         int max, rl_root_stats *rs)
 {
     rl_accel_span sp[RL_ACCEL_MAX_SPANS];
-    int ns = -1;
     /* On unless `accel off`, for the guaranteed method only: every part of
      * the span it skips is proven root-free by an enclosure, and the parts'
      * answers are joined where they meet so that together they cover what
@@ -298,9 +333,8 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
      * structures on and off, loses no root either way (seeds 20261213, 1,
      * 777; the two it once lost, implicit cases 293 and 314, are in
      * tests/test_accel.c). */
-    if (m == &rl_root_interval && !(cfg && cfg->accel < 0))
-        ns = rl_accel_spans(o, r, t0, t1, sp, RL_ACCEL_MAX_SPANS);
-    if (ns < 0)
+    const accel_hdr *h = m == &rl_root_interval && !(cfg && cfg->accel < 0) ? get(o) : NULL;
+    if (!h)
         return m->solve(fn, t0, t1, ro, roots, max, rs);
     rl_root_stats tot = {0};
     /* Each part is solved on its own, but the tangent judgement stays
@@ -311,18 +345,27 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
     if (!(whole.span > 0))
         whole.span = t1 - t0;
     ro = &whole;
-    int n = 0;
-    for (int i = 0; i < ns; i++) {
-        if (n >= max) {
-            tot.truncated = true;  /* the spans left may hold more */
-            break;
+    int n = 0, chunk = ro->first_only && h->type == ACCEL_HEIGHT ? FIRST_CHUNK : RL_ACCEL_MAX_SPANS;
+    leaf_carry carry = {NAN, 0};
+    bool done = false;
+    for (double from = t0, stop; !done; from = stop) {
+        int ns = spans_from(h, r, from, t1, sp, chunk, &stop);
+        done = !(stop < t1);
+        for (int i = 0; i < ns; i++) {
+            if (n >= max) {
+                tot.truncated = true;  /* the spans left may hold more */
+                done = true;
+                break;
+            }
+            int k = accel_leaf_solve_span(m, fn, &sp[i], ro, roots + n, max - n, &tot, &carry);
+            n = join_shared(m, fn, ro, roots, n, k, &tot);
+            /* a first-hit query stops at its first root, as rl_root_interval
+             * does: an undecided zone is no root, the spans after it are searched */
+            if (k > 0 && ro->first_only && n > 0 && !(roots[n - 1].flags & RL_ROOT_UNRESOLVED)) {
+                done = true;
+                break;
+            }
         }
-        int k = accel_leaf_solve(m, fn, sp[i].t0, sp[i].t1, ro, roots + n, max - n, &tot);
-        n = join_shared(m, fn, ro, roots, n, k, &tot);
-        /* a first-hit query stops at its first root, as rl_root_interval
-         * does: an undecided zone is no root, the spans after it are searched */
-        if (k > 0 && ro && ro->first_only && n > 0 && !(roots[n - 1].flags & RL_ROOT_UNRESOLVED))
-            break;
     }
     if (rs)
         *rs = tot;

@@ -1,60 +1,93 @@
-/* accel_height.c: explicit y = f(x, z) as a pyramid of certified
- * [min f, max f] over (x, z) tiles.
+/* accel_height.c: explicit y = f(x, z), h(t) = y(t) - f(x(t), z(t)), as a
+ * grid of (x, z) tiles with certified enclosures of f and its gradient.
  *
- * The box's x and z ranges are cut into 2^D x 2^D leaf tiles; each leaf's
- * range is rl_expr_eval_iv of f over the tile, each parent's the hull of
- * its four children (tighter than evaluating the parent).  A ray walks the
- * tiles its (x, z) footprint crosses, front to back; a tile is skipped when
- * the ray's y over its (widened) t-span, in outward-rounded intervals,
- * misses the tile's range: there y - f(x, z) cannot vanish.  The tiles'
- * edges are one array of doubles, shared by neighbours, so they cover the
- * box without gaps.  An empty range (f undefined on the whole tile) is
- * skipped, as the interval solver drops boxes where h is undefined.
+ * The box's x and z ranges are cut into 2^D x 2^D tiles.  Each tile T is
+ * widened by 1/1024 of its size to T' and once, for all rays, the build
+ * keeps (rl_expr_eval_iv, outward rounded): F = f(T'), FX and FZ enclosing
+ * df/dx and df/dz over T', and fc = f at a centre (xc, zc) of T' (a point
+ * enclosure); a tile where any RL_IV_* flag is set (a pole, a domain edge,
+ * a jump) keeps F = all of y and proves nothing else.  The hull of all F
+ * bounds f over the box.
+ *
+ * A ray walks the tiles its (x, z) footprint crosses, front to back, from
+ * its entry to the slab of y where that hull lies: a 2D DDA that cuts its
+ * t into consecutive spans, each the ray's t in one tile as computed in
+ * doubles.  The walk's own rounding (a tile picked one off near an edge, a
+ * crossing a few ulps wrong) can make no span lose a root, because what is
+ * decided of a span S = [a, b] rests on no part of the walk: it is proven
+ * afresh from the outward-rounded enclosures X, Y, Z of the ray's x, y, z
+ * over S (coord_iv), and only when X and Z lie inside the tile's T'
+ * (else S is kept, undecided, for the leaf solve's full evaluation).  The
+ * spans are consecutive and cover [a0, b0] (each begins where the one
+ * before ended), so every t is in a span that is either kept or proven
+ * root-free.  Then for every t in S the point (x(t), z(t)) is in T', where:
+ *   f(x, z) is in F, and by the mean-value theorem on the convex T'
+ *   (the derivative enclosures hold the one-sided derivatives of abs, min,
+ *   max too, rl_expr.h) in fc + FX (x - xc) + FZ (z - zc);  so
+ *   h(S) lies in Y - F and in Y - fc - FX (X - xc) - FZ (Z - zc): when
+ *   either excludes 0, S holds no root and is dropped, and the sign of that
+ *   enclosure is the sign of h at b, handed to the span after (SPAN_POS or
+ *   SPAN_NEG);
+ *   h'(S) lies in Vy - FX Vx - FZ Vz: when that excludes 0, h is strictly
+ *   monotone and continuous on S (SPAN_UP, SPAN_DOWN), at most one root,
+ *   which accel_leaf.c decides from certified signs without evaluating the
+ *   expression over S.
+ * Where a tile's flags are set nothing is dropped or flagged; an empty F
+ * (f defined nowhere on T') drops the span, as the interval solver drops
+ * boxes where h is undefined.  The part of [a0, b0] outside the y slab is
+ * dropped by slab_span's widened arithmetic, as before.
  */
 #include "accel_impl.h"
 
+#include <float.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define DEPTH 6
 
+typedef struct tile_iv {
+    rl_interval F, fc, fx, fz;
+    int ok;  /* no RL_IV_* flag on T': fc, fx, fz hold */
+} tile_iv;
+
 typedef struct height {
     accel_hdr h;
-    int depth, n;       /* n = 2^depth tiles a side */
-    double *xs, *zs;    /* n + 1 edges each, inside the block */
-    rl_interval *f;     /* level l at offset (4^l - 1) / 3, index j 2^l + i */
+    int depth, n;            /* n = 2^depth tiles a side */
+    rl_interval range;       /* the hull of every tile's F */
+    double *xs, *zs;         /* n + 1 edges each */
+    double *xw, *zw;         /* T' per column / row: [xw[2i], xw[2i+1]] */
+    double *xc, *zc;         /* the centres fc is taken at */
+    tile_iv *t;              /* index j n + i */
 } height;
 
-static size_t level_off(int l) { return (((size_t)1 << (2 * l)) - 1) / 3; }
-
-static void edges(double *e, int n, double lo, double hi)
+static void edges(double *e, double *w, double *mid, int n, double lo, double hi)
 {
     for (int i = 0; i < n; i++)
         e[i] = lo + (hi - lo) * i / n;
     e[n] = hi;
+    double pad = (hi - lo) / n / 1024;
+    for (int i = 0; i < n; i++) {
+        w[2 * i] = e[i] - pad, w[2 * i + 1] = e[i + 1] + pad;
+        mid[i] = 0.5 * e[i] + 0.5 * e[i + 1];
+    }
 }
 
-static void fill_pyramid(height *g, const rl_expr *f)
+static tile_iv tile_of(const rl_expr *f, const double *xw, const double *zw, double xc, double zc)
 {
-    int n = g->n;
-    rl_interval *leaf = g->f + level_off(g->depth);
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            rl_interval v[2] = {rl_iv(g->xs[i], g->xs[i + 1]), rl_iv(g->zs[j], g->zs[j + 1])};
-            int flags = 0;
-            rl_interval F = rl_expr_eval_iv_flags(f, v, NULL, &flags);
-            /* a pole or domain edge in the tile bounds nothing: all of y */
-            leaf[(size_t)j * n + i] = flags ? rl_iv(-INFINITY, INFINITY) : F;
-        }
-    for (int l = g->depth - 1; l >= 0; l--) {
-        int m = 1 << l;
-        rl_interval *up = g->f + level_off(l), *dn = g->f + level_off(l + 1);
-        for (int j = 0; j < m; j++)
-            for (int i = 0; i < m; i++) {
-                const rl_interval *c = dn + (size_t)(2 * j) * (2 * m) + 2 * i;
-                up[(size_t)j * m + i] = rl_iv_hull(rl_iv_hull(c[0], c[1]), rl_iv_hull(c[2 * m], c[2 * m + 1]));
-            }
-    }
+    tile_iv t = {rl_iv(-INFINITY, INFINITY), rl_iv_empty(), rl_iv_empty(), rl_iv_empty(), 0};
+    rl_interval v[2] = {rl_iv(xw[0], xw[1]), rl_iv(zw[0], zw[1])}, g[2];
+    int flags = 0;
+    rl_interval F = rl_expr_eval_iv_flags(f, v, g, &flags);
+    if (flags)
+        return t;  /* a pole or domain edge in the tile bounds nothing: all of y */
+    t.F = F;
+    rl_interval c[2] = {rl_iv_point(xc), rl_iv_point(zc)};
+    t.fc = rl_expr_eval_iv_flags(f, c, NULL, &flags);
+    t.fx = g[0], t.fz = g[1];
+    t.ok = !flags && !rl_iv_is_empty(F) && !rl_iv_is_empty(t.fc) && !rl_iv_is_empty(g[0]) &&
+           !rl_iv_is_empty(g[1]);
+    return t;
 }
 
 void *accel_height_build(const rl_object *o, rl_accel_info *info)
@@ -62,8 +95,7 @@ void *accel_height_build(const rl_object *o, rl_accel_info *info)
     if (!o->bounds.has_box || !o->func.f)
         return NULL;
     int n = 1 << DEPTH;
-    size_t nodes = level_off(DEPTH + 1);
-    size_t bytes = sizeof(height) + 2 * (size_t)(n + 1) * sizeof(double) + nodes * sizeof(rl_interval);
+    size_t bytes = sizeof(height) + (8 * (size_t)n + 2) * sizeof(double) + (size_t)n * n * sizeof(tile_iv);
     height *g = malloc(bytes);
     if (!g)
         return NULL;
@@ -75,12 +107,20 @@ void *accel_height_build(const rl_object *o, rl_accel_info *info)
     memcpy(g->h.hi, hi, sizeof hi);
     g->h.axes[0] = 0, g->h.axes[1] = 2, g->h.dims = 2;
     g->depth = DEPTH, g->n = n;
-    g->f = (rl_interval *)(g + 1);
-    g->xs = (double *)(g->f + nodes);
+    g->t = (tile_iv *)(g + 1);
+    g->xs = (double *)(g->t + (size_t)n * n);
     g->zs = g->xs + n + 1;
-    edges(g->xs, n, lo[0], hi[0]);
-    edges(g->zs, n, lo[2], hi[2]);
-    fill_pyramid(g, o->func.f);
+    g->xw = g->zs + n + 1, g->zw = g->xw + 2 * n;
+    g->xc = g->zw + 2 * n, g->zc = g->xc + n;
+    edges(g->xs, g->xw, g->xc, n, lo[0], hi[0]);
+    edges(g->zs, g->zw, g->zc, n, lo[2], hi[2]);
+    g->range = rl_iv_empty();
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < n; i++) {
+            tile_iv *t = &g->t[(size_t)j * n + i];
+            *t = tile_of(o->func.f, g->xw + 2 * i, g->zw + 2 * j, g->xc[i], g->zc[j]);
+            g->range = rl_iv_hull(g->range, t->F);
+        }
     info->type = "height";
     info->bytes = bytes;
     info->cells = (long)n * n;
@@ -88,49 +128,133 @@ void *accel_height_build(const rl_object *o, rl_accel_info *info)
     return g;
 }
 
-typedef struct tile { double a, b; int i, j; } tile;
-
-static void sort_tiles(tile *t, int n)
+/* q + v [a, b] enclosed, as ray_coord_iv but in a few operations: each
+ * end q + v t rounds twice, by at most 2.01 u (|q| + |v t|) together (u =
+ * 2^-53), and subtracting 4 u (|q| + |v t|) (itself and the subtraction
+ * rounded) still moves it out past that; 1e-300 covers an underflow. */
+static inline rl_interval coord_iv(const ray_ctx *c, int k, double a, double b)
 {
-    for (int k = 1; k < n; k++)
-        for (int m = k; m > 0 && t[m].a < t[m - 1].a; m--) {
-            tile s = t[m];
-            t[m] = t[m - 1];
-            t[m - 1] = s;
-        }
+    double q = c->q[k], pa = c->v[k] * a, pb = c->v[k] * b, xa = q + pa, xb = q + pb;
+    double ea = 2 * DBL_EPSILON * (fabs(q) + fabs(pa)) + 1e-300, eb = 2 * DBL_EPSILON * (fabs(q) + fabs(pb)) + 1e-300;
+    return xa <= xb ? rl_iv(xa - ea, xb + eb) : rl_iv(xb - eb, xa + ea);
 }
 
-static void visit(const height *g, const ray_ctx *c, int l, const tile *t, span_list *out)
+static int sign_of(rl_interval h)
 {
-    rl_interval F = g->f[level_off(l) + (size_t)t->j * ((size_t)1 << l) + t->i];
-    if (rl_iv_is_empty(F))
-        return;
-    rl_interval Y = ray_coord_iv(c, 1, t->a, t->b);
-    if (Y.hi < F.lo || Y.lo > F.hi)
-        return;
-    if (l == g->depth) {
-        span_add(out, t->a, t->b);
-        return;
+    return h.lo > 0 ? 1 : h.hi < 0 ? -1 : 0;
+}
+
+/* What tile (i, j) proves of the ray's span [a, b] (the file's header):
+ * 0 no root there (*sign: h's sign on it, 0 not known), else 1 and *flags
+ * the SPAN_UP / SPAN_DOWN it proves. */
+static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, double b, int *flags, int *sign)
+{
+    *flags = 0, *sign = 0;
+    const tile_iv *t = &g->t[(size_t)j * g->n + i];
+    rl_interval X = coord_iv(c, 0, a, b), Z = coord_iv(c, 2, a, b);
+    const double *xw = g->xw + 2 * i, *zw = g->zw + 2 * j;
+    if (!(X.lo >= xw[0] && X.hi <= xw[1] && Z.lo >= zw[0] && Z.hi <= zw[1]))
+        return 1;  /* not the tile the walk thought: searched in full */
+    if (rl_iv_is_empty(t->F))
+        return 0;  /* f defined nowhere on T' */
+    rl_interval Y = coord_iv(c, 1, a, b);
+    if (Y.hi < t->F.lo || Y.lo > t->F.hi) {
+        *sign = Y.lo > t->F.hi ? 1 : -1;
+        return 0;
     }
-    tile ch[4];
-    int k = 0, s = g->depth - l - 1;  /* children's edges: every 2^s-th leaf edge */
-    for (int dj = 0; dj < 2; dj++)
-        for (int di = 0; di < 2; di++) {
-            int ci = 2 * t->i + di, cj = 2 * t->j + dj;
-            double lo[3] = {g->xs[ci << s], 0, g->zs[cj << s]};
-            double hi[3] = {g->xs[(ci + 1) << s], 0, g->zs[(cj + 1) << s]};
-            if (slab_span(c, lo, hi, g->h.axes, 2, &ch[k].a, &ch[k].b)) {
-                ch[k].i = ci, ch[k].j = cj;
-                k++;
+    if (!t->ok)
+        return 1;
+    rl_interval dx = rl_iv_sub(X, rl_iv_point(g->xc[i])), dz = rl_iv_sub(Z, rl_iv_point(g->zc[j]));
+    rl_interval f = rl_iv_add(t->fc, rl_iv_add(rl_iv_mul(t->fx, dx), rl_iv_mul(t->fz, dz)));
+    int s = sign_of(rl_iv_sub(Y, f));
+    if (s != 0) {
+        *sign = s;
+        return 0;
+    }
+    rl_interval d = rl_iv_sub(rl_iv_point(c->v[1]), rl_iv_add(rl_iv_mul_point(c->v[0], t->fx),
+                                                                rl_iv_mul_point(c->v[2], t->fz)));
+    *flags = d.lo > 0 ? SPAN_UP : d.hi < 0 ? SPAN_DOWN : 0;
+    return 1;
+}
+
+static int clampi(double x, int n)
+{
+    return !(x >= 0) ? 0 : x >= n ? n - 1 : (int)x;
+}
+
+/* The t where the ray leaves tile column i (edges e, q + v t): +inf when
+ * it runs along the axis. */
+static double exit_t(const double *e, int i, double q, double v)
+{
+    return v > 0 ? (e[i + 1] - q) / v : v < 0 ? (e[i] - q) / v : INFINITY;
+}
+
+static int sign_flags(int s)
+{
+    return s > 0 ? SPAN_POS : s < 0 ? SPAN_NEG : 0;
+}
+
+/* The DDA over [t, tb], spans into l; sign: h's sign at t (0: unknown). */
+static void walk(const height *g, const ray_ctx *c, double t, double tb, int sign, span_list *l)
+{
+    int n = g->n;
+    double x = c->q[0] + c->v[0] * t, z = c->q[2] + c->v[2] * t;
+    int i = clampi((x - g->h.lo[0]) / (g->h.hi[0] - g->h.lo[0]) * n, n);
+    int j = clampi((z - g->h.lo[2]) / (g->h.hi[2] - g->h.lo[2]) * n, n);
+    int si = c->v[0] > 0 ? 1 : c->v[0] < 0 ? -1 : 0, sj = c->v[2] > 0 ? 1 : c->v[2] < 0 ? -1 : 0;
+    for (;;) {
+        double tx = exit_t(g->xs, i, c->q[0], c->v[0]), tz = exit_t(g->zs, j, c->q[2], c->v[2]);
+        double te = fmin(fmin(tx, tz), tb);
+        if (te > t) {
+            if (l->n >= l->max) {
+                l->stop = t;
+                return;
             }
+            int fl, s;
+            if (tile_test(g, i, j, c, t, te, &fl, &s)) {
+                span_add_flags(l, t, te, fl | sign_flags(sign));
+                sign = 0;
+            } else {
+                sign = s;
+            }
+            t = te;
         }
-    sort_tiles(ch, k);
-    for (int m = 0; m < k; m++)
-        visit(g, c, l + 1, &ch[m], out);
+        if (!(t < tb))
+            return;
+        if (tx <= tz)
+            i += si;
+        else
+            j += sj;
+        if (i < 0 || i >= n || j < 0 || j >= n) {
+            /* rounding left the grid before tb: the rest as it is */
+            if (l->n >= l->max)
+                l->stop = t;
+            else
+                span_add_flags(l, t, tb, sign_flags(sign));
+            return;
+        }
+    }
 }
 
 void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l)
 {
-    tile root = {a0, b0, 0, 0};
-    visit(a, c, 0, &root, l);
+    const height *g = a;
+    if (rl_iv_is_empty(g->range))
+        return;  /* f defined nowhere in the box */
+    double ylo[3] = {0, g->range.lo, 0}, yhi[3] = {0, g->range.hi, 0}, ta = a0, tb = b0;
+    ray_ctx cc = *c;
+    cc.t0 = a0, cc.t1 = b0;
+    if (isfinite(g->range.lo) && isfinite(g->range.hi) && !slab_span(&cc, ylo, yhi, (const int[]){1}, 1, &ta, &tb))
+        return;  /* y stays above or below every value of f */
+    if (!(ta < tb)) {
+        span_add(l, ta, tb);  /* one point: no tile to walk, searched as it is */
+        return;
+    }
+    int sign = 0;
+    if (ta > a0) {
+        /* above or below every value of f before ta: that sign at ta */
+        rl_interval Y = ray_coord_iv(c, 1, a0, ta);
+        sign = Y.lo > g->range.hi ? 1 : Y.hi < g->range.lo ? -1 : 0;
+    }
+    walk(g, c, ta, tb, sign, l);
 }

@@ -2,7 +2,8 @@
  *
  * A structure is one malloc'd block that opens with accel_hdr; its arrays
  * follow in the same block, so free() of the block frees everything.
- *   span_add(l, a, b)        append [a, b] clipped to [l->t0, l->t1]; where
+ *   span_add(l, a, b)        span_add_flags(l, a, b, 0)
+ *   span_add_flags(l, a, b, f)  append [a, b] clipped to [l->t0, l->t1]; where
  *                            it overlaps the last span (the widening of
  *                            neighbouring cells) the two are cut at the
  *                            overlap's middle, so spans stay cell-sized
@@ -11,6 +12,9 @@
  *                            last span (cells sorted only up to their
  *                            widening) merges with the spans it reaches.
  *                            The list covers every span it was given.
+ *                            f (SPAN_*) stays with the span only where it
+ *                            still holds: a span cut keeps its monotony, a
+ *                            start moved loses its sign, a merge loses all.
  *   slab_span(c, lo, hi, dims, &a, &b)   the ray's t over the cell lo..hi
  *                            (dims coordinates of the ray's q and v), within
  *                            [c->t0, c->t1], widened outward by more than
@@ -18,7 +22,15 @@
  *                            ray cannot be in the cell
  *   accel_*_build(o, info)   the block, or NULL (not applicable, no memory)
  *   accel_*_spans(a, c, a0, b0, l)  the cells' spans the ray must still
- *                            search, given its span a0..b0 in the root cell
+ *                            search, given its span a0..b0 in the root cell;
+ *                            a traversal that can resume (height) stops when
+ *                            l is full and sets l->stop to where it stopped
+ *                            (the spans then cover [a0, l->stop]); the
+ *                            octree lets the last span take the rest
+ *   accel_leaf_solve_span(m, fn, s, ro, roots, max, st, carry)   the root
+ *                            solve of one kept span, with what the structure
+ *                            proved of it (s->flags) and the sign of h the
+ *                            span before left at its end (*carry, updated)
  */
 #ifndef ACCEL_IMPL_H
 #define ACCEL_IMPL_H
@@ -39,7 +51,25 @@ typedef struct span_list {
     rl_accel_span *s;
     int n, max;
     double t0, t1;     /* the query's span: nothing outside it is kept */
+    double stop;       /* < t1: a resumable traversal stopped there, full */
 } span_list;
+
+/* rl_accel_span.flags: facts about h on the span, each proven by a
+ * certified enclosure over a cell that holds the ray's whole span (RL_IV_*
+ * flags clear there, so h is continuous on it). */
+enum {
+    SPAN_UP = 1,     /* h' > 0 on the span: h strictly increasing */
+    SPAN_DOWN = 2,   /* h' < 0: strictly decreasing */
+    SPAN_POS = 4,    /* h(t0) > 0 */
+    SPAN_NEG = 8     /* h(t0) < 0 */
+};
+
+/* The certified sign of h at t (0: not known), handed from one span's
+ * solve to the next one's when they share that end. */
+typedef struct leaf_carry {
+    double t;
+    int sign;
+} leaf_carry;
 
 /* The ray as the traversals read it: coordinates by index. */
 typedef struct ray_ctx {
@@ -48,6 +78,7 @@ typedef struct ray_ctx {
 } ray_ctx;
 
 void span_add(span_list *l, double a, double b);
+void span_add_flags(span_list *l, double a, double b, int flags);
 bool slab_span(const ray_ctx *c, const double *lo, const double *hi, const int *axes, int dims, double *a,
                double *b);
 /* The interval of q + v [a, b] (outward rounded). */
@@ -57,6 +88,8 @@ rl_interval ray_coord_iv(const ray_ctx *c, int k, double a, double b);
  * where h is monotone there, else m->solve; stats added to *st. */
 int accel_leaf_solve(const rl_root_method *m, const rl_root_fn *fn, double a, double b, const rl_root_opts *ro,
                      rl_root *roots, int max, rl_root_stats *st);
+int accel_leaf_solve_span(const rl_root_method *m, const rl_root_fn *fn, const rl_accel_span *s,
+                          const rl_root_opts *ro, rl_root *roots, int max, rl_root_stats *st, leaf_carry *carry);
 
 void *accel_height_build(const rl_object *o, rl_accel_info *info);
 void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l);

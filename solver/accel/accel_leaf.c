@@ -30,24 +30,32 @@ static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
 
 /* The root in (a, b), where h(a) = ha and h(b) = hb differ in sign, by
  * regula falsi with the Illinois halving (superlinear, and it needs only
- * values: a value costs a quarter of a value with derivative). */
+ * values: a value costs a quarter of a value with derivative).  Only an
+ * estimate: the caller proves it or goes the careful way. */
 static double illinois(const rl_root_fn *fn, double a, double b, double ha, double hb, double eps,
                        rl_root_stats *st)
 {
-    int side = 0;
+    double prev = b, hprev = hb;
     for (int k = 0; k < 100 && fabs(b - a) > 0.25 * eps; k++) {
         double c = b - hb * (b - a) / (hb - ha);
         if (!(c > fmin(a, b) && c < fmax(a, b)))
             c = 0.5 * a + 0.5 * b;
         double hc = fn->h(fn->ctx, c);
         st->evals++;
-        if (hc == 0)
+        /* The secant through the last two estimates puts the root within
+         * |hc / slope| of c: when that is far below eps, c is close enough
+         * for the proof, which decides (one end of the bracket may stay
+         * far behind: waiting for the bracket to close costs a dozen
+         * values more). */
+        if (hc == 0 || fabs(hc * (c - prev)) <= 0.0625 * eps * fabs(hc - hprev))
             return c;
+        prev = c, hprev = hc;
         if ((hc > 0) != (hb > 0)) {
             a = b, ha = hb;
-            side = 0;
-        } else if (++side > 1) {
-            ha *= 0.5;  /* the same end kept twice: halve its weight */
+        } else {
+            /* the same end kept: shrink its weight (Anderson-Bjorck) */
+            double w = 1 - hc / hb;
+            ha *= w > 0 ? w : 0.5;
         }
         b = c, hb = hc;
     }
@@ -70,6 +78,61 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
     double m = 0.5 * lo + 0.5 * hi;
     r->t = m, r->err = fmax(m - lo, hi - m), r->flags = RL_ROOT_CERTIFIED;
     return 1;
+}
+
+/* A span the structure proved monotone (sd: the sign of h'), sa the sign
+ * of h at a when known (0: not yet).  h moving away from 0 from a certain
+ * sign keeps it to b: no root, and b's sign is known without an
+ * evaluation.  Moving towards 0, there is a root iff h(b) has the other
+ * sign: the values in doubles guess which; a root is then found and proven
+ * (point enclosures of strictly opposite signs at t -+ eps/2, unique by
+ * the monotony), no root is proven by the point enclosure at b.
+ * 1: one certified root in *r; 0: none; -1: undecided here.  *sb: the
+ * certified sign at b (0: not known). */
+static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double eps, rl_root *r,
+                         rl_root_stats *st, int *sb)
+{
+    *sb = 0;
+    if (sa == 0)
+        sa = sign_of(at(fn, a, st));
+    if (sa == 0)
+        return -1;
+    if (sa == sd) {
+        *sb = sa;
+        return 0;
+    }
+    double fa = fn->h(fn->ctx, a), fb = fn->h(fn->ctx, b);
+    st->evals += 2;
+    if ((fa > 0) == (sa > 0) && fb != 0 && (fb > 0) != (sa > 0)) {
+        double t = illinois(fn, a, b, fa, fb, eps, st);
+        double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
+        if (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa)
+            return -1;
+        double m = 0.5 * lo + 0.5 * hi;
+        r->t = m, r->err = fmax(m - lo, hi - m), r->flags = RL_ROOT_CERTIFIED;
+        *sb = -sa;  /* past its one root h keeps the sign it has at hi */
+        return 1;
+    }
+    int s = sign_of(at(fn, b, st));
+    if (s == sa)
+        *sb = s;
+    return s == sa ? 0 : -1;  /* the doubles missed a root, or h(b) ~ 0: the careful way */
+}
+
+int accel_leaf_solve_span(const rl_root_method *m, const rl_root_fn *fn, const rl_accel_span *s,
+                          const rl_root_opts *ro, rl_root *roots, int max, rl_root_stats *st, leaf_carry *carry)
+{
+    int sa = s->flags & SPAN_POS ? 1 : s->flags & SPAN_NEG ? -1 : carry->t == s->t0 ? carry->sign : 0;
+    int sd = s->flags & SPAN_UP ? 1 : s->flags & SPAN_DOWN ? -1 : 0;
+    carry->t = s->t1, carry->sign = 0;
+    if (sd != 0 && max > 0 && fn->h) {
+        double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
+        int k = monotone_span(fn, s->t0, s->t1, sa, sd, eps, &roots[0], st, &carry->sign);
+        if (k >= 0)
+            return k;
+        carry->sign = 0;
+    }
+    return accel_leaf_solve(m, fn, s->t0, s->t1, ro, roots, max, st);
 }
 
 int accel_leaf_solve(const rl_root_method *m, const rl_root_fn *fn, double a, double b, const rl_root_opts *ro,

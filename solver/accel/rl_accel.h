@@ -39,6 +39,7 @@
 
 typedef struct rl_accel_span {
     double t0, t1;
+    int flags;  /* what the structure proved of h there (accel_impl.h); 0: nothing */
 } rl_accel_span;
 
 typedef struct rl_accel_info {
