@@ -3,7 +3,8 @@
  * Named tables: parse errors with their columns; values and hand-derived
  * gradients of the book's Example 1.7 surface and a few more; folding; the
  * POV-Ray printer.  Seeded properties: interval value and gradient enclose
- * sampled point values, and the POV-Ray text evaluates back to the same
+ * sampled point values, the error bound of a point value encloses the
+ * long double value, and the POV-Ray text evaluates back to the same
  * function.  The seed comes from RAYLAB_SEED when set and is printed.
  */
 #include <setjmp.h>
@@ -376,6 +377,69 @@ static void test_print_pov(void **st)
     rl_expr_free(e);
 }
 
+/* ---- point values with a certified error bound ---- */
+typedef long double (*ld_fn)(long double x, long double z);
+static long double ld_book(long double x, long double z)
+{
+    return expl(-0.02L * (x * x + z * z)) * cosl(x) * cosl(0.5L * z);
+}
+static long double ld_pole(long double x, long double z) { return sqrtl(x * x + z * z + 1) - 1 / (x + 11); }
+static long double ld_logs(long double x, long double z) { return logl(x * x + 1) * sinl(3 * z) + atanl(x * z); }
+static long double ld_kinks(long double x, long double z)
+{
+    long double m = x < z ? x : z, M = x > 2 ? x : 2;
+    return fabsl(x - z) + m * m * m - 1 / (M * M);
+}
+static long double ld_steep(long double x, long double z) { return 1e6L * x * x * x * x * x - 3e-7L * z * z; }
+
+/* For random points and input errors: |v - f(x')| <= err for exact inputs
+ * x' within the errors (the reference in long double, 11 bits more), the
+ * bound within a few hundred ulps when the inputs are exact, and INFINITY
+ * for the functions it does not cover. */
+static void test_error_bound_encloses(void **st)
+{
+    (void)st;
+    static const struct { const char *text; ld_fn f; } cases[] = {
+        {"exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", ld_book},
+        {"sqrt(x^2 + z^2 + 1) - 1/(x + 11)", ld_pole},
+        {"log(x^2 + 1) * sin(3*z) + atan(x*z)", ld_logs},
+        {"abs(x - z) + min(x, z)^3 - max(x, 2)^-2", ld_kinks},
+        {"1e6*x^5 - 3e-7*z^2", ld_steep},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        rl_expr *e = parse_ok(cases[c].text, &ENV_XZ);
+        for (int k = 0; k < 4000; k++) {
+            double v[2] = {test_range(-10, 10), test_range(-10, 10)}, ve[2] = {0, 0}, err;
+            if (k % 2)
+                ve[0] = fabs(v[0]) * test_log_range(1e-17, 1e-9), ve[1] = fabs(v[1]) * test_log_range(1e-17, 1e-9);
+            double y = rl_expr_eval_err(e, v, ve, &err);
+            if (!(err < INFINITY))
+                continue;  /* no bound claimed (e.g. an argument near a pole) */
+            for (int s = 0; s < 3; s++) {
+                long double dx = s == 0 ? 0 : (s == 1 ? 1 : -1) * (long double)ve[0];
+                long double dz = s == 0 ? 0 : (s == 1 ? -1 : 1) * (long double)ve[1];
+                long double ref = cases[c].f(v[0] + dx, v[1] + dz);
+                long double slack = 1e-18L * fabsl(ref);
+                if (!(fabsl((long double)y - ref) <= (long double)err + slack))
+                    fail_msg("%s at (%.17g, %.17g) +- (%.3g, %.3g): %.17g +- %.3g misses %.20Lg (seed %llu)",
+                             cases[c].text, v[0], v[1], ve[0], ve[1], y, err, ref, (unsigned long long)seed);
+            }
+            if (k % 2 == 0 && c != 4 && !(err <= 1e-13 * (1 + fabs(y))))
+                fail_msg("%s at (%.17g, %.17g): bound %.3g is loose", cases[c].text, v[0], v[1], err);
+        }
+        rl_expr_free(e);
+    }
+    double v[2] = {0.3, 0.2}, err;
+    rl_expr *t = parse_ok("tan(x) + z", &ENV_XZ);
+    rl_expr_eval_err(t, v, NULL, &err);
+    assert_true(err == INFINITY);
+    rl_expr_free(t);
+    rl_expr *p = parse_ok("1/(x - 0.3)", &ENV_XZ);
+    rl_expr_eval_err(p, v, NULL, &err);
+    assert_true(err == INFINITY);  /* at the pole */
+    rl_expr_free(p);
+}
+
 int main(void)
 {
     seed = test_seed_or("test_expr", 20240611ull);
@@ -386,6 +450,7 @@ int main(void)
         cmocka_unit_test(test_precedence),
         cmocka_unit_test(test_folding),
         cmocka_unit_test(test_interval_encloses),
+        cmocka_unit_test(test_error_bound_encloses),
         cmocka_unit_test(test_print_pov),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

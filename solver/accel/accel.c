@@ -77,10 +77,10 @@ bool rl_accel_info_of(const rl_object *o, rl_accel_info *info)
 
 void span_add(span_list *l, double a, double b)
 {
-    span_add_flags(l, a, b, 0);
+    span_add_flags(l, a, b, 0, 0);
 }
 
-void span_add_flags(span_list *l, double a, double b, int flags)
+void span_add_flags(span_list *l, double a, double b, int flags, double slope)
 {
     int sign = SPAN_POS | SPAN_NEG;
     if (a < l->t0)
@@ -124,6 +124,7 @@ void span_add_flags(span_list *l, double a, double b, int flags)
     if (l->n < l->max) {
         l->s[l->n].t0 = a;
         l->s[l->n].flags = flags;
+        l->s[l->n].slope = slope;
         l->s[l->n++].t1 = b;
     } else {
         last->t1 = l->t1;  /* full: the last span takes the rest, which is safe */

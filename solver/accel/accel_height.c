@@ -146,10 +146,11 @@ static int sign_of(rl_interval h)
 
 /* What tile (i, j) proves of the ray's span [a, b] (the file's header):
  * 0 no root there (*sign: h's sign on it, 0 not known), else 1 and *flags
- * the SPAN_UP / SPAN_DOWN it proves. */
-static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, double b, int *flags, int *sign)
+ * the SPAN_UP / SPAN_DOWN it proves, with |h'| >= *slope. */
+static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, double b, int *flags, int *sign,
+                     double *slope)
 {
-    *flags = 0, *sign = 0;
+    *flags = 0, *sign = 0, *slope = 0;
     const tile_iv *t = &g->t[(size_t)j * g->n + i];
     rl_interval X = coord_iv(c, 0, a, b), Z = coord_iv(c, 2, a, b);
     const double *xw = g->xw + 2 * i, *zw = g->zw + 2 * j;
@@ -174,6 +175,7 @@ static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, 
     rl_interval d = rl_iv_sub(rl_iv_point(c->v[1]), rl_iv_add(rl_iv_mul_point(c->v[0], t->fx),
                                                                 rl_iv_mul_point(c->v[2], t->fz)));
     *flags = d.lo > 0 ? SPAN_UP : d.hi < 0 ? SPAN_DOWN : 0;
+    *slope = d.lo > 0 ? d.lo : d.hi < 0 ? -d.hi : 0;
     return 1;
 }
 
@@ -211,8 +213,9 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
                 return;
             }
             int fl, s;
-            if (tile_test(g, i, j, c, t, te, &fl, &s)) {
-                span_add_flags(l, t, te, fl | sign_flags(sign));
+            double slope;
+            if (tile_test(g, i, j, c, t, te, &fl, &s, &slope)) {
+                span_add_flags(l, t, te, fl | sign_flags(sign), slope);
                 sign = 0;
             } else {
                 sign = s;
@@ -230,7 +233,7 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
             if (l->n >= l->max)
                 l->stop = t;
             else
-                span_add_flags(l, t, tb, sign_flags(sign));
+                span_add_flags(l, t, tb, sign_flags(sign), 0);
             return;
         }
     }

@@ -2,8 +2,8 @@
  *
  * A structure is one malloc'd block that opens with accel_hdr; its arrays
  * follow in the same block, so free() of the block frees everything.
- *   span_add(l, a, b)        span_add_flags(l, a, b, 0)
- *   span_add_flags(l, a, b, f)  append [a, b] clipped to [l->t0, l->t1]; where
+ *   span_add(l, a, b)        span_add_flags(l, a, b, 0, 0)
+ *   span_add_flags(l, a, b, f, slope)  append [a, b] clipped to [l->t0, l->t1]; where
  *                            it overlaps the last span (the widening of
  *                            neighbouring cells) the two are cut at the
  *                            overlap's middle, so spans stay cell-sized
@@ -12,9 +12,10 @@
  *                            last span (cells sorted only up to their
  *                            widening) merges with the spans it reaches.
  *                            The list covers every span it was given.
- *                            f (SPAN_*) stays with the span only where it
- *                            still holds: a span cut keeps its monotony, a
- *                            start moved loses its sign, a merge loses all.
+ *                            f (SPAN_*, and the slope of a monotone span)
+ *                            stays with the span only where it still
+ *                            holds: a span cut keeps its monotony, a start
+ *                            moved loses its sign, a merge loses all.
  *   slab_span(c, lo, hi, dims, &a, &b)   the ray's t over the cell lo..hi
  *                            (dims coordinates of the ray's q and v), within
  *                            [c->t0, c->t1], widened outward by more than
@@ -78,7 +79,7 @@ typedef struct ray_ctx {
 } ray_ctx;
 
 void span_add(span_list *l, double a, double b);
-void span_add_flags(span_list *l, double a, double b, int flags);
+void span_add_flags(span_list *l, double a, double b, int flags, double slope);
 bool slab_span(const ray_ctx *c, const double *lo, const double *hi, const int *axes, int dims, double *a,
                double *b);
 /* The interval of q + v [a, b] (outward rounded). */

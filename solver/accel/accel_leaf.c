@@ -22,9 +22,18 @@ static int sign_of(rl_interval h)
     return h.lo > 0 ? 1 : h.hi < 0 ? -1 : 0;
 }
 
+/* A point enclosure of h(t): the value with its error bound when the
+ * callbacks give one, else the interval evaluation at the point. */
 static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
 {
     st->iv_evals++;
+    if (fn->h_err) {
+        double e, v = fn->h_err(fn->ctx, t, &e);
+        if (e < INFINITY) {
+            rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
+            return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
+        }
+    }
     return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
 }
 
@@ -80,17 +89,37 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
     return 1;
 }
 
+/* The signs at lo <= t <= hi from one point enclosure H at t, where
+ * g = sd h grows at least as fast as slope > 0 (so by the mean-value
+ * theorem g(hi) >= g(t) + slope (hi - t), g(lo) <= g(t) - slope (t - lo)):
+ * true when those bounds, in outward-rounded intervals, are of strictly
+ * opposite signs, so that the one root of the monotone span is in
+ * [lo, hi].  Saves one of the two point enclosures of the plain proof. */
+static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, int sd, double slope,
+                        rl_root_stats *st)
+{
+    if (!(slope > 0))
+        return false;
+    rl_interval g = at(fn, t, st);
+    if (sd < 0)
+        g = rl_iv_neg(g);
+    rl_interval up = rl_iv_mul_point(slope, rl_iv_sub(rl_iv_point(hi), rl_iv_point(t)));
+    rl_interval dn = rl_iv_mul_point(slope, rl_iv_sub(rl_iv_point(t), rl_iv_point(lo)));
+    return rl_iv_add(g, up).lo > 0 && rl_iv_sub(g, dn).hi < 0;
+}
+
 /* A span the structure proved monotone (sd: the sign of h'), sa the sign
  * of h at a when known (0: not yet).  h moving away from 0 from a certain
  * sign keeps it to b: no root, and b's sign is known without an
  * evaluation.  Moving towards 0, there is a root iff h(b) has the other
  * sign: the values in doubles guess which; a root is then found and proven
- * (point enclosures of strictly opposite signs at t -+ eps/2, unique by
- * the monotony), no root is proven by the point enclosure at b.
+ * (strictly opposite signs at t -+ eps/2, from the slope or from two point
+ * enclosures; unique by the monotony), no root is proven by the point
+ * enclosure at b.
  * 1: one certified root in *r; 0: none; -1: undecided here.  *sb: the
  * certified sign at b (0: not known). */
-static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double eps, rl_root *r,
-                         rl_root_stats *st, int *sb)
+static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double eps,
+                         rl_root *r, rl_root_stats *st, int *sb)
 {
     *sb = 0;
     if (sa == 0)
@@ -106,7 +135,8 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
     if ((fa > 0) == (sa > 0) && fb != 0 && (fb > 0) != (sa > 0)) {
         double t = illinois(fn, a, b, fa, fb, eps, st);
         double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
-        if (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa)
+        if (!slope_proof(fn, t, lo, hi, sd, slope, st) &&
+            (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa))
             return -1;
         double m = 0.5 * lo + 0.5 * hi;
         r->t = m, r->err = fmax(m - lo, hi - m), r->flags = RL_ROOT_CERTIFIED;
@@ -127,7 +157,7 @@ int accel_leaf_solve_span(const rl_root_method *m, const rl_root_fn *fn, const r
     carry->t = s->t1, carry->sign = 0;
     if (sd != 0 && max > 0 && fn->h) {
         double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
-        int k = monotone_span(fn, s->t0, s->t1, sa, sd, eps, &roots[0], st, &carry->sign);
+        int k = monotone_span(fn, s->t0, s->t1, sa, sd, s->slope, eps, &roots[0], st, &carry->sign);
         if (k >= 0)
             return k;
         carry->sign = 0;

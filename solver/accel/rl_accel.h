@@ -39,7 +39,8 @@
 
 typedef struct rl_accel_span {
     double t0, t1;
-    int flags;  /* what the structure proved of h there (accel_impl.h); 0: nothing */
+    int flags;     /* what the structure proved of h there (accel_impl.h); 0: nothing */
+    double slope;  /* monotone (flags): |h'| >= slope > 0 on the span */
 } rl_accel_span;
 
 typedef struct rl_accel_info {

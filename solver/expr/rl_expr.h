@@ -35,6 +35,14 @@
  *                                        defined, but f may have a pole, a
  *                                        domain edge or a jump in the box, so
  *                                        a sign change there proves no root
+ *   rl_expr_eval_err(e, vars, var_err, &err)   value at vars, and *err a
+ *                                        certified bound on its distance
+ *                                        from f at any point within
+ *                                        var_err[i] of vars[i] (var_err may
+ *                                        be NULL: exact); INFINITY where it
+ *                                        cannot bound it (some functions, a
+ *                                        pole or domain edge within the
+ *                                        error): ask rl_expr_eval_iv then
  *   rl_expr_eval_iv2(e, vars, grad, hess)  the same with the Hessian's
  *                                        enclosure, hess[i * nvars + j] =
  *                                        d2f/dvar_i dvar_j over the box
@@ -82,6 +90,7 @@ double rl_expr_eval(const rl_expr *e, const double *vars);
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
 rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags);
+double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err);
 rl_interval rl_expr_eval_iv2(const rl_expr *e, const rl_interval *vars, rl_interval *grad, rl_interval *hess);
 size_t rl_expr_print_pov(const rl_expr *e, const char *const *names, char *buf, size_t n);
 

@@ -50,6 +50,9 @@ typedef struct rl_root_fn {
      * (nonzero: h may be discontinuous or unbounded on t, so a sign change
      * proves nothing).  NULL: every box counts as continuous. */
     rl_interval (*hiv_flags)(void *ctx, rl_interval t, rl_interval *dh, int *flags);
+    /* Optional: h(t) in doubles and *err, a certified bound on its error
+     * (INFINITY: none; then hiv at the point).  A cheaper point enclosure. */
+    double (*h_err)(void *ctx, double t, double *err);
 } rl_root_fn;
 
 enum { RL_STOP_DELTA = 1, RL_STOP_RESIDUAL = 2 };   /* opts.stop bits: any set bit that holds stops */

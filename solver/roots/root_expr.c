@@ -2,6 +2,9 @@
  * (rl_root.h, rl_expr_ray). */
 #include "rl_root.h"
 
+#include <float.h>
+#include <math.h>
+
 static void point(const rl_expr_ray *c, double t, double v[3])
 {
     rl_vec3 p = rl_v3_at(c->r.q, c->r.v, t);
@@ -89,8 +92,36 @@ rl_interval rl_expr_ray_iv(const rl_expr_ray *c, rl_interval t, int *flags)
     return h_iv_impl(c, t, NULL, flags);
 }
 
+/* q + v t in doubles and a bound on its rounding: two roundings, at most
+ * 2.01 u (|q| + |v t|) together (u = 2^-53). */
+static double coord_err(double q, double v, double t, double *err)
+{
+    double p = v * t;
+    *err = 2 * DBL_EPSILON * (fabs(q) + fabs(p)) + 1e-300;
+    return q + p;
+}
+
+static double h_err(void *ctx, double t, double *err)
+{
+    const rl_expr_ray *c = ctx;
+    rl_vec3 q = c->r.q, V = c->r.v;
+    double v[3], e[3], ey, ef;
+    v[0] = coord_err(q.x, V.x, t, &e[0]);
+    double y = coord_err(q.y, V.y, t, &ey);
+    if (c->is_explicit) {
+        v[1] = coord_err(q.z, V.z, t, &e[1]);
+        double f = rl_expr_eval_err(c->f, v, e, &ef);
+        double h = y - f;
+        *err = ef < INFINITY ? (1 + 0x1p-40) * (ey + ef) + DBL_EPSILON * fabs(h) : INFINITY;
+        return h;
+    }
+    v[1] = y, e[1] = ey;
+    v[2] = coord_err(q.z, V.z, t, &e[2]);
+    return rl_expr_eval_err(c->f, v, e, err);
+}
+
 rl_root_fn rl_expr_ray_fn(const rl_expr_ray *c)
 {
-    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c, h_iv_flags};
+    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c, h_iv_flags, h_err};
     return fn;
 }
