@@ -320,7 +320,7 @@ static int join_shared(const rl_root_method *m, const rl_root_fn *fn, const rl_r
 
 /* The spans a first-hit query asks the resumable traversal (height) for
  * at once: it mostly ends in the first few, and the rest is not walked. */
-#define FIRST_CHUNK 16
+#define FIRST_CHUNK 2
 
 int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, const rl_root_method *m,
                         const rl_root_fn *fn, double t0, double t1, const rl_root_opts *ro, rl_root *roots,

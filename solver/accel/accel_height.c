@@ -29,8 +29,10 @@
  *   enclosure is the sign of h at b, handed to the span after (SPAN_POS or
  *   SPAN_NEG);
  *   h'(S) lies in Vy - FX Vx - FZ Vz: when that excludes 0, h is strictly
- *   monotone and continuous on S (SPAN_UP, SPAN_DOWN), at most one root,
- *   which accel_leaf.c decides from certified signs without evaluating the
+ *   monotone and continuous on S (SPAN_UP, SPAN_DOWN), at most one root;
+ *   moving away from 0 from a sign proven at a (the span before ended
+ *   with it) it has none and keeps that sign to b; else accel_leaf.c
+ *   decides it from certified point signs without evaluating the
  *   expression over S.
  * Where a tile's flags are set nothing is dropped or flagged; an empty F
  * (f defined nowhere on T') drops the span, as the interval solver drops
@@ -44,7 +46,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEPTH 6
+#define DEPTH 5
 
 typedef struct tile_iv {
     rl_interval F, fc, fx, fz;
@@ -144,11 +146,54 @@ static int sign_of(rl_interval h)
     return h.lo > 0 ? 1 : h.hi < 0 ? -1 : 0;
 }
 
-/* What tile (i, j) proves of the ray's span [a, b] (the file's header):
- * 0 no root there (*sign: h's sign on it, 0 not known), else 1 and *flags
- * the SPAN_UP / SPAN_DOWN it proves, with |h'| >= *slope. */
-static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, double b, int *flags, int *sign,
-                     double *slope)
+/* Sums of products of the tiles' finite enclosures, in doubles and then
+ * widened: each product and each sum rounds by at most u = 2^-53 of a
+ * magnitude below S, the sum of the terms' magnitudes, so 8 u S covers
+ * the three or four of them (16 u S below, where the differences x - xc
+ * round too); 1e-300 an underflow.  A few operations where the interval
+ * arithmetic takes a few dozen each, on every tile the range keeps. */
+static double min2(double a, double b) { return a < b ? a : b; }
+static double max2(double a, double b) { return a > b ? a : b; }
+static double mag2(double a, double b) { return max2(fabs(a), fabs(b)); }
+
+/* h' = vy - vx f_x - vz f_z over the tile. */
+static rl_interval slope_iv(const double *v, const tile_iv *t)
+{
+    double a0 = v[0] * t->fx.lo, a1 = v[0] * t->fx.hi, b0 = v[2] * t->fz.lo, b1 = v[2] * t->fz.hi;
+    double S = fabs(v[1]) + mag2(a0, a1) + mag2(b0, b1), e = 4 * DBL_EPSILON * S + 1e-300;
+    if (!(S < INFINITY))
+        return rl_iv(-INFINITY, INFINITY);
+    return rl_iv(v[1] - max2(a0, a1) - max2(b0, b1) - e, v[1] - min2(a0, a1) - min2(b0, b1) + e);
+}
+
+/* The products' bounds of F [d0, d1]. */
+static void prod(rl_interval F, double d0, double d1, double *lo, double *hi)
+{
+    double p0 = F.lo * d0, p1 = F.lo * d1, p2 = F.hi * d0, p3 = F.hi * d1;
+    *lo = min2(min2(p0, p1), min2(p2, p3)), *hi = max2(max2(p0, p1), max2(p2, p3));
+}
+
+/* Y - fc - FX (X - xc) - FZ (Z - zc): h over the span by the mean value. */
+static rl_interval mean_value_iv(const tile_iv *t, rl_interval X, rl_interval Z, rl_interval Y, double xc, double zc)
+{
+    double pl, ph, ql, qh;
+    prod(t->fx, X.lo - xc, X.hi - xc, &pl, &ph);
+    prod(t->fz, Z.lo - zc, Z.hi - zc, &ql, &qh);
+    double S = mag2(Y.lo, Y.hi) + mag2(t->fc.lo, t->fc.hi) + mag2(pl, ph) + mag2(ql, qh);
+    double e = 8 * DBL_EPSILON * S + 1e-300;
+    if (!(S < INFINITY))
+        return rl_iv(-INFINITY, INFINITY);
+    return rl_iv(Y.lo - t->fc.hi - ph - qh - e, Y.hi - t->fc.lo - pl - ql + e);
+}
+
+/* What tile (i, j) proves of the ray's span [a, b] (the file's header),
+ * sa the sign of h at a when known (0: not): 0 no root there (*sign: h's
+ * sign on it, 0 not known), else 1 and *flags the SPAN_UP / SPAN_DOWN it
+ * proves, with |h'| >= *slope.  The cheap tests first: the range, then the
+ * monotony (from a known sign at a, h moving away from 0 keeps it to b),
+ * the mean-value form last. */
+static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, double b, int sa, int *flags,
+                     int *sign, double *slope)
 {
     *flags = 0, *sign = 0, *slope = 0;
     const tile_iv *t = &g->t[(size_t)j * g->n + i];
@@ -165,17 +210,19 @@ static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, 
     }
     if (!t->ok)
         return 1;
-    rl_interval dx = rl_iv_sub(X, rl_iv_point(g->xc[i])), dz = rl_iv_sub(Z, rl_iv_point(g->zc[j]));
-    rl_interval f = rl_iv_add(t->fc, rl_iv_add(rl_iv_mul(t->fx, dx), rl_iv_mul(t->fz, dz)));
-    int s = sign_of(rl_iv_sub(Y, f));
+    rl_interval d = slope_iv(c->v, t);
+    int sd = sign_of(d);
+    if (sd != 0 && sd == sa) {
+        *sign = sa;
+        return 0;
+    }
+    int s = sign_of(mean_value_iv(t, X, Z, Y, g->xc[i], g->zc[j]));
     if (s != 0) {
         *sign = s;
         return 0;
     }
-    rl_interval d = rl_iv_sub(rl_iv_point(c->v[1]), rl_iv_add(rl_iv_mul_point(c->v[0], t->fx),
-                                                                rl_iv_mul_point(c->v[2], t->fz)));
-    *flags = d.lo > 0 ? SPAN_UP : d.hi < 0 ? SPAN_DOWN : 0;
-    *slope = d.lo > 0 ? d.lo : d.hi < 0 ? -d.hi : 0;
+    *flags = sd > 0 ? SPAN_UP : sd < 0 ? SPAN_DOWN : 0;
+    *slope = sd > 0 ? d.lo : sd < 0 ? -d.hi : 0;
     return 1;
 }
 
@@ -206,7 +253,7 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
     int si = c->v[0] > 0 ? 1 : c->v[0] < 0 ? -1 : 0, sj = c->v[2] > 0 ? 1 : c->v[2] < 0 ? -1 : 0;
     for (;;) {
         double tx = exit_t(g->xs, i, c->q[0], c->v[0]), tz = exit_t(g->zs, j, c->q[2], c->v[2]);
-        double te = fmin(fmin(tx, tz), tb);
+        double te = min2(min2(tx, tz), tb);
         if (te > t) {
             if (l->n >= l->max) {
                 l->stop = t;
@@ -214,7 +261,7 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
             }
             int fl, s;
             double slope;
-            if (tile_test(g, i, j, c, t, te, &fl, &s, &slope)) {
+            if (tile_test(g, i, j, c, t, te, sign, &fl, &s, &slope)) {
                 span_add_flags(l, t, te, fl | sign_flags(sign), slope);
                 sign = 0;
             } else {

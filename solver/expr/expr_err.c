@@ -38,7 +38,7 @@ static ve powi_err(ve a, int n)
     double r = n == 2 ? a.v * a.v : n == 3 ? a.v * a.v * a.v : n == -1 ? 1 / a.v : n == -2 ? 1 / (a.v * a.v) : pow(a.v, n);
     double m = fabs(a.v) - a.e, M = fabs(a.v) + a.e, d;
     if (n > 0) {
-        d = n * pow(M, n - 1);
+        d = n == 2 ? 2 * M : n == 3 ? 3 * M * M : n * pow(M, n - 1);
     } else {
         if (!(a.e < 0.5 * fabs(a.v)))
             return fail();  /* near the pole at 0 */
