@@ -63,9 +63,12 @@ static void fill(const rl_object *o, const rl_expr_ray *c, const rl_root *root, 
             st->unresolved++;
         return;
     }
-    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, root->t), N = normal_at(o, p, NULL);
+    /* The residual comes with the gradient: the same operations on the
+     * same point as rl_expr_ray_h(c, root->t), bit for bit, at no cost. */
+    double f;
+    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, root->t), N = normal_at(o, p, &f);
     rl_hit_fill(h, c->r, root->t, root->err, N);
-    h->residual = fabs(rl_expr_ray_h(c, root->t));
+    h->residual = fabs(f);
     if (root->flags & RL_ROOT_CERTIFIED)
         h->flags |= RL_HIT_CERTIFIED;
     if (root->flags & RL_ROOT_MULTIPLE)
