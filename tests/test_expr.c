@@ -434,6 +434,10 @@ static void test_error_bound_encloses(void **st)
     rl_expr_eval_err(t, v, NULL, &err);
     assert_true(err == INFINITY);
     rl_expr_free(t);
+    rl_expr *w = parse_ok("atan2(z, x) + x^z + exp(x)", &ENV_XZ);  /* two-argument functions it skips */
+    rl_expr_eval_err(w, v, NULL, &err);
+    assert_true(err == INFINITY);
+    rl_expr_free(w);
     rl_expr *p = parse_ok("1/(x - 0.3)", &ENV_XZ);
     rl_expr_eval_err(p, v, NULL, &err);
     assert_true(err == INFINITY);  /* at the pole */
