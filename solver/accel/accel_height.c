@@ -12,32 +12,48 @@
  * A ray walks the tiles its (x, z) footprint crosses, front to back, from
  * its entry to the slab of y where that hull lies: a 2D DDA that cuts its
  * t into consecutive spans, each the ray's t in one tile as computed in
- * doubles.  The walk's own rounding (a tile picked one off near an edge, a
- * crossing a few ulps wrong) can make no span lose a root, because what is
- * decided of a span S = [a, b] rests on no part of the walk: it is proven
- * afresh from the outward-rounded enclosures X, Y, Z of the ray's x, y, z
- * over S (coord_iv), and only when X and Z lie inside the tile's T'
- * (else S is kept, undecided, for the leaf solve's full evaluation).  The
- * spans are consecutive and cover [a0, b0] (each begins where the one
- * before ended), so every t is in a span that is either kept or proven
- * root-free.  Then for every t in S the point (x(t), z(t)) is in T', where:
- *   f(x, z) is in F, and by the mean-value theorem on the convex T'
- *   (the derivative enclosures hold the one-sided derivatives of abs, min,
- *   max too, rl_expr.h) in fc + FX (x - xc) + FZ (z - zc);  so
- *   h(S) lies in Y - F and in Y - fc - FX (X - xc) - FZ (Z - zc): when
- *   either excludes 0, S holds no root and is dropped, and the sign of that
- *   enclosure is the sign of h at b, handed to the span after (SPAN_POS or
- *   SPAN_NEG);
- *   h'(S) lies in Vy - FX Vx - FZ Vz: when that excludes 0, h is strictly
- *   monotone and continuous on S (SPAN_UP, SPAN_DOWN), at most one root;
- *   moving away from 0 from a sign proven at a (the span before ended
- *   with it) it has none and keeps that sign to b; else accel_leaf.c
- *   decides it from certified point signs without evaluating the
- *   expression over S.
- * Where a tile's flags are set nothing is dropped or flagged; an empty F
- * (f defined nowhere on T') drops the span, as the interval solver drops
- * boxes where h is undefined.  The part of [a0, b0] outside the y slab is
- * dropped by slab_span's widened arithmetic, as before.
+ * doubles.  For each span S = [a, b], in this order: the range test (Y
+ * against F), the monotony (h' against 0), the mean-value form; the first
+ * that decides ends the test.
+ *
+ * Why no root is lost.
+ *   Cover: the spans of a walk are consecutive (each begins at the double
+ *   where the one before ended) from the slab's entry to its exit, or to
+ *   l->stop when the list is full, where the next call begins; the part of
+ *   [a0, b0] outside the y slab is where the ray's y (slab_span's widened
+ *   arithmetic, as for any cell) misses every value f takes.  So every t
+ *   is in a span that is kept or that one of the tests below drops.
+ *   Tests rest on nothing the walk computed: the walk's rounding (a tile
+ *   picked one off near an edge, a crossing a few ulps off) only decides
+ *   which tile is asked.  A span is decided only after the outward-rounded
+ *   enclosures X, Z of the ray's x, z over S (coord_iv) are proven inside
+ *   that tile's T' (else S is kept, undecided, for the leaf solve's full
+ *   evaluation).  Then for every t in S the point (x(t), z(t)) is in T':
+ *   f(x, z) is in F, and by the mean-value theorem on the convex T' (f
+ *   continuous there, no RL_IV_* flag; the derivative enclosures hold the
+ *   one-sided derivatives of abs, min, max, rl_expr.h, which is what the
+ *   theorem needs of a Lipschitz f along a segment) in
+ *   fc + FX (x - xc) + FZ (z - zc).  So h(S) lies in Y - F and in
+ *   Y - fc - FX (X - xc) - FZ (Z - zc) (rounded outward, mean_value_iv):
+ *   when either excludes 0, S holds no root and is dropped, and the sign
+ *   of that enclosure is the sign of h on all of the closed S, at b too:
+ *   it is handed to the span after (SPAN_POS or SPAN_NEG), which begins at
+ *   b.  And h'(S) lies in Vy - FX Vx - FZ Vz (slope_iv): when that
+ *   excludes 0, h is strictly monotone on S (SPAN_UP, SPAN_DOWN, with the
+ *   lower bound slope of |h'|): moving away from 0 from a sign proven at a
+ *   it has none and keeps that sign to b (dropped); else it is kept with
+ *   those facts for accel_leaf.c, which proves its one root or its none
+ *   from point enclosures.  Where a tile's flags are set nothing is
+ *   dropped or flagged; an empty F (f defined nowhere on T') drops the
+ *   span, as the interval solver drops boxes where h is undefined.
+ *   What it rests on: the inclusion property of rl_expr_eval_iv (libm
+ *   within the two ulps interval.c allows it), the error analyses of
+ *   coord_iv and of the sums of products (written beside them), and
+ *   flags clear meaning continuous, as the interval solver already takes
+ *   it.  A point x(t) outside the box by the rounding of its slab (a ray
+ *   from 2^40 tile sizes away) may fall outside every T': there the y slab
+ *   says nothing, but such a root lies outside the object's box anyway,
+ *   as with the pyramid this replaces.
  */
 #include "accel_impl.h"
 

@@ -11,6 +11,18 @@
  * RL_ROOT_CERTIFIED with err = w <= eps, as the interval method reports
  * it.  Anything else (0 in D: a tangency, a cluster, a turn) goes to the
  * interval method unchanged, so nothing is decided on samples.
+ *
+ * A span the structure already proved monotone (SPAN_UP, SPAN_DOWN, with
+ * |h'| >= slope: accel_height.c) needs no enclosure over it: from a
+ * certified sign at its start (the structure's, the previous span's end,
+ * or a point enclosure) h moving away from 0 has no root; moving towards
+ * 0, the values in doubles guess whether h changes sign, and a root is
+ * proven by one point enclosure at the estimate t, whose signs at
+ * t -+ eps/2 follow from the slope by the mean-value theorem (the two
+ * point enclosures as above when that does not suffice), no root by the
+ * point enclosure at the end.  Anything else goes the careful way above.
+ * Point enclosures take the value with a certified error bound
+ * (rl_root_fn.h_err, rl_expr_eval_err) when the callbacks give one.
  */
 #include "accel_impl.h"
 

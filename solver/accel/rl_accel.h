@@ -22,9 +22,13 @@
  *   rl_accel_info(o, &info)   which structure the object has, its build
  *       time and size; false when it has none.  Builds it if needed.
  *
- * Structures (one file each): explicit y = f(x, z): a pyramid of certified
- * [min f, max f] over (x, z) tiles (accel_height.c); implicit: an octree of
- * cells with 0 in F(cell) (accel_octree.c).  The structure is one malloc'd
+ * Structures (one file each): explicit y = f(x, z): a grid of (x, z) tiles
+ * with certified enclosures of f, its gradient and a centre value, walked
+ * by a 2D DDA that decides spans by the range and the mean-value theorem
+ * (accel_height.c: the argument that nothing is lost is in its header);
+ * implicit: an octree of cells with 0 in F(cell) (accel_octree.c).  What a
+ * structure proved of a kept span (h monotone, |h'| >= slope, the sign of h
+ * at its start) travels in rl_accel_span to the leaf solve (accel_leaf.c).  The structure is one malloc'd
  * block owned by the object (rl_object.accel) and freed with it.
  * RAYLAB_ACCEL_STATS=1 in the environment prints each build on stderr.
  */
