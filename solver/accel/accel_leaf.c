@@ -134,16 +134,25 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
                          rl_root *r, rl_root_stats *st, int *sb)
 {
     *sb = 0;
+    rl_interval ha = rl_iv_empty();
     if (sa == 0)
-        sa = sign_of(at(fn, a, st));
+        sa = sign_of(ha = at(fn, a, st));
     if (sa == 0)
         return -1;
     if (sa == sd) {
         *sb = sa;
         return 0;
     }
-    double fa = fn->h(fn->ctx, a), fb = fn->h(fn->ctx, b);
-    st->evals += 2;
+    double fb = fn->h(fn->ctx, b);
+    st->evals++;
+    /* Regula falsi needs a value at a, not its certainty: the enclosure's
+     * middle when there is one, else the line through h(b) with the least
+     * slope (h(a) is beyond it, so it has h(a)'s sign), else a value. */
+    double fa = rl_iv_is_empty(ha) ? fb - sd * slope * (b - a) : rl_iv_mid(ha);
+    if (!((fa > 0) == (sa > 0) && fa != 0)) {
+        fa = fn->h(fn->ctx, a);
+        st->evals++;
+    }
     if ((fa > 0) == (sa > 0) && fb != 0 && (fb > 0) != (sa > 0)) {
         double t = illinois(fn, a, b, fa, fb, eps, st);
         double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
