@@ -18,7 +18,10 @@
  * at the precision of t of the large surface (t ~ 2e7, an ulp 4e-9, the
  * tolerance 4e-12) a near-tangent ray's sub-spans can end undecided where
  * the whole span was decided (RAYLAB_SEED=7, case large, ray 906), with
- * the pyramid as with the tile walk.
+ * the pyramid as with the tile walk.  And the leaf solve, given a span
+ * proven monotone and a value in doubles that lies by up to 1.5, still
+ * reports the root and no certified box without it: its answer rests on
+ * its proofs, not on the estimates it iterates on.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -26,10 +29,12 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
+#include "accel_impl.h"
 #include "rl_accel.h"
 #include "rl_expr.h"
 #include "rl_trace.h"
@@ -228,6 +233,75 @@ static void run_case(const surface_case *sc, int nrays)
     rl_scene_free(off);
 }
 
+/* h(t) = exp(t) - 2 on [0, 1] (root ln 2, h' = exp(t) >= 1 there), with
+ * exact enclosures and error bounds but a value in doubles that lies by
+ * `bias`: the estimates the leaf solve iterates on are wrong, so only its
+ * proofs can make its answer right. */
+typedef struct liar { double bias; } liar;
+
+static double liar_h(void *ctx, double t) { return exp(t) - 2 + ((liar *)ctx)->bias; }
+
+static double liar_hd(void *ctx, double t, double *dh)
+{
+    *dh = exp(t);
+    return liar_h(ctx, t);
+}
+
+static rl_interval liar_iv(void *ctx, rl_interval t, rl_interval *dh)
+{
+    (void)ctx;
+    rl_interval e = rl_iv_exp(t);
+    if (dh)
+        *dh = e;
+    return rl_iv_sub(e, rl_iv_point(2));
+}
+
+static rl_interval liar_iv_flags(void *ctx, rl_interval t, rl_interval *dh, int *flags)
+{
+    *flags = 0;
+    return liar_iv(ctx, t, dh);
+}
+
+static double liar_err(void *ctx, double t, double *err)
+{
+    (void)ctx;
+    double v = exp(t) - 2;
+    *err = 8 * DBL_EPSILON * (fabs(v) + 4);  /* exp within 2 ulps, then one subtraction */
+    return v;
+}
+
+/* Every certified box the leaf solve reports for a proven-monotone span
+ * holds the root, whatever the values in doubles say, and the root is
+ * found (certified, or at worst inside an undecided box). */
+static void test_leaf_trusts_proofs_only(void **state)
+{
+    (void)state;
+    static const double biases[] = {0, 1e-14, -1e-12, 1e-10, -1e-6, 1e-3, -0.2, -0.9, 1.5};
+    double root = log(2.0);
+    for (size_t i = 0; i < sizeof biases / sizeof *biases; i++)
+        for (int start = 0; start < 3; start++) {
+            liar c = {biases[i]};
+            rl_root_fn fn = {liar_h, liar_hd, liar_iv, &c, liar_iv_flags, liar_err};
+            rl_accel_span s = {0, 1, SPAN_UP | (start == 1 ? SPAN_NEG : 0), 1};
+            leaf_carry carry = {start == 2 ? 0.0 : NAN, -1};
+            rl_root_opts ro = {0};
+            ro.eps = 1e-12;
+            rl_root r[4];
+            rl_root_stats st = {0};
+            int n = accel_leaf_solve_span(&rl_root_interval, &fn, &s, &ro, r, 4, &st, &carry);
+            bool found = false;
+            for (int k = 0; k < n; k++) {
+                bool holds = r[k].t - r[k].err <= root && root <= r[k].t + r[k].err;
+                if ((r[k].flags & RL_ROOT_CERTIFIED) && !holds)
+                    fail_msg("bias %g, start %d: certified [%.17g, %.17g] misses ln 2", biases[i], start,
+                             r[k].t - r[k].err, r[k].t + r[k].err);
+                found |= holds;
+            }
+            if (!found)
+                fail_msg("bias %g, start %d: ln 2 lost (%d roots)", biases[i], start, n);
+        }
+}
+
 static void test_surfaces_agree(void **state)
 {
     (void)state;
@@ -240,6 +314,7 @@ int main(void)
     seed = test_seed("test_accel_height");
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_surfaces_agree),
+        cmocka_unit_test(test_leaf_trusts_proofs_only),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
