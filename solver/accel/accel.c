@@ -27,6 +27,8 @@ static void *build(const rl_object *o)
         a = accel_height_build(o, &info);
     else if (o->kind == RL_SURF_IMPLICIT)
         a = accel_octree_build(o, &info);
+    else if (o->kind == RL_SURF_PARAMETRIC)
+        a = accel_patch_build(o, &info);
     if (!a) {
         accel_hdr *h = calloc(1, sizeof *h);
         if (h)
@@ -39,7 +41,7 @@ static void *build(const rl_object *o)
     const char *env = getenv("RAYLAB_ACCEL_STATS");
     if (env && *env == '1')
         fprintf(stderr, "accel: %s %s: %s depth %d, %ld cells, %zu bytes, built in %.3g s\n",
-                o->kind == RL_SURF_EXPLICIT ? "explicit" : "implicit", o->name, h->info.type, h->info.depth, h->info.cells,
+                o->kind == RL_SURF_EXPLICIT ? "explicit" : o->kind == RL_SURF_IMPLICIT ? "implicit" : "parametric", o->name, h->info.type, h->info.depth, h->info.cells,
                 h->info.bytes, h->info.build_s);
     return a;
 }
@@ -158,12 +160,12 @@ rl_interval ray_coord_iv(const ray_ctx *c, int k, double a, double b)
 }
 
 static void (*const spans_of[])(const void *, const ray_ctx *, double, double, span_list *) = {
-    NULL, accel_height_spans, accel_octree_spans};
+    NULL, accel_height_spans, accel_octree_spans, NULL};
 
 int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_span *spans, int max)
 {
     const accel_hdr *h = get(o);
-    if (!h)
+    if (!h || !spans_of[h->type])
         return -1;
     ray_ctx c = {{r.q.x, r.q.y, r.q.z}, {r.v.x, r.v.y, r.v.z}, t0, t1};
     span_list l = {spans, 0, max, t0, t1};
@@ -182,6 +184,12 @@ int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_
     if (b < t1)
         span_add(&l, b, t1);
     return l.n;
+}
+
+const struct rl_param_tree *rl_accel_param_tree(const rl_object *o)
+{
+    const accel_hdr *h = get(o);
+    return h && h->type == ACCEL_PATCH ? accel_patch_tree(h) : NULL;
 }
 
 /* The box [t - err, t + err] a root claims, as its readers compute it. */

@@ -26,7 +26,7 @@
 #include "rl_accel.h"
 #include "rl_interval.h"
 
-typedef enum { ACCEL_NONE, ACCEL_HEIGHT, ACCEL_OCTREE } accel_type;
+typedef enum { ACCEL_NONE, ACCEL_HEIGHT, ACCEL_OCTREE, ACCEL_PATCH } accel_type;
 
 typedef struct accel_hdr {
     accel_type type;
@@ -62,5 +62,8 @@ void *accel_height_build(const rl_object *o, rl_accel_info *info);
 void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l);
 void *accel_octree_build(const rl_object *o, rl_accel_info *info);
 void accel_octree_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l);
+/* Parametric: no spans (the tree is read by the interval method itself). */
+void *accel_patch_build(const rl_object *o, rl_accel_info *info);
+const struct rl_param_tree *accel_patch_tree(const void *a);
 
 #endif

@@ -19,12 +19,16 @@
  *       inside [t0, t1]; returns how many (0: the ray can meet no root), or
  *       -1 when the object has no structure.  At most max (then the last
  *       one reaches t1).
+ *   rl_accel_param_tree(o)   a parametric object's (u, v) patch tree
+ *       (rl_param_tree.h), for rl_param_opts.tree; NULL when it has none.
  *   rl_accel_info(o, &info)   which structure the object has, its build
  *       time and size; false when it has none.  Builds it if needed.
  *
  * Structures (one file each): explicit y = f(x, z): a pyramid of certified
  * [min f, max f] over (x, z) tiles (accel_height.c); implicit: an octree of
- * cells with 0 in F(cell) (accel_octree.c).  The structure is one malloc'd
+ * cells with 0 in F(cell) (accel_octree.c); parametric p(u, v): a quadtree
+ * of (u, v) patches with certified boxes of p and, at the leaves, of p_u,
+ * p_v (accel_patch.c), searched by the interval method itself.  The structure is one malloc'd
  * block owned by the object (rl_object.accel) and freed with it.
  * RAYLAB_ACCEL_STATS=1 in the environment prints each build on stderr.
  */
@@ -42,10 +46,11 @@ typedef struct rl_accel_span {
 } rl_accel_span;
 
 typedef struct rl_accel_info {
-    const char *type;     /* "height", "octree" */
+    const char *type;     /* "height", "octree", "patch" */
     double build_s;       /* wall seconds to build */
     size_t bytes;         /* the whole block */
-    long cells;           /* leaves (height: tiles; octree: non-empty cells) */
+    long cells;           /* leaves (height: tiles; octree: non-empty cells;
+                             patch: leaves where p is defined) */
     int depth;
 } rl_accel_info;
 
@@ -56,5 +61,6 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
                         int max, rl_root_stats *rs);
 int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_span *spans, int max);
 bool rl_accel_info_of(const rl_object *o, rl_accel_info *info);
+const struct rl_param_tree *rl_accel_param_tree(const rl_object *o);
 
 #endif

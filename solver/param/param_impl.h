@@ -18,9 +18,18 @@
  *                                    (tol 0: by the err of both); returns
  *                                    the new count
  *   rl_param_multistart(...)         the driver of newton and gradient
+ *   rl_param_inflate(x)              x widened on both sides by 2 % of its
+ *                                    width and a few ulps: the box the interval
+ *                                    method's Krawczyk test runs on, so that a
+ *                                    solution on a face two boxes share is
+ *                                    certified by both (param_interval.c); the
+ *                                    patch tree stores its leaves' enclosures
+ *                                    over the same widened patch
  */
 #ifndef RL_PARAM_IMPL_H
 #define RL_PARAM_IMPL_H
+
+#include <math.h>
 
 #include "rl_param.h"
 
@@ -38,5 +47,14 @@ int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, d
 int rl_param_multistart(const rl_param_method *m, const rl_param_fn *fn, rl_vec3 q, rl_vec3 V,
                         double t0, double t1, const rl_param_opts *opts, rl_param_sol *sols,
                         int max, rl_param_stats *stats);
+
+#define RL_PARAM_INFLATE 0.02
+
+static inline rl_interval rl_param_inflate(rl_interval x)
+{
+    double w = rl_iv_width(x), m = fabs(rl_iv_mid(x));
+    double d = RL_PARAM_INFLATE * w + 4 * 2.220446049250313e-16 * m + 1e-300;
+    return rl_iv(x.lo - d, x.hi + d);
+}
 
 #endif

@@ -41,15 +41,20 @@
 #include <stdlib.h>
 
 #include "param_impl.h"
+#include "rl_param_tree.h"
 #include "rl_linalg.h"
 #include "rl_status.h"
 
 #define IV_DEFAULT_BUDGET 200   /* thousands of boxes */
-#define IV_HEAP_MAX (1u << 20)   /* boxes waiting at once (48 MiB) */
-#define IV_INFLATE 0.02
+#define IV_HEAP_MAX (1u << 20)   /* boxes waiting at once (64 MiB) */
 #define IV_NARROW_ITER 40
 
-typedef struct box { rl_interval x[3]; } box;
+/* lvl < 0: a box of (t, u, v); else the tree's node (lvl, i, j), x[0] the
+ * ray's span in its box and x[1], x[2] its patch. */
+typedef struct box {
+    rl_interval x[3];
+    int lvl, i, j;
+} box;
 
 typedef struct ctx {
     const rl_param_fn *fn;
@@ -100,28 +105,27 @@ static void scaled_widths(const box *X, const rl_interval M[9], double s[3])
 
 enum { K_NONE, K_UNIQUE, K_CONTRACT, K_FAIL };
 
-/* One Krawczyk step on X: *K gets X n K(X).  Returns K_NONE (no solution
- * in X), K_UNIQUE (K(X) strictly inside X: exactly one), K_CONTRACT, or
- * K_FAIL (mid F'(X) singular: no information). */
-static int krawczyk(const ctx *c, const box *X, const rl_interval M[9], box *K)
+/* Y ~ (mid M)^-1; false when mid M is singular. */
+static bool mid_inverse(const rl_interval M[9], double Y[9])
 {
-    double mid[9], Y[9], cx[3];
+    double mid[9];
     for (int i = 0; i < 9; i++)
         mid[i] = rl_iv_mid(M[i]);
     for (int j = 0; j < 3; j++) {
         double e[3] = {j == 0, j == 1, j == 2}, col[3];
         if (rl_solve3(mid, e, col, NULL) != RL_OK)
-            return K_FAIL;
+            return false;
         for (int i = 0; i < 3; i++)
             Y[3 * i + j] = col[i];
     }
-    box C;
-    for (int k = 0; k < 3; k++) {
-        cx[k] = rl_iv_mid(X->x[k]);
-        C.x[k] = rl_iv_point(cx[k]);
-    }
-    rl_interval Fc[3];
-    enclose(c, &C, Fc, NULL);
+    return true;
+}
+
+/* K(X) = c - Y F(c) + (I - Y M)(X - c) for any c in X, Fc enclosing F(c):
+ * see krawczyk(). */
+static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], const double cx[3],
+                       const rl_interval Fc[3], box *K)
+{
     bool inside = true;
     for (int i = 0; i < 3; i++) {
         rl_interval k = rl_iv_point(cx[i]);
@@ -143,21 +147,38 @@ static int krawczyk(const ctx *c, const box *X, const rl_interval M[9], box *K)
     return inside ? K_UNIQUE : K_CONTRACT;
 }
 
+/* One Krawczyk step on X: *K gets X n K(X).  Returns K_NONE (no solution
+ * in X), K_UNIQUE (K(X) strictly inside X: exactly one), K_CONTRACT, or
+ * K_FAIL (mid F'(X) singular: no information). */
+static int krawczyk(const ctx *c, const box *X, const rl_interval M[9], box *K)
+{
+    double Y[9], cx[3];
+    if (!mid_inverse(M, Y))
+        return K_FAIL;
+    box C;
+    for (int k = 0; k < 3; k++) {
+        cx[k] = rl_iv_mid(X->x[k]);
+        C.x[k] = rl_iv_point(cx[k]);
+    }
+    rl_interval Fc[3];
+    enclose(c, &C, Fc, NULL);
+    K->lvl = -1;
+    return krawczyk_at(X, M, Y, cx, Fc, K);
+}
+
 static box inflate(const box *X)
 {
-    box E;
-    for (int k = 0; k < 3; k++) {
-        double w = rl_iv_width(X->x[k]), m = fabs(rl_iv_mid(X->x[k]));
-        double d = IV_INFLATE * w + 4 * 2.220446049250313e-16 * m + 1e-300;
-        E.x[k] = rl_iv(X->x[k].lo - d, X->x[k].hi + d);
-    }
+    box E = *X;
+    for (int k = 0; k < 3; k++)
+        E.x[k] = rl_param_inflate(X->x[k]);
     return E;
 }
 
 static double max3(const double s[3]) { return fmax(s[0], fmax(s[1], s[2])); }
 
-/* Narrow a box proven to hold exactly one solution. */
-static void narrow(const ctx *c, box *X, double eps)
+/* Krawczyk steps on a box proven to hold exactly one solution, while they
+ * gain. */
+static void narrow_krawczyk(const ctx *c, box *X, double eps)
 {
     for (int n = 0; n < IV_NARROW_ITER; n++) {
         rl_interval F[3], M[9];
@@ -174,9 +195,13 @@ static void narrow(const ctx *c, box *X, double eps)
         if (max3(s2) > 0.5 * max3(s))
             break; /* linear phase or rounding floor: polish instead */
     }
-    /* Point Newton from the middle, kept inside X (the unique solution is
-     * there, and Newton converges to it from close enough). */
-    double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
+}
+
+/* Point Newton from x, kept inside X (the unique solution is there, and
+ * Newton converges to it from close enough): false when a step leaves X
+ * or the Jacobian is singular. */
+static bool newton_in(const ctx *c, const box *X, double x[3])
+{
     for (int it = 0; it < 12; it++) {
         rl_vec3 p, pu, pv;
         c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
@@ -184,11 +209,11 @@ static void narrow(const ctx *c, box *X, double eps)
         double F[3] = {p.x - c->q.x - c->V.x * x[0], p.y - c->q.y - c->V.y * x[0], p.z - c->q.z - c->V.z * x[0]};
         double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, rhs[3] = {-F[0], -F[1], -F[2]}, dx[3];
         if (rl_solve3(J, rhs, dx, NULL) != RL_OK)
-            return;
+            return false;
         double y[3] = {x[0] + dx[0], x[1] + dx[1], x[2] + dx[2]};
         for (int k = 0; k < 3; k++)
             if (!rl_iv_contains(X->x[k], y[k]))
-                return; /* left the proven box: keep the box as it is */
+                return false;
         bool small = true;
         for (int k = 0; k < 3; k++) {
             small = small && fabs(dx[k]) <= 4 * 2.220446049250313e-16 * (fabs(y[k]) + 1e-300);
@@ -197,9 +222,15 @@ static void narrow(const ctx *c, box *X, double eps)
         if (small)
             break;
     }
-    /* Prove a tiny box around x: K(B) inside B means a solution in B, the
-     * one solution of X.  Grow B until it works or reaches X. */
-    for (double r = 8 * 2.220446049250313e-16; r < 1; r *= 16) {
+    return true;
+}
+
+/* Prove a tiny box around x: K(B) inside B means a solution in B, the one
+ * solution of X.  Grow B from r0 (relative) until it works (X becomes
+ * K(B): true) or reaches X (false, X as it was). */
+static bool prove_near(const ctx *c, box *X, const double x[3], double r0)
+{
+    for (double r = r0; r < 1; r *= 16) {
         box B;
         bool whole = true;
         for (int k = 0; k < 3; k++) {
@@ -208,15 +239,41 @@ static void narrow(const ctx *c, box *X, double eps)
             whole = whole && B.x[k].lo <= X->x[k].lo && B.x[k].hi >= X->x[k].hi;
         }
         if (whole)
-            return;
+            return false;
         rl_interval F[3], M[9];
         box K;
         enclose(c, &B, F, M);
         if (krawczyk(c, &B, M, &K) == K_UNIQUE) {
             *X = K;
-            return;
+            return true;
         }
     }
+    return false;
+}
+
+/* Narrow a box proven to hold exactly one solution: Krawczyk, then polish
+ * and prove again, so that err is a proven bound good to rounding. */
+static void narrow(const ctx *c, box *X, double eps)
+{
+    narrow_krawczyk(c, X, eps);
+    double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
+    if (newton_in(c, X, x))
+        prove_near(c, X, x, 8 * 2.220446049250313e-16);
+}
+
+/* The same, Newton first: from a patch-sized box Newton mostly converges
+ * at once, and then the Krawczyk steps (an interval evaluation each) buy
+ * nothing.  Where Newton leaves the box or the proof fails, X is as it
+ * was and gets the full narrowing: err is proven either way. */
+static void narrow_fast(const ctx *c, box *X, double eps)
+{
+    double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
+    /* the first box of the old sequence (8 ulps) failed for nearly every
+     * solution on Example 1.8, the second (128) held: start there.  K(B)
+     * is as narrow either way, the rounding of F at the centre sets it. */
+    if (newton_in(c, X, x) && prove_near(c, X, x, 128 * 2.220446049250313e-16))
+        return;
+    narrow(c, X, eps);
 }
 
 static int emit(const ctx *c, const box *X, int flags, double t0, double t1, double eps,
@@ -274,27 +331,33 @@ static int emit_unresolved(const ctx *c, const box *X, double t0, double t1, dou
     return emit(c, X, RL_PSOL_UNRESOLVED, t0, t1, eps, o, sols, n, max);
 }
 
-/* [t0, t1] cut to where the ray is inside the enclosure of the surface. */
-static bool clip_span(const ctx *c, double *t0, double *t1)
+/* ([lo, hi] - q) / v for v != 0, outward rounded: the quotient of
+ * doubles is within half an ulp, one step out covers it. */
+static inline rl_interval slab1(rl_interval P, double q, double v)
 {
-    rl_interval P[3];
-    const rl_param_fn *fn = c->fn;
-    fn->eval_iv(fn->ctx, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax), P, NULL, NULL);
-    c->st->iv_evals++;
+    rl_interval d = rl_iv_sub(P, rl_iv_point(q));
+    double a = d.lo / v, b = d.hi / v;
+    return v > 0 ? rl_iv(rl_iv_dn_(a), rl_iv_up_(b)) : rl_iv(rl_iv_dn_(b), rl_iv_up_(a));
+}
+
+/* T cut to where the ray is inside the box P (outward rounded): false when
+ * nothing is left. */
+static bool span_in(const ctx *c, const rl_interval P[3], rl_interval *T)
+{
     double q[3] = {c->q.x, c->q.y, c->q.z}, V[3] = {c->V.x, c->V.y, c->V.z};
-    rl_interval T = rl_iv(*t0, *t1);
     for (int i = 0; i < 3; i++) {
-        rl_interval d = rl_iv_sub(P[i], rl_iv_point(q[i]));
+        if (rl_iv_is_empty(P[i])) {
+            *T = rl_iv_empty();
+            break;
+        }
         if (V[i] == 0) {
-            if (!rl_iv_contains(d, 0.0))
-                T = rl_iv_empty();
+            if (!rl_iv_contains(rl_iv_sub(P[i], rl_iv_point(q[i])), 0.0))
+                *T = rl_iv_empty();
             continue;
         }
-        T = rl_iv_intersect(T, rl_iv_div(d, rl_iv_point(V[i])));
+        *T = rl_iv_intersect(*T, slab1(P[i], q[i], V[i]));
     }
-    *t0 = T.lo;
-    *t1 = T.hi;
-    return !rl_iv_is_empty(T);
+    return !rl_iv_is_empty(*T);
 }
 
 /* A binary min-heap of boxes by their lowest t. */
@@ -356,94 +419,256 @@ static void heap_free(heap *h)
     free(h->b);
 }
 
+/* One search: the ray, its options, the heap and the answer so far. */
+typedef struct search {
+    ctx c;
+    rl_param_opts o;
+    const rl_param_tree *tree;  /* NULL: start from the whole box */
+    double t0, t1, floor_, gap;
+    double stop_t;              /* first_only: nothing after this matters */
+    long budget;
+    heap h;
+    rl_param_sol *sols;
+    int n, max;
+} search;
+
+static void unresolved(search *s, const box *X)
+{
+    s->n = emit_unresolved(&s->c, X, s->t0, s->t1, s->o.eps, s->gap, &s->o, s->sols, s->n, s->max);
+}
+
+static void push(search *s, box X)
+{
+    if (!heap_push(&s->h, X)) {
+        /* out of memory: what cannot be searched is reported, not lost */
+        s->c.st->truncated = true;
+        unresolved(s, &X);
+    }
+}
+
+/* What one Krawczyk step r on the widened X (with F'(X) in M and X n K(X)
+ * in K) decides: a certified solution, none, or X (cut to K) bisected. */
+static void decide(search *s, box X, const rl_interval M[9], int r, box *K)
+{
+    if (r == K_UNIQUE) {
+        if (s->tree)
+            narrow_fast(&s->c, K, s->o.eps);
+        else
+            narrow(&s->c, K, s->o.eps);
+        int before = s->n;
+        s->n = emit(&s->c, K, RL_PSOL_CERTIFIED, s->t0, s->t1, s->o.eps, &s->o, s->sols, s->n, s->max);
+        if (s->o.first_only && s->n > before)
+            s->stop_t = fmin(s->stop_t, K->x[0].hi);
+        return;
+    }
+    if (r == K_NONE)
+        return;
+    X.lvl = -1;
+    if (r == K_CONTRACT) {
+        /* every solution of X is in K, and K n X is no larger than X */
+        for (int k = 0; k < 3; k++)
+            X.x[k] = rl_iv_intersect(X.x[k], K->x[k]);
+        if (rl_iv_is_empty(X.x[0]) || rl_iv_is_empty(X.x[1]) || rl_iv_is_empty(X.x[2]))
+            return;
+    }
+    double w[3];
+    scaled_widths(&X, M, w);
+    int k = w[0] >= w[1] && w[0] >= w[2] ? 0 : w[1] >= w[2] ? 1 : 2;
+    double m = rl_iv_mid(X.x[k]);
+    bool splittable = m > X.x[k].lo && m < X.x[k].hi;
+    if (max3(w) <= s->floor_ || !splittable) {
+        /* An undecided box is no hit: a first-hit query searches on. */
+        unresolved(s, &X);
+        return;
+    }
+    box lo = X, hi = X;
+    lo.x[k].hi = m;
+    hi.x[k].lo = m;
+    if (!heap_push(&s->h, lo) || !heap_push(&s->h, hi)) {
+        s->c.st->truncated = true;
+        unresolved(s, &X);
+    }
+}
+
+/* A (t, u, v) box, with fresh enclosures. */
+static void step_box(search *s, box X)
+{
+    rl_interval F[3], M[9];
+    enclose(&s->c, &X, F, NULL);
+    if (excludes_zero(F))
+        return;
+    box E = inflate(&X), K;
+    enclose(&s->c, &E, F, M);
+    int r = krawczyk(&s->c, &E, M, &K);
+    decide(s, X, M, r, &K);
+}
+
+/* Krawczyk once more, on K widened (within E): a leaf is far wider than
+ * the K its solution gives, and a solution near its edge is not proven by
+ * the first step, which only narrows E to K.  M (F' over E) holds over any
+ * part of E, so only F at the new centre is evaluated, a point.  UNIQUE or
+ * NONE decide E as a whole (a solution of E is in K); otherwise K is left
+ * as the first step gave it, for decide() to cut. */
+static int again(search *s, const box *E, const rl_interval M[9], const double Y[9], box *K)
+{
+    box E2 = inflate(K), K2;
+    double cx[3];
+    rl_interval P[3], Fc[3];
+    for (int k = 0; k < 3; k++) {
+        E2.x[k] = rl_iv_intersect(E2.x[k], E->x[k]);
+        cx[k] = rl_iv_mid(E2.x[k]);
+    }
+    s->c.fn->eval_iv(s->c.fn->ctx, rl_iv_point(cx[1]), rl_iv_point(cx[2]), P, NULL, NULL);
+    s->c.st->iv_evals++;
+    const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
+    for (int i = 0; i < 3; i++)
+        Fc[i] = rl_iv_sub(P[i], lin(q[i], V[i], rl_iv_point(cx[0])));
+    K2.lvl = -1;
+    int r = krawczyk_at(&E2, M, Y, cx, Fc, &K2);
+    if (r == K_UNIQUE)
+        *K = K2;
+    return r == K_UNIQUE || r == K_NONE ? r : K_CONTRACT;
+}
+
+/* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
+ * the enclosures the tree holds for every ray (rl_param_tree.h) in place of
+ * fresh ones; the centre of the widened box is (mid t, cu, cv). */
+static void step_leaf(search *s, const box *X)
+{
+    const rl_param_tree *tr = s->tree;
+    const rl_param_tree_box *b = &tr->box[rl_param_tree_node(X->lvl, X->i, X->j)];
+    const rl_param_tree_leaf *L = &tr->leaf[X->i * tr->n + X->j];
+    const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
+    rl_interval F[3], M[9], Fc[3];
+    box E = *X, K;
+    if (L->has_slab) {
+        /* nrm . (q + V t) must be in s where the ray meets the patch */
+        rl_interval nq = rl_iv_point(0), nv = rl_iv_point(0);
+        for (int i = 0; i < 3; i++) {
+            nq = rl_iv_add(nq, rl_iv_mul_point(L->nrm[i], rl_iv_point(q[i])));
+            nv = rl_iv_add(nv, rl_iv_mul_point(L->nrm[i], rl_iv_point(V[i])));
+        }
+        if (!rl_iv_contains(nv, 0.0))
+            E.x[0] = rl_iv_intersect(E.x[0], rl_iv_div(rl_iv_sub(L->s, nq), nv));
+        else if (!rl_iv_contains(rl_iv_sub(L->s, nq), 0.0))
+            return;
+        if (rl_iv_is_empty(E.x[0]))
+            return;
+    }
+    for (int i = 0; i < 3; i++)
+        F[i] = rl_iv_sub(rl_iv(b->lo[i], b->hi[i]), lin(q[i], V[i], E.x[0]));
+    if (excludes_zero(F))
+        return;
+    box Xt = *X;
+    Xt.x[0] = E.x[0];
+    E.x[0] = rl_param_inflate(X->x[0]);
+    E.x[1] = L->u;
+    E.x[2] = L->v;
+    double cx[3] = {rl_iv_mid(E.x[0]), L->cu, L->cv}, Y[9];
+    for (int i = 0; i < 3; i++) {
+        M[3 * i] = rl_iv_point(-V[i]);
+        M[3 * i + 1] = L->pu[i];
+        M[3 * i + 2] = L->pv[i];
+        Fc[i] = rl_iv_sub(L->pc[i], lin(q[i], V[i], rl_iv_point(cx[0])));
+    }
+    K.lvl = -1;
+    int r = mid_inverse(M, Y) ? krawczyk_at(&E, M, Y, cx, Fc, &K) : K_FAIL;
+    if (r == K_CONTRACT)
+        r = again(s, &E, M, Y, &K);
+    decide(s, Xt, M, r, &K);
+}
+
+/* The tree's node X (lvl, i, j) at the ray's span X.x[0]: its children
+ * whose boxes the ray meets there, or, for a leaf, step_leaf. */
+static void step_node(search *s, const box *X)
+{
+    const rl_param_tree *tr = s->tree;
+    if (X->lvl == tr->depth) {
+        s->c.st->iters++;
+        step_leaf(s, X);
+        return;
+    }
+    int l = X->lvl + 1, sh = tr->depth - l;
+    for (int m = 0; m < 4; m++) {
+        int i = 2 * X->i + (m >> 1), j = 2 * X->j + (m & 1);
+        const rl_param_tree_box *b = &tr->box[rl_param_tree_node(l, i, j)];
+        if (!(b->lo[0] <= b->hi[0]))
+            continue;
+        rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
+        box C = {{X->x[0], rl_iv(tr->eu[i << sh], tr->eu[(i + 1) << sh]), rl_iv(tr->ev[j << sh], tr->ev[(j + 1) << sh])},
+                 l, i, j};
+        if (span_in(&s->c, P, &C.x[0]))
+            push(s, C);
+    }
+}
+
+/* The tree when it was built from this fn's domain. */
+static const rl_param_tree *tree_of(const rl_param_fn *fn, const rl_param_opts *o)
+{
+    const rl_param_tree *t = o->tree;
+    return t && t->umin == fn->umin && t->umax == fn->umax && t->vmin == fn->vmin && t->vmax == fn->vmax ? t : NULL;
+}
+
 static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0, double t1,
                           const rl_param_opts *opts, rl_param_sol *sols, int max,
                           rl_param_stats *stats)
 {
     rl_param_stats local = {0};
-    ctx c = {fn, q, V, stats ? stats : &local};
-    rl_param_opts o = rl_param_opts_resolve(opts, IV_DEFAULT_BUDGET);
-    if (!(o.eps > 0) || !(t0 <= t1) || isnan(t0) || isnan(t1) || !fn->eval_iv)
+    search s = {.c = {fn, q, V, stats ? stats : &local}, .t0 = t0, .t1 = t1, .stop_t = INFINITY,
+                .sols = sols, .max = max};
+    s.o = rl_param_opts_resolve(opts, IV_DEFAULT_BUDGET);
+    if (!(s.o.eps > 0) || !(t0 <= t1) || isnan(t0) || isnan(t1) || !fn->eval_iv)
         return -RL_EINVAL;
-    double a = t0, b = t1;
-    if (!clip_span(&c, &a, &b))
-        return 0;
-    if (!isfinite(a) || !isfinite(b))
-        return -RL_EINVAL;
-    long budget = 1000L * o.max_iter;
-    /* The resolution floor, in units of F (distances): below it a box is
+    s.tree = tree_of(fn, &s.o);
+    /* The enclosure of p over the domain closes the span; its size sets
+     * the resolution floor, in units of F (distances): below it a box is
      * reported unresolved rather than cut again. */
+    rl_interval P[3];
     double size = 0;
-    {
-        rl_interval P[3];
+    if (s.tree) {
+        for (int i = 0; i < 3; i++)
+            P[i] = s.tree->whole[i];
+        size = s.tree->size;
+    } else {
         fn->eval_iv(fn->ctx, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax), P, NULL, NULL);
+        s.c.st->iv_evals++;
         for (int i = 0; i < 3; i++)
             size = fmax(size, rl_iv_width(P[i]));
     }
-    double floor_ = fmax(o.eps, 1e-10 * (isfinite(size) && size > 0 ? size : 1));
-    double gap = 16 * floor_ / fmax(rl_v3_len(V), 1e-300);
-    heap h = {0};
-    int n = 0;
-    double stop_t = INFINITY;   /* first_only: nothing after this matters */
-    if (!heap_push(&h, (box){{rl_iv(a, b), rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}})) {
-        heap_free(&h);
+    rl_interval T = rl_iv(t0, t1);
+    if (!span_in(&s.c, P, &T))
+        return 0;
+    if (!isfinite(T.lo) || !isfinite(T.hi))
+        return -RL_EINVAL;
+    s.budget = 1000L * s.o.max_iter;
+    s.floor_ = fmax(s.o.eps, 1e-10 * (isfinite(size) && size > 0 ? size : 1));
+    s.gap = 16 * s.floor_ / fmax(rl_v3_len(V), 1e-300);
+    box root = {{T, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}, -1, 0, 0};
+    if (s.tree) {
+        const rl_param_tree_box *b = &s.tree->box[0];
+        rl_interval B[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
+        if (!(b->lo[0] <= b->hi[0]) || !span_in(&s.c, B, &root.x[0]))
+            return 0;
+        root.lvl = 0;
+    }
+    if (!heap_push(&s.h, root))
         return -RL_ENOMEM;
-    }
     box X;
-    while (heap_pop(&h, &X)) {
-        if (X.x[0].lo > stop_t)
+    while (heap_pop(&s.h, &X)) {
+        if (X.x[0].lo > s.stop_t)
             break; /* best-first: every box left starts later */
-        if (c.st->iters >= budget) {
-            c.st->truncated = true;
-            n = emit_unresolved(&c, &X, t0, t1, o.eps, gap, &o, sols, n, max);
-            continue;
-        }
-        c.st->iters++;
-        rl_interval F[3], M[9];
-        enclose(&c, &X, F, NULL);
-        if (excludes_zero(F))
-            continue;
-        box E = inflate(&X), K;
-        enclose(&c, &E, F, M);
-        int r = krawczyk(&c, &E, M, &K);
-        if (r == K_UNIQUE) {
-            narrow(&c, &K, o.eps);
-            int before = n;
-            n = emit(&c, &K, RL_PSOL_CERTIFIED, t0, t1, o.eps, &o, sols, n, max);
-            if (o.first_only && n > before)
-                stop_t = fmin(stop_t, K.x[0].hi);
-            continue;
-        }
-        if (r == K_NONE)
-            continue;
-        if (r == K_CONTRACT) {
-            /* every solution of X is in K, and K n X is no larger than X */
-            for (int k = 0; k < 3; k++)
-                X.x[k] = rl_iv_intersect(X.x[k], K.x[k]);
-            if (rl_iv_is_empty(X.x[0]) || rl_iv_is_empty(X.x[1]) || rl_iv_is_empty(X.x[2]))
-                continue;
-        }
-        double s[3];
-        scaled_widths(&X, M, s);
-        int k = s[0] >= s[1] && s[0] >= s[2] ? 0 : s[1] >= s[2] ? 1 : 2;
-        double m = rl_iv_mid(X.x[k]);
-        bool splittable = m > X.x[k].lo && m < X.x[k].hi;
-        if (max3(s) <= floor_ || !splittable) {
-            /* An undecided box is no hit: a first-hit query searches on. */
-            n = emit_unresolved(&c, &X, t0, t1, o.eps, gap, &o, sols, n, max);
-            continue;
-        }
-        box lo = X, hi = X;
-        lo.x[k].hi = m;
-        hi.x[k].lo = m;
-        if (!heap_push(&h, lo) || !heap_push(&h, hi)) {
-            /* out of memory: what cannot be searched is reported, not lost */
-            c.st->truncated = true;
-            n = emit_unresolved(&c, &X, t0, t1, o.eps, gap, &o, sols, n, max);
+        if (s.c.st->iters >= s.budget) {
+            s.c.st->truncated = true;
+            unresolved(&s, &X);
+        } else if (X.lvl >= 0) {
+            step_node(&s, &X);
+        } else {
+            s.c.st->iters++;
+            step_box(&s, X);
         }
     }
-    heap_free(&h);
-    return n;
+    heap_free(&s.h);
+    return s.n;
 }
 
 const rl_param_method rl_param_interval = {

@@ -34,6 +34,8 @@
  * unique solution proven within t +- err) or RL_PSOL_UNRESOLVED (a box of
  * width <= eps, or left when the box budget ran out, that could be neither
  * excluded nor certified: tangency, a singular point of p, a cluster).
+ * With opts->tree the interval method starts from the tree's patches
+ * instead of the whole box: the same contract, fewer boxes.
  * run() is one local run of a multi-start method from x = [t u v], the
  * caller owning the loop over starts (tests and the book's start table).
  */
@@ -75,6 +77,9 @@ typedef struct rl_param_opts {
                           raise J; false: the book's undamped iteration */
     bool first_only;   /* interval: a first-hit query; stop once the earliest
                           solution is certified (or found unresolved) */
+    const struct rl_param_tree *tree;  /* interval: a patch hierarchy built from
+                          this fn (rl_param_tree.h) to start from; NULL: the
+                          whole box, as the method always did */
 } rl_param_opts;
 
 enum { RL_PSOL_OUTSIDE = 1, RL_PSOL_CERTIFIED = 2, RL_PSOL_UNRESOLVED = 4 };

@@ -8,8 +8,10 @@
 
 #include <assert.h>
 
+#include "rl_accel.h"
 #include "rl_geom.h"
 #include "rl_param.h"
+#include "rl_param_tree.h"
 #include "surf_bound.h"
 #include "surface_impl.h"
 
@@ -113,15 +115,23 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cf
     assert(cfg->method && cfg->method->param);
     rl_param_fn fn;
     parametric_params(o, &fn);
+    const rl_param_method *m = cfg->method->param;
+    /* The patch tree (accel_patch.c) for the guaranteed method unless
+     * `accel off`: the same answers from fewer boxes; it holds the
+     * enclosure over the domain too, the same interval this would compute
+     * again for every ray. */
+    const rl_param_tree *tree = m->guaranteed && !(cfg->accel < 0) ? rl_accel_param_tree(o) : NULL;
     rl_interval P[3];
-    p_eval_iv((void *)o, rl_iv(fn.umin, fn.umax), rl_iv(fn.vmin, fn.vmax), P, NULL, NULL);
+    if (tree)
+        P[0] = tree->whole[0], P[1] = tree->whole[1], P[2] = tree->whole[2];
+    else
+        p_eval_iv((void *)o, rl_iv(fn.umin, fn.umax), rl_iv(fn.vmin, fn.vmax), P, NULL, NULL);
     rl_vec3 lo = rl_v3(P[0].lo, P[1].lo, P[2].lo), hi = rl_v3(P[0].hi, P[1].hi, P[2].hi);
     if (o->bounds.has_box) {
         lo = rl_v3(fmax(lo.x, o->bounds.lo.x), fmax(lo.y, o->bounds.lo.y), fmax(lo.z, o->bounds.lo.z));
         hi = rl_v3(fmin(hi.x, o->bounds.hi.x), fmin(hi.y, o->bounds.hi.y), fmin(hi.z, o->bounds.hi.z));
     }
     double t0, t1, tmin = opts ? opts->tmin : 0;
-    const rl_param_method *m = cfg->method->param;
     if (m->guaranteed) {
         /* The guaranteed search covers the enclosure only: that is where
          * every in-domain solution lies. */
@@ -144,6 +154,7 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cf
      * but the domain bounds the surface: a box or half-space could reject
      * it, and then the next one is needed. */
     po.first_only = opts && opts->first_only && !o->bounds.has_box && o->bounds.nhalf == 0;
+    po.tree = tree;
     rl_param_sol sols[RL_MAX_HITS];
     rl_param_stats ps = {0};
     int n = m->solve(&fn, r.q, r.v, t0, t1, &po, sols, max < RL_MAX_HITS ? max : RL_MAX_HITS, &ps);

@@ -1,0 +1,98 @@
+/* accel_patch.c: parametric p(u, v): the (u, v) patch tree of
+ * rl_param_tree.h, built from the object's own expressions, which the
+ * interval method reads through rl_param_opts.tree (surf_parametric.c).
+ *
+ * Why it loses no root.  The tree holds enclosures only: every point
+ * p(u, v) of a leaf's patch is in the leaf's box and in the box of every
+ * node above it (param_tree.c: eval_iv outward rounded, hulls upward).  A
+ * ray is q + V t = p(u, v) at a root, so the root's t is in the ray's span
+ * through each of those boxes (param_interval.c: span_in, interval
+ * division, outward rounded), and the traversal, which drops a node only
+ * when that span is empty, reaches the root's leaf with the root's t in
+ * the leaf's span.  The leaves tile the domain (shared cuts, the ends
+ * exactly umin, umax, vmin, vmax), so every root of [t0, t1] x domain is
+ * in the box [ta, tb] x patch of some leaf.  On that box the method runs
+ * the same step as on any of its boxes, with the enclosures the tree
+ * holds in place of fresh ones: they are what eval_iv gives over the same
+ * (widened) patch, and the Krawczyk operator encloses every solution of
+ * the box for any centre inside it, so K inside the box proves one, K
+ * disjoint proves none, and anything else is cut and bisected with fresh
+ * enclosures as before: decided, or reported unresolved at the resolution
+ * floor or when the budget runs out.  First-hit queries stop at the first
+ * certified solution that no waiting node or box can start before
+ * (nodes are keyed by their span's start, a lower bound of every t below
+ * them).  Nothing is excluded by samples; the only point values (Newton
+ * from the box's middle) choose where to prove, and a hit is reported
+ * only from a Krawczyk proof.
+ */
+#include "accel_impl.h"
+
+#include <stdlib.h>
+
+#include "rl_param_tree.h"
+
+/* 4096 leaves: measured on Example 1.8 (docs/benchmarks.md), depth 5 left
+ * too many leaves undecided by one Krawczyk step, 7 cost more to build
+ * than it saved at 160 x 120. */
+#define DEPTH 6
+
+typedef struct patch_accel {
+    accel_hdr h;
+    rl_param_tree *tree;
+} patch_accel;
+
+static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3],
+                      rl_interval pv[3])
+{
+    const rl_object *o = ctx;
+    rl_interval x[2] = {u, v}, g[2];
+    for (int i = 0; i < 3; i++) {
+        rl_interval val = rl_expr_eval_iv(o->param.p[i], x, (pu || pv) ? g : NULL);
+        if (p)
+            p[i] = val;
+        if (pu)
+            pu[i] = g[0];
+        if (pv)
+            pv[i] = g[1];
+    }
+}
+
+/* No RL_IV_* flag over u x v in any component: p is C1 there. */
+static bool p_smooth(void *ctx, rl_interval u, rl_interval v)
+{
+    const rl_object *o = ctx;
+    rl_interval x[2] = {u, v}, g[2];
+    for (int i = 0; i < 3; i++) {
+        int flags = 0;
+        rl_interval val = rl_expr_eval_iv_flags(o->param.p[i], x, g, &flags);
+        if (flags || rl_iv_is_empty(val))
+            return false;
+    }
+    return true;
+}
+
+void *accel_patch_build(const rl_object *o, rl_accel_info *info)
+{
+    if (o->kind != RL_SURF_PARAMETRIC)
+        return NULL;
+    const rl_param_geom *g = &o->param;
+    rl_param_fn fn = {NULL, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod, NULL};
+    size_t head = (sizeof(patch_accel) + 15) & ~(size_t)15, bytes = head + rl_param_tree_bytes(DEPTH);
+    patch_accel *a = malloc(bytes);
+    if (!a)
+        return NULL;
+    *a = (patch_accel){0};
+    a->tree = rl_param_tree_init((char *)a + head, &fn, p_smooth, DEPTH);
+    if (!a->tree) {
+        free(a);
+        return NULL;
+    }
+    a->h.type = ACCEL_PATCH;
+    *info = (rl_accel_info){.type = "patch", .bytes = bytes, .cells = a->tree->live, .depth = DEPTH};
+    return a;
+}
+
+const rl_param_tree *accel_patch_tree(const void *a)
+{
+    return ((const patch_accel *)a)->tree;
+}
