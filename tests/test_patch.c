@@ -159,6 +159,13 @@ static void compare_ray(rl_scene *on, rl_scene *off, rl_ray r, double size, cons
         if ((b[i].flags & RL_HIT_CERTIFIED) && !covered(&b[i], a, na, &zone))
             fail_msg("%s ray %d: root t = %.17g of the whole-box search lost with the tree (seed %llu)", name, k,
                      b[i].t, (unsigned long long)seed);
+        /* no looser a bound than the old narrowing's, but for rounding */
+        double tscale = (size + rl_v3_len(r.q)) / rl_v3_len(r.v);
+        for (int j = 0; j < na; j++)
+            if ((b[i].flags & a[j].flags & RL_HIT_CERTIFIED) && same_root(&b[i], &a[j]) &&
+                !(a[j].err_t <= 4 * b[i].err_t + 64 * 2.220446049250313e-16 * (fabs(b[i].t) + tscale)))
+                fail_msg("%s ray %d: t = %.17g +- %.3g with the tree, +- %.3g without (seed %llu)", name, k, a[j].t,
+                         a[j].err_t, b[i].err_t, (unsigned long long)seed);
     }
     for (int i = 0; i < na; i++) {
         bool zone = false;

@@ -226,15 +226,17 @@ static bool newton_in(const ctx *c, const box *X, double x[3])
 }
 
 /* Prove a tiny box around x: K(B) inside B means a solution in B, the one
- * solution of X.  Grow B from r0 (relative) until it works (X becomes
- * K(B): true) or reaches X (false, X as it was). */
-static bool prove_near(const ctx *c, box *X, const double x[3], double r0)
+ * solution of X.  B's half-sides are r (|x_k| + scale_k), scale NULL: the
+ * old 1e-3 of X's sides; grow r from r0 until it works (X becomes K(B):
+ * true) or B reaches X (false, X as it was). */
+static bool prove_near(const ctx *c, box *X, const double x[3], double r0, const double *scale)
 {
     for (double r = r0; r < 1; r *= 16) {
         box B;
         bool whole = true;
         for (int k = 0; k < 3; k++) {
-            double d = r * (fabs(x[k]) + 1e-3 * (rl_iv_width(X->x[k]) + 1e-300));
+            double sk = scale ? scale[k] : 1e-3 * (rl_iv_width(X->x[k]) + 1e-300);
+            double d = r * (fabs(x[k]) + sk);
             B.x[k] = rl_iv_intersect(rl_iv(x[k] - d, x[k] + d), X->x[k]);
             whole = whole && B.x[k].lo <= X->x[k].lo && B.x[k].hi >= X->x[k].hi;
         }
@@ -258,21 +260,37 @@ static void narrow(const ctx *c, box *X, double eps)
     narrow_krawczyk(c, X, eps);
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
     if (newton_in(c, X, x))
-        prove_near(c, X, x, 8 * 2.220446049250313e-16);
+        prove_near(c, X, x, 8 * 2.220446049250313e-16, NULL);
 }
 
 /* The same, Newton first: from a patch-sized box Newton mostly converges
  * at once, and then the Krawczyk steps (an interval evaluation each) buy
- * nothing.  Where Newton leaves the box or the proof fails, X is as it
- * was and gets the full narrowing: err is proven either way. */
+ * nothing.  The proof box is scaled to where F's rounding puts the
+ * solution: in t, eps (|p| + |q|) / |V| (not |t|: a shadow ray's own
+ * surface is at t ~ 0, and a box relative to t, or to a patch-sized X,
+ * came out 1e4 times wider than the old narrowing's and put that root on
+ * the wrong side of tmin); in u, v the domain's size.  A proof no tighter
+ * than that scale allows, a Newton step out of X or a failed proof leave
+ * X as it was for the full narrowing: err is proven either way. */
 static void narrow_fast(const ctx *c, box *X, double eps)
 {
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
-    /* the first box of the old sequence (8 ulps) failed for nearly every
-     * solution on Example 1.8, the second (128) held: start there.  K(B)
-     * is as narrow either way, the rounding of F at the centre sets it. */
-    if (newton_in(c, X, x) && prove_near(c, X, x, 128 * 2.220446049250313e-16))
-        return;
+    if (newton_in(c, X, x)) {
+        rl_vec3 p, pu, pv;
+        c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
+        c->st->evals++;
+        double ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z))), qs = fmax(fabs(c->q.x), fmax(fabs(c->q.y), fabs(c->q.z)));
+        double vs = fmax(fabs(c->V.x), fmax(fabs(c->V.y), fabs(c->V.z)));
+        double scale[3] = {(ps + qs) / vs, c->fn->umax - c->fn->umin, c->fn->vmax - c->fn->vmin};
+        box B = *X;
+        /* the first box of the old sequence (8 ulps) failed for nearly
+         * every solution on Example 1.8, the second (128) held */
+        if (prove_near(c, &B, x, 128 * 2.220446049250313e-16, scale) &&
+            0.5 * rl_iv_width(B.x[0]) <= 4096 * 2.220446049250313e-16 * (fabs(x[0]) + scale[0])) {
+            *X = B;
+            return;
+        }
+    }
     narrow(c, X, eps);
 }
 
