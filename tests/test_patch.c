@@ -294,6 +294,43 @@ static void test_ray_through_pole(void **state)
     rl_scene_free(off);
 }
 
+/* Shadow rays spawned from first hits (rl_hit_spawn: the surface itself a
+ * hair behind the origin): any hit, with and without the tree, and the
+ * full solve agree.  A proof box relative to t once put that root at
+ * t = +4e-14 +- 4e-11 instead of -5e-15 +- 5e-17, a valid hit, so the
+ * surface shadowed itself. */
+static void test_shadow_rays(void **state)
+{
+    (void)state;
+    rl_scene *on = test_scene(cases[0].text), *off = test_scene(cases[0].text);
+    on->defaults.accel = 1;
+    off->defaults.accel = -1;
+    rl_vec3 lights[2] = {{10, 20, -10}, {-10, 1, 10}}, cam = {8, 6, -12};
+    int n = 0, blocked = 0;
+    for (int k = 0; k < 800; k++) {
+        rl_vec3 light = lights[k % 2];
+        rl_vec3 d = rl_v3_add(rl_v3(-8, -5, 12), rl_v3(test_range(-5, 5), test_range(-4, 4), test_range(-1.5, 1.5)));
+        rl_ray r = {cam, d};
+        rl_trace_opts first = {{0}, 0, true};
+        rl_hit h;
+        if (!rl_scene_first_hit(on, r, &first, &h, NULL))
+            continue;
+        rl_ray sr = rl_hit_spawn(&h, rl_v3_sub(light, h.p));
+        rl_hit all[RL_MAX_HITS];
+        int m = rl_scene_all_hits(on, sr, NULL, all, RL_MAX_HITS, NULL);
+        bool want = m > 0 && all[0].t < 1, ya = rl_scene_any_hit(on, sr, NULL, 1, NULL);
+        bool yb = rl_scene_any_hit(off, sr, NULL, 1, NULL);
+        if (ya != want || yb != want)
+            fail_msg("shadow ray %d: any hit %d with the tree, %d without, full solve %d (seed %llu)", k, ya, yb, want,
+                     (unsigned long long)seed);
+        n++, blocked += want;
+    }
+    printf("%d shadow rays, %d blocked\n", n, blocked);
+    assert_true(n > 100 && blocked > 20);
+    rl_scene_free(on);
+    rl_scene_free(off);
+}
+
 /* The tree's contract: sampled points of each leaf lie in its box, in its
  * ancestors' boxes, and in its slab. */
 static void test_tree_encloses(void **state)
@@ -342,7 +379,7 @@ int main(void)
         cmocka_unit_test(test_ray_through_pole),  cmocka_unit_test(test_example_18),
         cmocka_unit_test(test_sphere_poles),      cmocka_unit_test(test_torus_periodic),
         cmocka_unit_test(test_paraboloid_edges),  cmocka_unit_test(test_large_scale),
-        cmocka_unit_test(test_tiny_scale),
+        cmocka_unit_test(test_tiny_scale),        cmocka_unit_test(test_shadow_rays),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

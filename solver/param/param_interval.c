@@ -475,7 +475,11 @@ static void decide(search *s, box X, const rl_interval M[9], int r, box *K)
             narrow(&s->c, K, s->o.eps);
         int before = s->n;
         s->n = emit(&s->c, K, RL_PSOL_CERTIFIED, s->t0, s->t1, s->o.eps, &s->o, s->sols, s->n, s->max);
-        if (s->o.first_only && s->n > before)
+        /* Only a solution the caller keeps ends a first-hit query: one
+         * emitted from [t0 - eps, t0) is flagged behind tmin there, and a
+         * shadow ray's own surface, a hair behind its origin, stopped the
+         * search before the surface that shadowed it. */
+        if (s->o.first_only && s->n > before && rl_iv_mid(K->x[0]) >= s->t0)
             s->stop_t = fmin(s->stop_t, K->x[0].hi);
         return;
     }
