@@ -464,10 +464,28 @@ static void push(search *s, box X)
     }
 }
 
+/* K, holding exactly one solution, lies inside [t0, t_before) x domain. */
+static bool proven_before(const search *s, const box *K)
+{
+    const rl_param_fn *fn = s->c.fn;
+    return s->o.first_only && s->o.t_before > s->t0 && K->x[0].lo >= s->t0 && K->x[0].hi < s->o.t_before &&
+           K->x[1].lo >= fn->umin && K->x[1].hi <= fn->umax && K->x[2].lo >= fn->vmin && K->x[2].hi <= fn->vmax;
+}
+
 /* What one Krawczyk step r on the widened X (with F'(X) in M and X n K(X)
  * in K) decides: a certified solution, none, or X (cut to K) bisected. */
 static void decide(search *s, box X, const rl_interval M[9], int r, box *K)
 {
+    if (r == K_UNIQUE && s->tree && s->o.first_only && K->x[0].hi < s->t0)
+        return; /* its one root is behind t0: no first hit, not worth a polish
+                   (a shadow ray's own surface, in every shadow ray) */
+    if (r == K_UNIQUE && proven_before(s, K)) {
+        /* an any-hit query is answered: the root is a valid hit before
+         * t_before, wherever in K it is */
+        s->n = emit(&s->c, K, RL_PSOL_CERTIFIED, s->t0, s->t1, s->o.eps, &s->o, s->sols, s->n, s->max);
+        s->stop_t = -INFINITY;
+        return;
+    }
     if (r == K_UNIQUE) {
         if (s->tree)
             narrow_fast(&s->c, K, s->o.eps);
@@ -600,6 +618,33 @@ static void step_leaf(search *s, const box *X)
     decide(s, Xt, M, r, &K);
 }
 
+/* span_in for a node's box, the hot loop of the traversal: the slab ends
+ * in round to nearest, then widened by 8 ulps and 1e-300, as accel.c's
+ * slab_span: two roundings (the difference, the quotient) move an end by
+ * at most 2.3e-16 of its size, and below |v| = 1e-20 or at a bound that
+ * is not finite (where an underflow or overflow could pass the margin)
+ * the rounded interval arithmetic of span_in is used instead. */
+static bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
+{
+    const double q[3] = {c->q.x, c->q.y, c->q.z}, V[3] = {c->V.x, c->V.y, c->V.z};
+    double ta = T->lo, tb = T->hi;
+    for (int i = 0; i < 3; i++) {
+        double a = (b->lo[i] - q[i]) / V[i], e = (b->hi[i] - q[i]) / V[i];
+        if (!(fabs(V[i]) >= 1e-20) || !isfinite(a) || !isfinite(e)) {
+            rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
+            return span_in(c, P, T);
+        }
+        if (a > e) {
+            double w = a;
+            a = e, e = w;
+        }
+        ta = fmax(ta, a - (8 * 2.220446049250313e-16 * fabs(a) + 1e-300));
+        tb = fmin(tb, e + (8 * 2.220446049250313e-16 * fabs(e) + 1e-300));
+    }
+    *T = rl_iv(ta, tb);
+    return ta <= tb;
+}
+
 /* The tree's node X (lvl, i, j) at the ray's span X.x[0]: its children
  * whose boxes the ray meets there, or, for a leaf, step_leaf. */
 static void step_node(search *s, const box *X)
@@ -616,10 +661,9 @@ static void step_node(search *s, const box *X)
         const rl_param_tree_box *b = &tr->box[rl_param_tree_node(l, i, j)];
         if (!(b->lo[0] <= b->hi[0]))
             continue;
-        rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
         box C = {{X->x[0], rl_iv(tr->eu[i << sh], tr->eu[(i + 1) << sh]), rl_iv(tr->ev[j << sh], tr->ev[(j + 1) << sh])},
                  l, i, j};
-        if (span_in(&s->c, P, &C.x[0]))
+        if (node_span(&s->c, b, &C.x[0]))
             push(s, C);
     }
 }

@@ -80,6 +80,10 @@ typedef struct rl_param_opts {
     const struct rl_param_tree *tree;  /* interval: a patch hierarchy built from
                           this fn (rl_param_tree.h) to start from; NULL: the
                           whole box, as the method always did */
+    double t_before;   /* interval, first_only, > t0: an any-hit query up to
+                          here; a solution proven unique in a box inside
+                          [t0, t_before) x domain is returned as that box,
+                          unpolished, and ends the search; 0: off */
 } rl_param_opts;
 
 enum { RL_PSOL_OUTSIDE = 1, RL_PSOL_CERTIFIED = 2, RL_PSOL_UNRESOLVED = 4 };

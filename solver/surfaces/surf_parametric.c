@@ -109,8 +109,9 @@ static void fill(const rl_object *o, rl_ray r, const rl_param_sol *sol, rl_hit *
     }
 }
 
-static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, const rl_trace_opts *opts,
-                           rl_hit *hits, int max, rl_trace_stats *st)
+/* line_hits; with t_before > 0 also an any-hit query's end (rl_param_opts). */
+static int hits_before(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, const rl_trace_opts *opts,
+                       double t_before, rl_hit *hits, int max, rl_trace_stats *st)
 {
     assert(cfg->method && cfg->method->param);
     rl_param_fn fn;
@@ -155,6 +156,7 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cf
      * it, and then the next one is needed. */
     po.first_only = opts && opts->first_only && !o->bounds.has_box && o->bounds.nhalf == 0;
     po.tree = tree;
+    po.t_before = po.first_only && tree ? t_before : 0;
     rl_param_sol sols[RL_MAX_HITS];
     rl_param_stats ps = {0};
     int n = m->solve(&fn, r.q, r.v, t0, t1, &po, sols, max < RL_MAX_HITS ? max : RL_MAX_HITS, &ps);
@@ -164,6 +166,27 @@ static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cf
         fill(o, r, &sols[i], &hits[i], st);
     add_stats(st, &ps);
     return n;
+}
+
+static int parametric_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, const rl_trace_opts *opts,
+                           rl_hit *hits, int max, rl_trace_stats *st)
+{
+    return hits_before(o, r, cfg, opts, 0, hits, max, st);
+}
+
+/* rl_surface_any_hit, told tmax: a root proven inside [tmin, tmax) x
+ * domain answers it unpolished (param_interval.c). */
+static bool parametric_any_hit(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, double tmin, double tmax,
+                               rl_trace_stats *st)
+{
+    rl_hit buf[RL_MAX_HITS];
+    rl_trace_opts q = {*cfg, tmin, true};
+    int n = hits_before(o, r, cfg, &q, tmax > tmin ? tmax : 0, buf, RL_MAX_HITS, st);
+    rl_hits_flag(o, buf, n, tmin);
+    for (int i = 0; i < n; i++)
+        if (rl_hit_valid(&buf[i]))
+            return buf[i].t < tmax;
+    return false;
 }
 
 #define BOX_SPLIT 16
@@ -218,5 +241,5 @@ static bool parametric_grad_bound(const rl_object *o, rl_vec3 lo, rl_vec3 hi, do
 }
 
 const rl_surface_type rl_surf_parametric = {
-    "parametric", RL_FAMILY_PARAM, true, parametric_hits, rl_surface_any_hit, rl_surface_no_residual,
+    "parametric", RL_FAMILY_PARAM, true, parametric_hits, parametric_any_hit, rl_surface_no_residual,
     parametric_box, rl_surface_no_edges, parametric_grad_bound, parametric_params, rl_surface_no_behind};
