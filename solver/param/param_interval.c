@@ -283,9 +283,7 @@ static void narrow_fast(const ctx *c, box *X, double eps)
         double vs = fmax(fabs(c->V.x), fmax(fabs(c->V.y), fabs(c->V.z)));
         double scale[3] = {(ps + qs) / vs, c->fn->umax - c->fn->umin, c->fn->vmax - c->fn->vmin};
         box B = *X;
-        /* the first box of the old sequence (8 ulps) failed for nearly
-         * every solution on Example 1.8, the second (128) held */
-        if (prove_near(c, &B, x, 128 * 2.220446049250313e-16, scale) &&
+        if (prove_near(c, &B, x, 8 * 2.220446049250313e-16, scale) &&
             0.5 * rl_iv_width(B.x[0]) <= 4096 * 2.220446049250313e-16 * (fabs(x[0]) + scale[0])) {
             *X = B;
             return;
