@@ -228,10 +228,12 @@ static bool newton_in(const ctx *c, const box *X, double x[3])
 /* Prove a tiny box around x: K(B) inside B means a solution in B, the one
  * solution of X.  B's half-sides are r (|x_k| + scale_k), scale NULL: the
  * old 1e-3 of X's sides; grow r from r0 until it works (X becomes K(B):
- * true) or B reaches X (false, X as it was). */
-static bool prove_near(const ctx *c, box *X, const double x[3], double r0, const double *scale)
+ * true) or B reaches X (false, X as it was).  M0: an enclosure of F' over
+ * X (so over B) to use instead of evaluating one over B; NULL: evaluate. */
+static bool prove_near(const ctx *c, box *X, const double x[3], double r0, const double *scale, const rl_interval *M0)
 {
-    for (double r = r0; r < 1; r *= 16) {
+    /* with M0 one box only: a wider one would widen err with M0's width */
+    for (double r = r0; r < (M0 ? 2 * r0 : 1); r *= 16) {
         box B;
         bool whole = true;
         for (int k = 0; k < 3; k++) {
@@ -244,8 +246,9 @@ static bool prove_near(const ctx *c, box *X, const double x[3], double r0, const
             return false;
         rl_interval F[3], M[9];
         box K;
-        enclose(c, &B, F, M);
-        if (krawczyk(c, &B, M, &K) == K_UNIQUE) {
+        if (!M0)
+            enclose(c, &B, F, M);
+        if (krawczyk(c, &B, M0 ? M0 : M, &K) == K_UNIQUE) {
             *X = K;
             return true;
         }
@@ -260,7 +263,7 @@ static void narrow(const ctx *c, box *X, double eps)
     narrow_krawczyk(c, X, eps);
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
     if (newton_in(c, X, x))
-        prove_near(c, X, x, 8 * 2.220446049250313e-16, NULL);
+        prove_near(c, X, x, 8 * 2.220446049250313e-16, NULL, NULL);
 }
 
 /* The same, Newton first: from a patch-sized box Newton mostly converges
@@ -272,7 +275,7 @@ static void narrow(const ctx *c, box *X, double eps)
  * the wrong side of tmin); in u, v the domain's size.  A proof no tighter
  * than that scale allows, a Newton step out of X or a failed proof leave
  * X as it was for the full narrowing: err is proven either way. */
-static void narrow_fast(const ctx *c, box *X, double eps)
+static void narrow_fast(const ctx *c, box *X, double eps, const rl_interval M[9])
 {
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
     if (newton_in(c, X, x)) {
@@ -282,11 +285,17 @@ static void narrow_fast(const ctx *c, box *X, double eps)
         double ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z))), qs = fmax(fabs(c->q.x), fmax(fabs(c->q.y), fabs(c->q.z)));
         double vs = fmax(fabs(c->V.x), fmax(fabs(c->V.y), fabs(c->V.z)));
         double scale[3] = {(ps + qs) / vs, c->fn->umax - c->fn->umin, c->fn->vmax - c->fn->vmin};
-        box B = *X;
-        if (prove_near(c, &B, x, 8 * 2.220446049250313e-16, scale) &&
-            0.5 * rl_iv_width(B.x[0]) <= 4096 * 2.220446049250313e-16 * (fabs(x[0]) + scale[0])) {
-            *X = B;
-            return;
+        /* First with the F' that proved X (valid over any part of it): B
+         * is so small that its looseness adds ~0.1 of B's width to K(B),
+         * no more than the rounding of F(c) does, and it saves the
+         * evaluation over B; then with F' over B itself. */
+        for (int fresh = 0; fresh < 2; fresh++) {
+            box B = *X;
+            if (prove_near(c, &B, x, 8 * 2.220446049250313e-16, scale, fresh ? NULL : M) &&
+                0.5 * rl_iv_width(B.x[0]) <= 4096 * 2.220446049250313e-16 * (fabs(x[0]) + scale[0])) {
+                *X = B;
+                return;
+            }
         }
     }
     narrow(c, X, eps);
@@ -486,7 +495,7 @@ static void decide(search *s, box X, const rl_interval M[9], int r, box *K)
     }
     if (r == K_UNIQUE) {
         if (s->tree)
-            narrow_fast(&s->c, K, s->o.eps);
+            narrow_fast(&s->c, K, s->o.eps, M);
         else
             narrow(&s->c, K, s->o.eps);
         int before = s->n;
