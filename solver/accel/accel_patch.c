@@ -6,8 +6,9 @@
  * p(u, v) of a leaf's patch is in the leaf's box and in the box of every
  * node above it (param_tree.c: eval_iv outward rounded, hulls upward).  A
  * ray is q + V t = p(u, v) at a root, so the root's t is in the ray's span
- * through each of those boxes (param_interval.c: span_in, interval
- * division, outward rounded), and the traversal, which drops a node only
+ * through each of those boxes (param_interval.c: node_span, ends widened
+ * past their two roundings, or span_in, outward rounded), and the
+ * traversal, which drops a node only
  * when that span is empty, reaches the root's leaf with the root's t in
  * the leaf's span.  The leaves tile the domain (shared cuts, the ends
  * exactly umin, umax, vmin, vmax), so every root of [t0, t1] x domain is
@@ -18,12 +19,21 @@
  * the box for any centre inside it, so K inside the box proves one, K
  * disjoint proves none, and anything else is cut and bisected with fresh
  * enclosures as before: decided, or reported unresolved at the resolution
- * floor or when the budget runs out.  First-hit queries stop at the first
- * certified solution that no waiting node or box can start before
- * (nodes are keyed by their span's start, a lower bound of every t below
- * them).  Nothing is excluded by samples; the only point values (Newton
- * from the box's middle) choose where to prove, and a hit is reported
- * only from a Krawczyk proof.
+ * floor or when the budget runs out.  The other exclusions on a leaf are
+ * enclosures too: its slab (where p is C1 over the widened patch, the mean
+ * value theorem puts nrm . p of every point of the patch in s, so a root's
+ * t is in the ray's span through the slab), and a second Krawczyk step on
+ * K widened within the leaf's box, with the same F' (valid over any part
+ * of that box) and F at its new centre: every solution of the box is in
+ * K, so none in the second box means none in the first.  First-hit
+ * queries stop at the first certified solution at or after t0 that no
+ * waiting node or box can start before (nodes are keyed by their span's
+ * start, a lower bound of every t below them); a proven box wholly before
+ * t0 holds no first hit and is dropped unpolished; an any-hit query is
+ * answered by a box proven to hold one root inside [t0, tmax) x domain, a
+ * valid hit wherever in the box the root is.  Nothing is excluded by
+ * samples; the only point values (Newton from the box's middle) choose
+ * where to prove, and a hit is reported only from a Krawczyk proof.
  */
 #include "accel_impl.h"
 

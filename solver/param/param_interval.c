@@ -35,6 +35,13 @@
  * on a tiny box around the polished point (epsilon-inflation), so the
  * reported t is good to rounding and err is a proven bound, not the width
  * at which Krawczyk's linear phase stalled.
+ *
+ * With a patch tree (opts->tree, rl_param_tree.h) the heap starts from
+ * the tree's root node instead of the whole box: a node pops into the
+ * children its line meets, a leaf into the same Krawczyk step as any box,
+ * from the enclosures the tree stores (step_leaf; why it loses nothing:
+ * solver/accel/accel_patch.c).  A box certified there is polished Newton
+ * first (narrow_fast), the full narrowing only where that fails.
  */
 #include <math.h>
 #include <stddef.h>
