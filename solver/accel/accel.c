@@ -27,6 +27,8 @@ static void *build(const rl_object *o)
         a = accel_height_build(o, &info);
     else if (o->kind == RL_SURF_IMPLICIT)
         a = accel_octree_build(o, &info);
+    else if (o->kind == RL_SURF_PARAMETRIC)
+        a = accel_patch_build(o, &info);
     if (!a) {
         accel_hdr *h = calloc(1, sizeof *h);
         if (h)
@@ -39,7 +41,7 @@ static void *build(const rl_object *o)
     const char *env = getenv("RAYLAB_ACCEL_STATS");
     if (env && *env == '1')
         fprintf(stderr, "accel: %s %s: %s depth %d, %ld cells, %zu bytes, built in %.3g s\n",
-                o->kind == RL_SURF_EXPLICIT ? "explicit" : "implicit", o->name, h->info.type, h->info.depth, h->info.cells,
+                o->kind == RL_SURF_EXPLICIT ? "explicit" : o->kind == RL_SURF_IMPLICIT ? "implicit" : "parametric", o->name, h->info.type, h->info.depth, h->info.cells,
                 h->info.bytes, h->info.build_s);
     return a;
 }
@@ -171,7 +173,7 @@ rl_interval ray_coord_iv(const ray_ctx *c, int k, double a, double b)
 }
 
 static void (*const spans_of[])(const void *, const ray_ctx *, double, double, span_list *) = {
-    NULL, accel_height_spans, accel_octree_spans};
+    NULL, accel_height_spans, accel_octree_spans, NULL};
 
 /* The spans of [t0, t1] (rl_accel_spans) from at most max of them; *stop
  * is t1, or where a resumable traversal stopped, full (the spans then
@@ -206,8 +208,8 @@ static int spans_from(const accel_hdr *h, rl_ray r, double t0, double t1, rl_acc
 int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_span *spans, int max)
 {
     const accel_hdr *h = get(o);
-    if (!h)
-        return -1;
+    if (!h || !spans_of[h->type])
+        return -1;  /* none, or one that is not a span structure (the patch tree) */
     double stop;
     int n = spans_from(h, r, t0, t1, spans, max, &stop);
     if (stop < t1) {  /* full: the last span takes the rest, which is safe */
@@ -215,6 +217,12 @@ int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_
         spans[n - 1].flags = 0;
     }
     return n;
+}
+
+const struct rl_param_tree *rl_accel_param_tree(const rl_object *o)
+{
+    const accel_hdr *h = get(o);
+    return h && h->type == ACCEL_PATCH ? accel_patch_tree(h) : NULL;
 }
 
 /* The box [t - err, t + err] a root claims, as its readers compute it. */
@@ -335,7 +343,7 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
      * 777; the two it once lost, implicit cases 293 and 314, are in
      * tests/test_accel.c). */
     const accel_hdr *h = m == &rl_root_interval && !(cfg && cfg->accel < 0) ? get(o) : NULL;
-    if (!h)
+    if (!h || !spans_of[h->type])
         return m->solve(fn, t0, t1, ro, roots, max, rs);
     rl_root_stats tot = {0};
     /* Each part is solved on its own, but the tangent judgement stays

@@ -19,6 +19,8 @@
  *       inside [t0, t1]; returns how many (0: the ray can meet no root), or
  *       -1 when the object has no structure.  At most max (then the last
  *       one reaches t1).
+ *   rl_accel_param_tree(o)   a parametric object's (u, v) patch tree
+ *       (rl_param_tree.h), for rl_param_opts.tree; NULL when it has none.
  *   rl_accel_info(o, &info)   which structure the object has, its build
  *       time and size; false when it has none.  Builds it if needed.
  *
@@ -26,7 +28,10 @@
  * with certified enclosures of f, its gradient and a centre value, walked
  * by a 2D DDA that decides spans by the range and the mean-value theorem
  * (accel_height.c: the argument that nothing is lost is in its header);
- * implicit: an octree of cells with 0 in F(cell) (accel_octree.c).  What a
+ * implicit: an octree of cells with 0 in F(cell) (accel_octree.c);
+ * parametric p(u, v): a quadtree of (u, v) patches with certified boxes of
+ * p and, at the leaves, of p_u, p_v (accel_patch.c), searched by the
+ * interval method itself.  What a
  * structure proved of a kept span (h monotone, |h'| >= slope, the sign of h
  * at its start) travels in rl_accel_span to the leaf solve (accel_leaf.c).  The structure is one malloc'd
  * block owned by the object (rl_object.accel) and freed with it.
@@ -48,10 +53,11 @@ typedef struct rl_accel_span {
 } rl_accel_span;
 
 typedef struct rl_accel_info {
-    const char *type;     /* "height", "octree" */
+    const char *type;     /* "height", "octree", "patch" */
     double build_s;       /* wall seconds to build */
     size_t bytes;         /* the whole block */
-    long cells;           /* leaves (height: tiles; octree: non-empty cells) */
+    long cells;           /* leaves (height: tiles; octree: non-empty cells;
+                             patch: leaves where p is defined) */
     int depth;
 } rl_accel_info;
 
@@ -62,5 +68,6 @@ int rl_accel_root_solve(const rl_object *o, const rl_solve_opts *cfg, rl_ray r, 
                         int max, rl_root_stats *rs);
 int rl_accel_spans(const rl_object *o, rl_ray r, double t0, double t1, rl_accel_span *spans, int max);
 bool rl_accel_info_of(const rl_object *o, rl_accel_info *info);
+const struct rl_param_tree *rl_accel_param_tree(const rl_object *o);
 
 #endif
