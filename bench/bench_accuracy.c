@@ -70,6 +70,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_util.h"
+
 typedef long double ld;
 typedef __float128 qd;
 
@@ -227,17 +229,11 @@ static bool run_raylab(const char *scene, const ray *r, int n, cli_hit *out)
     return run_raylab_with(scene, "", r, n, out, NULL);
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static double p99(double *v, int n)
 {
     if (n == 0)
         return 0;
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    qsort(v, (size_t)n, sizeof *v, bench_cmp_double);
     return v[(int)(0.99 * (n - 1))];
 }
 

@@ -16,16 +16,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "rl_effect_eval.h"
 
 #define REPS 3
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 static int count_images(const rl_fx_run *r)
 {
@@ -41,12 +35,12 @@ static int one(const rl_scene *s, int k, const char *label)
     rl_fx_run run;
     for (int rep = 0; rep < REPS; rep++) {
         char why[256] = "";
-        double t0 = now();
+        double t0 = bench_now();
         if (rl_fx_run_eval(s, k, 0, 0, &run, why, sizeof why) != RL_OK) {
             fprintf(stderr, "bench_effects: %s: %s\n", label, why);
             return 1;
         }
-        double t = now() - t0;
+        double t = bench_now() - t0;
         best = t < best ? t : best;
         if (rep + 1 < REPS)
             rl_fx_run_free(&run);

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "rl_expr.h"
 
 #ifdef HAVE_MUPARSER
@@ -38,19 +39,6 @@ static const bench_case CASES[] = {
 static double px[NPTS], pz[NPTS];
 static volatile double sink;
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 enum { K_EVAL, K_GRAD, K_IV, K_IVGRAD, K_C, K_MU, NKIND };
 static const char *const KIND_NAMES[NKIND] = {"rl_expr_eval", "rl_expr_eval_grad", "rl_expr_eval_iv",
                                               "eval_iv + grad", "hand-written C", "muparser"};
@@ -66,7 +54,7 @@ typedef struct runner {
 /* One pass over the points; returns nanoseconds per evaluation. */
 static double run_once(const runner *r, int passes)
 {
-    double acc = 0, t = now();
+    double acc = 0, t = bench_now();
     for (int p = 0; p < passes; p++)
         for (int i = 0; i < NPTS; i++) {
             double v[2] = {px[i], pz[i]}, g[2];
@@ -88,7 +76,7 @@ static double run_once(const runner *r, int passes)
             }
         }
     sink = acc;
-    return (now() - t) * 1e9 / ((double)passes * NPTS);
+    return (bench_now() - t) * 1e9 / ((double)passes * NPTS);
 }
 
 static double median_ns(const runner *r)
@@ -98,7 +86,7 @@ static double median_ns(const runner *r)
     run_once(r, 1);  /* warm up */
     for (int k = 0; k < REPS; k++)
         ns[k] = run_once(r, passes);
-    qsort(ns, REPS, sizeof *ns, cmp_double);
+    qsort(ns, REPS, sizeof *ns, bench_cmp_double);
     return ns[REPS / 2];
 }
 

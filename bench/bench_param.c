@@ -18,6 +18,7 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "rl_param.h"
 
 #define PI 3.14159265358979323846
@@ -70,19 +71,6 @@ static double rnd(void)
 static double urange(double a, double b) { return a + (b - a) * rnd(); }
 
 typedef struct ray { rl_vec3 q, V; } ray;
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* t of the first in-domain solution, NAN for a miss. */
 static double first_hit(const rl_param_sol *s, int n)
@@ -141,7 +129,7 @@ int main(int argc, char **argv)
                 for (int r = 0; r < REPS; r++) {
                     rl_param_stats rst = {0};
                     long rsol = 0, rdis = 0;
-                    double t0 = now();
+                    double t0 = bench_now();
                     for (int k = 0; k < nrays; k++) {
                         rl_param_sol s[MAXSOL];
                         int n = M->solve(&fn, rays[k].q, rays[k].V, 0, INFINITY, &o, s, MAXSOL,
@@ -153,12 +141,12 @@ int main(int argc, char **argv)
                         bool same = (isnan(h) && isnan(ref[k])) || fabs(h - ref[k]) <= 1e-4;
                         rdis += !same;
                     }
-                    times[r] = now() - t0;
+                    times[r] = bench_now() - t0;
                     st = rst;
                     nsol = rsol;
                     disagree = rdis;
                 }
-                qsort(times, REPS, sizeof *times, cmp_double);
+                qsort(times, REPS, sizeof *times, bench_cmp_double);
                 char name[32];
                 snprintf(name, sizeof name, "%s%s", M->name, damped ? "-damped" : "");
                 printf("%-16s %7.0e %12.0f %12.1f %12.1f %10.2f %10ld\n", name, epss[e],

@@ -29,6 +29,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_util.h"
+
 #define REPS 5
 #define PI 3.14159265358979323846
 
@@ -44,22 +46,9 @@ static double rnd(void)
 
 static double urange(double a, double b) { return a + (b - a) * rnd(); }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static double median(double *v)
 {
-    qsort(v, REPS, sizeof *v, cmp_double);
+    qsort(v, REPS, sizeof *v, bench_cmp_double);
     return v[REPS / 2];
 }
 
@@ -119,7 +108,7 @@ static double run_raylab(const char *bin, const char *scene, const char *path, l
 {
     char cmd[8192];
     snprintf(cmd, sizeof cmd, "exec '%s' rays '%s' < '%s'", bin, scene, path);
-    double t0 = now();
+    double t0 = bench_now();
     FILE *p = popen(cmd, "r");
     if (!p)
         return -1;
@@ -130,7 +119,7 @@ static double run_raylab(const char *bin, const char *scene, const char *path, l
         for (size_t i = 0; i < k; i++)
             lines += buf[i] == '\n';
     int st = pclose(p);
-    double dt = now() - t0;
+    double dt = bench_now() - t0;
     return st == 0 && lines == n ? dt : -1;
 }
 
@@ -168,7 +157,7 @@ static long raylab_rss(const char *bin, const char *scene, const char *path, lon
 /* The limit with raylab's I/O: seconds. */
 static double run_limit_io(const char *path, long *hits)
 {
-    double t0 = now();
+    double t0 = bench_now();
     FILE *in = fopen(path, "r"), *out = fopen("/dev/null", "w");
     if (!in || !out)
         return -1;
@@ -194,14 +183,14 @@ static double run_limit_io(const char *path, long *hits)
     fclose(in);
     fclose(out);
     *hits = h;
-    return now() - t0;
+    return bench_now() - t0;
 }
 
 static volatile double sink;
 
 static double run_limit(const double *r, long n, long *hits)
 {
-    double t0 = now(), acc = 0;
+    double t0 = bench_now(), acc = 0;
     long h = 0;
     for (long i = 0; i < n; i++) {
         double o[7];
@@ -212,7 +201,7 @@ static double run_limit(const double *r, long n, long *hits)
     }
     sink = acc;
     *hits = h;
-    return now() - t0;
+    return bench_now() - t0;
 }
 
 int main(int argc, char **argv)

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "bench_util.h"
 #include "rl_expr.h"
 #include "rl_root.h"
 #include "rl_vec.h"
@@ -40,13 +41,6 @@ static bool box_span(rl_vec3 q, rl_vec3 V, double *t0, double *t1)
     *t0 = a;
     *t1 = b;
     return a < b;
-}
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 int main(void)
@@ -84,7 +78,7 @@ int main(void)
                     continue;
                 rl_root_opts o = {0.05, epss[k], 0, 0, false, 0};
                 long evals = 0, ivs = 0, roots = 0, missed = 0;
-                double t = now();
+                double t = bench_now();
                 for (int i = 0; i < NRAYS; i++) {
                     rl_root_fn fn = rl_expr_ray_fn(&rays[i]);
                     rl_root r[MAXR];
@@ -106,7 +100,7 @@ int main(void)
                         }
                     }
                 }
-                t = now() - t;
+                t = bench_now() - t;
                 printf("%-9s %7.0e %12.0f %12.1f %12.1f %10.3f %8ld\n", m->name, epss[k], NRAYS / t,
                        (double)evals / NRAYS, (double)ivs / NRAYS, (double)roots / NRAYS, missed);
             }

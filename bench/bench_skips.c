@@ -38,25 +38,13 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_util.h"
 #include "rl_camera.h"
 #include "rl_render.h"
 #include "rl_scene.h"
 #include "rl_trace.h"
 
 #define REPS 5
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 typedef struct rays {
     rl_ray *r;
@@ -107,16 +95,16 @@ static double timed(const job *j, bool *once)
     int n = 0;
     *once = false;
     for (; n < REPS; n++) {
-        double a = now();
+        double a = bench_now();
         run(j);
-        t[n] = now() - a;
+        t[n] = bench_now() - a;
         if (t[n] > 2) {
             *once = n == 0;
             n++;
             break;
         }
     }
-    qsort(t, n, sizeof t[0], cmp_double);
+    qsort(t, n, sizeof t[0], bench_cmp_double);
     return t[n / 2];
 }
 
