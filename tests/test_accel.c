@@ -51,22 +51,14 @@ static rl_ray random_ray(const rl_object *o, int k)
 
 static bool same_root(const rl_hit *a, const rl_hit *b)
 {
-    return fabs(a->t - b->t) <= a->err_t + b->err_t + 1e-15 * fabs(a->t);
+    return test_same_root(a, b, 1e-15);
 }
 
-/* Every certified root of `a` is a root of `b`, and b's roots are a's. */
-static void check_roots(const rl_hit *a, int na, const rl_hit *b, int nb, int ray)
+/* Every certified root of `a` is a root of `b`. */
+static void check_roots(const char *what, const rl_hit *a, int na, const rl_hit *b, int nb, int ray)
 {
-    for (int i = 0; i < na; i++) {
-        if (!(a[i].flags & RL_HIT_CERTIFIED))
-            continue;
-        bool found = false;
-        for (int j = 0; j < nb && !found; j++)
-            found = same_root(&a[i], &b[j]);
-        if (!found)
-            fail_msg("ray %d: root t = %.17g (err %.3g) lost (seed %llu)", ray, a[i].t, a[i].err_t,
-                     (unsigned long long)seed);
-    }
+    if (test_lost_roots(what, a, na, b, nb, ray, seed))
+        fail_msg("ray %d: a root %s (seed %llu)", ray, what, (unsigned long long)seed);
 }
 
 static bool in_spans(const rl_accel_span *s, int n, double t)
@@ -95,8 +87,8 @@ static void run_scene(const char *path, int nrays, double max_kept)
         rl_hit a[RL_MAX_HITS], b[RL_MAX_HITS], ha, hb;
         int na = rl_scene_line_roots(on, r, NULL, a, RL_MAX_HITS, NULL);
         int nb = rl_scene_line_roots(off, r, NULL, b, RL_MAX_HITS, NULL);
-        check_roots(b, nb, a, na, k);  /* nothing lost */
-        check_roots(a, na, b, nb, k);  /* nothing made up */
+        check_roots("lost", b, nb, a, na, k);
+        check_roots("made up", a, na, b, nb, k);
         rl_trace_opts first = {{0}, 0, true};
         bool fa = rl_scene_first_hit(on, r, &first, &ha, NULL), fb = rl_scene_first_hit(off, r, &first, &hb, NULL);
         if (fa != fb || (fa && !same_root(&ha, &hb)))

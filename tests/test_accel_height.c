@@ -61,26 +61,7 @@ static const surface_case cases[] = {
 
 static bool same_root(const rl_hit *a, const rl_hit *b)
 {
-    return fabs(a->t - b->t) <= a->err_t + b->err_t + 1e-15 * fabs(a->t);
-}
-
-/* Every certified root of a is a root (or in an undecided span) of b. */
-static int lost_roots(const char *what, const rl_hit *a, int na, const rl_hit *b, int nb, int ray)
-{
-    int lost = 0;
-    for (int i = 0; i < na; i++) {
-        if (!(a[i].flags & RL_HIT_CERTIFIED))
-            continue;
-        bool found = false;
-        for (int j = 0; j < nb && !found; j++)
-            found = same_root(&a[i], &b[j]);
-        if (!found) {
-            print_error("ray %d: %s root t = %.17g (err %.3g) (seed %llu)\n", ray, what, a[i].t, a[i].err_t,
-                        (unsigned long long)seed);
-            lost++;
-        }
-    }
-    return lost;
+    return test_same_root(a, b, 1e-15);
 }
 
 static rl_vec3 in_box(const rl_object *o)
@@ -205,8 +186,8 @@ static void run_case(const surface_case *sc, int nrays)
         rl_hit a[RL_MAX_HITS], b[RL_MAX_HITS], ha, hb;
         int na = rl_scene_line_roots(on, r, NULL, a, RL_MAX_HITS, NULL);
         int nb = rl_scene_line_roots(off, r, NULL, b, RL_MAX_HITS, NULL);
-        bad += lost_roots("lost", b, nb, a, na, k);
-        bad += lost_roots("made up", a, na, b, nb, k);
+        bad += test_lost_roots("lost", b, nb, a, na, k, seed);
+        bad += test_lost_roots("made up", a, na, b, nb, k, seed);
         rl_trace_opts first = {{0}, 0, true};
         rl_spans sa, sb;
         bool fa = rl_scene_first_hit_spans(on, r, &first, &ha, &sa, NULL);

@@ -12,14 +12,22 @@
  *   test_render_prepare(s, w, h, &rs)   the scene prepared as raylab render
  *                       prepares it, at w x h (povgen's view and extent);
  *                       aborts when it cannot be
+ *   test_same_root(a, b, rel)   |t_a - t_b| within both error bounds and
+ *                       rel |t_a|
+ *   test_lost_roots(what, a, na, b, nb, ray, seed)   how many certified
+ *                       roots of a have no root of b (test_same_root, rel
+ *                       1e-15; an unresolved zone of b counts) beside them,
+ *                       each printed on stderr with `what`, the ray and seed
  */
 #ifndef RL_TEST_UTIL_H
 #define RL_TEST_UTIL_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #include "rl_render.h"
 #include "rl_scene.h"
+#include "rl_trace.h"
 
 uint64_t test_seed(const char *name);
 uint64_t test_seed_or(const char *name, uint64_t dflt);
@@ -30,5 +38,7 @@ rl_scene *test_scene(const char *text);
 const char *test_tmpdir(void);
 int test_rmtree(const char *dir);
 void test_render_prepare(const rl_scene *s, int w, int h, rl_render_scene *rs);
+bool test_same_root(const rl_hit *a, const rl_hit *b, double rel);
+int test_lost_roots(const char *what, const rl_hit *a, int na, const rl_hit *b, int nb, int ray, uint64_t seed);
 
 #endif
