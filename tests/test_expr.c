@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "expr_impl.h"
 #include "rl_expr.h"
 #include "util.h"
 
@@ -215,6 +216,117 @@ static void test_values_and_gradients(void **st)
             assert_true(rel_err(v, want) <= 1e-13);
             assert_true(vg == v);
             assert_true(rel_err(g[0], h[0]) <= 1e-11 && rel_err(g[1], h[1]) <= 1e-11);
+        }
+        rl_expr_free(e);
+    }
+}
+
+/* ---- the gradient's hot loop against the generic dual step ---- */
+/* The forward mode as it was before the hot loop (one generic step per
+ * operator, rl_expr_apply for the value): rl_expr_eval_grad must give the
+ * same bits, value and partials, on every operator. */
+typedef struct ref_dual { double v, d[RL_EXPR_MAXVARS]; } ref_dual;
+
+static void ref_chain(ref_dual *r, int nv, double ca, const ref_dual *a, double cb, const ref_dual *b)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b && b->d[k] != 0)
+            d += cb * b->d[k];
+        r->d[k] = d;
+    }
+}
+
+static double ref_powi(double a, int n)
+{
+    return n == 0 ? 1 : n == 1 ? a : n == 2 ? a * a : n == 3 ? a * a * a : n == -1 ? 1 / a : n == -2 ? 1 / (a * a) : pow(a, n);
+}
+
+static void ref_apply(rl_expr_op op, int arg, ref_dual *a, const ref_dual *b, int nv)
+{
+    double x = a->v, y = b ? b->v : 0, v = rl_expr_apply(op, arg, x, y);
+    ref_dual r = {v, {0}};
+    switch (op) {
+    case RL_OP_NUM: case RL_OP_VAR: return;
+    case RL_OP_NEG: ref_chain(&r, nv, -1, a, 0, NULL); break;
+    case RL_OP_ADD: ref_chain(&r, nv, 1, a, 1, b); break;
+    case RL_OP_SUB: ref_chain(&r, nv, 1, a, -1, b); break;
+    case RL_OP_MUL: ref_chain(&r, nv, y, a, x, b); break;
+    case RL_OP_DIV: ref_chain(&r, nv, 1 / y, a, -v / y, b); break;
+    case RL_OP_POWI: ref_chain(&r, nv, arg == 0 ? 0 : arg * ref_powi(x, arg - 1), a, 0, NULL); break;
+    case RL_OP_POW: ref_chain(&r, nv, y * pow(x, y - 1), a, v * log(x), b); break;
+    case RL_OP_SQRT: ref_chain(&r, nv, 0.5 / v, a, 0, NULL); break;
+    case RL_OP_EXP: ref_chain(&r, nv, v, a, 0, NULL); break;
+    case RL_OP_LOG: ref_chain(&r, nv, 1 / x, a, 0, NULL); break;
+    case RL_OP_SIN: ref_chain(&r, nv, cos(x), a, 0, NULL); break;
+    case RL_OP_COS: ref_chain(&r, nv, -sin(x), a, 0, NULL); break;
+    case RL_OP_TAN: ref_chain(&r, nv, 1 + v * v, a, 0, NULL); break;
+    case RL_OP_ASIN: ref_chain(&r, nv, 1 / sqrt(1 - x * x), a, 0, NULL); break;
+    case RL_OP_ACOS: ref_chain(&r, nv, -1 / sqrt(1 - x * x), a, 0, NULL); break;
+    case RL_OP_ATAN: ref_chain(&r, nv, 1 / (1 + x * x), a, 0, NULL); break;
+    case RL_OP_ABS: ref_chain(&r, nv, x < 0 ? -1 : 1, a, 0, NULL); break;
+    case RL_OP_ATAN2: {
+        double q = x * x + y * y;
+        ref_chain(&r, nv, y / q, a, -x / q, b);
+        break;
+    }
+    case RL_OP_MIN: ref_chain(&r, nv, x <= y ? 1 : 0, a, x <= y ? 0 : 1, b); break;
+    case RL_OP_MAX: ref_chain(&r, nv, x >= y ? 1 : 0, a, x >= y ? 0 : 1, b); break;
+    }
+    *a = r;
+}
+
+static double ref_grad(const rl_expr *e, const double *vars, double *grad)
+{
+    ref_dual st[RL_EXPR_STACK];
+    int sp = 0, nv = e->nvars;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        if (in->arity == 0) {
+            ref_dual d = {in->op == RL_OP_NUM ? in->num : vars[in->arg], {0}};
+            if (in->op == RL_OP_VAR)
+                d.d[in->arg] = 1;
+            st[sp++] = d;
+        } else if (in->arity == 1) {
+            ref_apply(in->op, in->arg, &st[sp - 1], NULL, nv);
+        } else {
+            sp--;
+            ref_apply(in->op, in->arg, &st[sp - 1], &st[sp], nv);
+        }
+    }
+    for (int k = 0; k < nv; k++)
+        grad[k] = st[0].d[k];
+    return st[0].v;
+}
+
+static bool same_bits(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+static void test_grad_hot_loop(void **st)
+{
+    (void)st;
+    static const char *const xyz[] = {
+        "x*y - z/(1 + y^2) + sqrt(x^2 + 1) - exp(-z)*sin(y) + cos(x - z)*y^3",
+        "-(x - y)^-2 + abs(z)*min(x, y) - max(z, 0)^2 + log(2 + x^2)*atan(y)",
+        "x^0 + 0*x + z^4 - y^-1 + tan(0.1*x) + pow(1 + y^2, 0.5*x) + atan2(y, x + 20)",
+        "x", "3", "y*0 - z*0 + x*x",
+    };
+    for (size_t i = 0; i < sizeof VALS / sizeof *VALS + sizeof xyz / sizeof *xyz; i++) {
+        bool two = i < sizeof VALS / sizeof *VALS;
+        rl_expr *e = parse_ok(two ? VALS[i].text : xyz[i - sizeof VALS / sizeof *VALS], two ? &ENV_XZ : &ENV_XYZ);
+        for (int k = 0; k < 3000; k++) {
+            double p[3], g[3] = {0}, h[3] = {0};
+            for (int c = 0; c < 3; c++)  /* zeros and signed zeros too: the partials skip them */
+                p[c] = k % 7 == 0 ? (k % 2 ? -0.0 : 0.0) : k % 5 == 0 ? (double)(k % 3) : test_range(-12, 12);
+            double v = rl_expr_eval_grad(e, p, g), w = ref_grad(e, p, h);
+            bool ok = same_bits(v, w);
+            for (int c = 0; c < rl_expr_nvars(e); c++)
+                ok &= same_bits(g[c], h[c]);
+            if (!ok)
+                fail_msg("case %zu at (%.17g, %.17g, %.17g): %.17g (%.17g %.17g %.17g) vs %.17g (%.17g %.17g %.17g), "
+                         "seed %llu", i, p[0], p[1], p[2], v, g[0], g[1], g[2], w, h[0], h[1], h[2],
+                         (unsigned long long)seed);
         }
         rl_expr_free(e);
     }
@@ -451,6 +563,7 @@ int main(void)
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_limits),
         cmocka_unit_test(test_values_and_gradients),
+        cmocka_unit_test(test_grad_hot_loop),
         cmocka_unit_test(test_precedence),
         cmocka_unit_test(test_folding),
         cmocka_unit_test(test_interval_encloses),

@@ -135,25 +135,91 @@ static void apply_dual(rl_expr_op op, int arg, dual *a, const dual *b, int nv)
     *a = r;
 }
 
+/* The common operators of the dual hot loop, with apply_dual's
+ * arithmetic (the same value, the same chain rule, the same order), so
+ * that the gradient is bit for bit what apply_dual gives (tests/test_expr.c
+ * keeps that loop as the reference): the generic step costs a call, a
+ * second switch and a copy of the slot per operator, two thirds of a
+ * normal's evaluation. */
+static inline void chain1(dual *a, int nv, double ca)
+{
+    for (int k = 0; k < nv; k++)
+        a->d[k] = a->d[k] != 0 ? ca * a->d[k] : 0;
+}
+
+static inline void chain2(dual *a, int nv, double ca, const dual *b, double cb)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b->d[k] != 0)
+            d += cb * b->d[k];
+        a->d[k] = d;
+    }
+}
+
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
 {
     dual st[RL_EXPR_STACK];
-    int sp = 0, nv = e->nvars;
+    dual *sp = st;  /* next free slot */
+    int nv = e->nvars;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-        switch (in->arity) {
-        case 0: {
-            dual d = {in->op == RL_OP_NUM ? in->num : vars[in->arg], {0}};
+        double x, y, v;
+        switch (in->op) {
+        case RL_OP_NUM:
+        case RL_OP_VAR:
+            sp->v = in->op == RL_OP_NUM ? in->num : vars[in->arg];
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
             if (in->op == RL_OP_VAR)
-                d.d[in->arg] = 1;
-            st[sp++] = d;
+                sp->d[in->arg] = 1;
+            sp++;
             break;
-        }
-        case 1:
-            apply_dual(in->op, in->arg, &st[sp - 1], NULL, nv);
+        case RL_OP_ADD:
+            sp--, x = sp[-1].v, y = sp->v;
+            chain2(&sp[-1], nv, 1, sp, 1);
+            sp[-1].v = x + y;
+            break;
+        case RL_OP_SUB:
+            sp--, x = sp[-1].v, y = sp->v;
+            chain2(&sp[-1], nv, 1, sp, -1);
+            sp[-1].v = x - y;
+            break;
+        case RL_OP_MUL:
+            sp--, x = sp[-1].v, y = sp->v;
+            chain2(&sp[-1], nv, y, sp, x);
+            sp[-1].v = x * y;
+            break;
+        case RL_OP_NEG:
+            chain1(&sp[-1], nv, -1);
+            sp[-1].v = -sp[-1].v;
+            break;
+        case RL_OP_POWI:
+            x = sp[-1].v, v = powi_d(x, in->arg);
+            chain1(&sp[-1], nv, in->arg == 0 ? 0 : in->arg * powi_d(x, in->arg - 1));
+            sp[-1].v = v;
+            break;
+        case RL_OP_EXP:
+            v = exp(sp[-1].v);
+            chain1(&sp[-1], nv, v);
+            sp[-1].v = v;
+            break;
+        case RL_OP_SIN:
+            x = sp[-1].v;
+            chain1(&sp[-1], nv, cos(x));
+            sp[-1].v = sin(x);
+            break;
+        case RL_OP_COS:
+            x = sp[-1].v;
+            chain1(&sp[-1], nv, -sin(x));
+            sp[-1].v = cos(x);
             break;
         default:
-            sp--;
-            apply_dual(in->op, in->arg, &st[sp - 1], &st[sp], nv);
+            if (in->arity == 1) {
+                apply_dual(in->op, in->arg, &sp[-1], NULL, nv);
+            } else {
+                sp--;
+                apply_dual(in->op, in->arg, &sp[-1], sp, nv);
+            }
             break;
         }
     }
