@@ -237,9 +237,16 @@ static void run_case(const surface_case *sc, int nrays)
  * exact enclosures and error bounds but a value in doubles that lies by
  * `bias`: the estimates the leaf solve iterates on are wrong, so only its
  * proofs can make its answer right. */
-typedef struct liar { double bias; } liar;
+typedef struct liar { double bias, noise; int calls; } liar;
 
-static double liar_h(void *ctx, double t) { return exp(t) - 2 + ((liar *)ctx)->bias; }
+/* noise: a lie that alternates in sign from one value to the next, so
+ * that the curvature the last three values show is wrong too (the leaf
+ * solve's step taken without a value of its own trusts it). */
+static double liar_h(void *ctx, double t)
+{
+    liar *c = ctx;
+    return exp(t) - 2 + c->bias + (c->calls++ % 2 ? c->noise : -c->noise);
+}
 
 static double liar_hd(void *ctx, double t, double *dh)
 {
@@ -277,10 +284,12 @@ static void test_leaf_trusts_proofs_only(void **state)
 {
     (void)state;
     static const double biases[] = {0, 1e-14, -1e-12, 1e-10, -1e-6, 1e-3, -0.2, -0.9, 1.5};
+    static const double noises[] = {0, 1e-15, 3e-13, 1e-9};
     double root = log(2.0);
-    for (size_t i = 0; i < sizeof biases / sizeof *biases; i++)
+    const size_t nb = sizeof biases / sizeof *biases, nn = sizeof noises / sizeof *noises;
+    for (size_t i = 0; i < nb * nn; i++)
         for (int start = 0; start < 3; start++) {
-            liar c = {biases[i]};
+            liar c = {biases[i % nb], noises[i / nb], 0};
             rl_root_fn fn = {liar_h, liar_hd, liar_iv, &c, liar_iv_flags, liar_err};
             rl_accel_span s = {0, 1, SPAN_UP | (start == 1 ? SPAN_NEG : 0), 1};
             leaf_carry carry = {start == 2 ? 0.0 : NAN, -1};
@@ -293,12 +302,12 @@ static void test_leaf_trusts_proofs_only(void **state)
             for (int k = 0; k < n; k++) {
                 bool holds = r[k].t - r[k].err <= root && root <= r[k].t + r[k].err;
                 if ((r[k].flags & RL_ROOT_CERTIFIED) && !holds)
-                    fail_msg("bias %g, start %d: certified [%.17g, %.17g] misses ln 2", biases[i], start,
+                    fail_msg("bias %g, noise %g, start %d: certified [%.17g, %.17g] misses ln 2", c.bias, c.noise, start,
                              r[k].t - r[k].err, r[k].t + r[k].err);
                 found |= holds;
             }
             if (!found)
-                fail_msg("bias %g, start %d: ln 2 lost (%d roots)", biases[i], start, n);
+                fail_msg("bias %g, noise %g, start %d: ln 2 lost (%d roots)", c.bias, c.noise, start, n);
         }
 }
 

@@ -28,6 +28,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdbool.h>
 
 static int sign_of(rl_interval h)
 {
@@ -54,14 +55,21 @@ static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
  * (superlinear, and it needs only values: a value costs a quarter of a
  * value with derivative; inverse quadratic steps were tried and saved
  * under 1 % of the values).  Only an estimate: the caller proves it or
- * goes the careful way. */
-static double illinois(const rl_root_fn *fn, double a, double b, double ha, double hb, double eps,
-                       rl_root_stats *st)
+ * goes the careful way.
+ * near > 0: the secant step past the last value is taken without a value
+ * of its own (*guess set) once the quadratic through the last three
+ * values puts |h| there below near, where the caller's proof from one
+ * point enclosure is expected to hold: the value that would only confirm
+ * it is saved (the caller asks again with near = 0 when the proof fails). */
+static double illinois(const rl_root_fn *fn, double a, double b, double ha, double hb, double eps, double near,
+                       bool *guess, rl_root_stats *st)
 {
-    double prev = b, hprev = hb;
+    double prev = b, hprev = hb, p2 = a, s0 = NAN;
+    *guess = false;
     for (int k = 0; k < 100 && fabs(b - a) > 0.25 * eps; k++) {
+        double lo = a < b ? a : b, hi = a < b ? b : a;
         double c = b - hb * (b - a) / (hb - ha);
-        if (!(c > fmin(a, b) && c < fmax(a, b)))
+        if (!(c > lo && c < hi))
             c = 0.5 * a + 0.5 * b;
         double hc = fn->h(fn->ctx, c);
         st->evals++;
@@ -72,6 +80,20 @@ static double illinois(const rl_root_fn *fn, double a, double b, double ha, doub
          * values more). */
         if (hc == 0 || fabs(hc * (c - prev)) <= 0.0625 * eps * fabs(hc - hprev))
             return c;
+        /* h(x) = h[p2, prev, c] (x - prev)(x - c) + (a third-order term)
+         * at the secant's root x: the second divided difference of the
+         * last three values (the slopes s0, s1 of two secants) stands in
+         * for h[prev, c, x]; s0 is a secant of two values from the second
+         * step on (ha may be a model). */
+        double s1 = (hc - hprev) / (c - prev);
+        if (near > 0 && k > 0) {
+            double x = c - hc / s1;
+            if (x > lo && x < hi && fabs((s1 - s0) * (x - prev) * (x - c)) <= near * fabs(c - p2)) {
+                *guess = true;
+                return x;
+            }
+        }
+        p2 = prev, s0 = s1;
         prev = c, hprev = hc;
         if ((hc > 0) != (hb > 0)) {
             a = b, ha = hb;
@@ -94,7 +116,8 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
         return 0;
     if (sa == 0 || sb == 0)
         return -1;
-    double t = illinois(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), eps, st);
+    bool guess;
+    double t = illinois(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), eps, 0, &guess, st);
     double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
     if (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa)
         return -1;
@@ -156,9 +179,16 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
         st->evals++;
     }
     if ((fa > 0) == (sa > 0) && fb != 0 && (fb > 0) != (sa > 0)) {
-        double t = illinois(fn, a, b, fa, fb, eps, st);
+        /* the slope proof holds where |h(t)| + its error < slope eps / 2 */
+        bool guess;
+        double t = illinois(fn, a, b, fa, fb, eps, 0.125 * slope * eps, &guess, st);
         double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
-        if (!slope_proof(fn, t, lo, hi, sd, slope, st) &&
+        if (guess && !slope_proof(fn, t, lo, hi, sd, slope, st)) {
+            t = illinois(fn, a, b, fa, fb, eps, 0, &guess, st);
+            lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
+            guess = false;
+        }
+        if (!guess && !slope_proof(fn, t, lo, hi, sd, slope, st) &&
             (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa))
             return -1;
         double m = 0.5 * lo + 0.5 * hi;
