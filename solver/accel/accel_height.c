@@ -146,15 +146,37 @@ void *accel_height_build(const rl_object *o, rl_accel_info *info)
     return g;
 }
 
-/* q + v [a, b] enclosed, as ray_coord_iv but in a few operations: each
- * end q + v t rounds twice, by at most 2.01 u (|q| + |v t|) together (u =
- * 2^-53), and subtracting 4 u (|q| + |v t|) (itself and the subtraction
- * rounded) still moves it out past that; 1e-300 covers an underflow. */
-static inline rl_interval coord_iv(const ray_ctx *c, int k, double a, double b)
+/* The ray's x, y, z at one t in doubles with a bound on their rounding:
+ * each q + v t rounds twice, by at most 2.01 u (|q| + |v t|) together (u =
+ * 2^-53), and 4 u (|q| + |v t|) (itself and the subtraction or addition
+ * that applies it rounded) still moves an end out past that; 1e-300
+ * covers an underflow.  A walk computes it once at each tile boundary, for
+ * the span that ends there and the one that begins there. */
+typedef struct ray_at {
+    double p[3], e[3];
+} ray_at;
+
+static inline double coord_at(const ray_ctx *c, int k, double t, double *e)
 {
-    double q = c->q[k], pa = c->v[k] * a, pb = c->v[k] * b, xa = q + pa, xb = q + pb;
-    double ea = 2 * DBL_EPSILON * (fabs(q) + fabs(pa)) + 1e-300, eb = 2 * DBL_EPSILON * (fabs(q) + fabs(pb)) + 1e-300;
-    return xa <= xb ? rl_iv(xa - ea, xb + eb) : rl_iv(xb - eb, xa + ea);
+    double q = c->q[k], pt = c->v[k] * t;
+    *e = 2 * DBL_EPSILON * (fabs(q) + fabs(pt)) + 1e-300;
+    return q + pt;
+}
+
+static inline void ray_at_t(const ray_ctx *c, double t, ray_at *r)
+{
+    r->p[0] = coord_at(c, 0, t, &r->e[0]);
+    r->p[1] = coord_at(c, 1, t, &r->e[1]);
+    r->p[2] = coord_at(c, 2, t, &r->e[2]);
+}
+
+/* q + v [a, b] enclosed from the ends' coordinates (ray_at_t): the hull of
+ * the two ends widened by their bounds, in a few operations where the
+ * interval arithmetic of ray_coord_iv takes a few dozen. */
+static inline rl_interval coord_iv(const ray_at *a, const ray_at *b, int k)
+{
+    double xa = a->p[k], xb = b->p[k];
+    return xa <= xb ? rl_iv(xa - a->e[k], xb + b->e[k]) : rl_iv(xb - b->e[k], xa + a->e[k]);
 }
 
 static int sign_of(rl_interval h)
@@ -208,18 +230,18 @@ static rl_interval mean_value_iv(const tile_iv *t, rl_interval X, rl_interval Z,
  * proves, with |h'| >= *slope.  The cheap tests first: the range, then the
  * monotony (from a known sign at a, h moving away from 0 keeps it to b),
  * the mean-value form last. */
-static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, double b, int sa, int *flags,
-                     int *sign, double *slope)
+static int tile_test(const height *g, int i, int j, const ray_ctx *c, const ray_at *a, const ray_at *b, int sa,
+                     int *flags, int *sign, double *slope)
 {
     *flags = 0, *sign = 0, *slope = 0;
     const tile_iv *t = &g->t[(size_t)j * g->n + i];
-    rl_interval X = coord_iv(c, 0, a, b), Z = coord_iv(c, 2, a, b);
+    rl_interval X = coord_iv(a, b, 0), Z = coord_iv(a, b, 2);
     const double *xw = g->xw + 2 * i, *zw = g->zw + 2 * j;
     if (!(X.lo >= xw[0] && X.hi <= xw[1] && Z.lo >= zw[0] && Z.hi <= zw[1]))
         return 1;  /* not the tile the walk thought: searched in full */
     if (rl_iv_is_empty(t->F))
         return 0;  /* f defined nowhere on T' */
-    rl_interval Y = coord_iv(c, 1, a, b);
+    rl_interval Y = coord_iv(a, b, 1);
     if (Y.hi < t->F.lo || Y.lo > t->F.hi) {
         *sign = Y.lo > t->F.hi ? 1 : -1;
         return 0;
@@ -259,16 +281,19 @@ static int sign_flags(int s)
     return s > 0 ? SPAN_POS : s < 0 ? SPAN_NEG : 0;
 }
 
-/* The DDA over [t, tb], spans into l; sign: h's sign at t (0: unknown). */
+/* The DDA over [t, tb], spans into l; sign: h's sign at t (0: unknown).
+ * Each exit is recomputed only when the walk leaves by it, and the ray's
+ * coordinates at a tile boundary serve the spans on both sides. */
 static void walk(const height *g, const ray_ctx *c, double t, double tb, int sign, span_list *l)
 {
     int n = g->n;
-    double x = c->q[0] + c->v[0] * t, z = c->q[2] + c->v[2] * t;
-    int i = clampi((x - g->h.lo[0]) / (g->h.hi[0] - g->h.lo[0]) * n, n);
-    int j = clampi((z - g->h.lo[2]) / (g->h.hi[2] - g->h.lo[2]) * n, n);
+    ray_at ends[2], *at = &ends[0], *ae = &ends[1];
+    ray_at_t(c, t, at);
+    int i = clampi((at->p[0] - g->h.lo[0]) / (g->h.hi[0] - g->h.lo[0]) * n, n);
+    int j = clampi((at->p[2] - g->h.lo[2]) / (g->h.hi[2] - g->h.lo[2]) * n, n);
     int si = c->v[0] > 0 ? 1 : c->v[0] < 0 ? -1 : 0, sj = c->v[2] > 0 ? 1 : c->v[2] < 0 ? -1 : 0;
+    double tx = exit_t(g->xs, i, c->q[0], c->v[0]), tz = exit_t(g->zs, j, c->q[2], c->v[2]);
     for (;;) {
-        double tx = exit_t(g->xs, i, c->q[0], c->v[0]), tz = exit_t(g->zs, j, c->q[2], c->v[2]);
         double te = min2(min2(tx, tz), tb);
         if (te > t) {
             if (l->n >= l->max) {
@@ -277,20 +302,27 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
             }
             int fl, s;
             double slope;
-            if (tile_test(g, i, j, c, t, te, sign, &fl, &s, &slope)) {
+            ray_at_t(c, te, ae);
+            if (tile_test(g, i, j, c, at, ae, sign, &fl, &s, &slope)) {
                 span_add_flags(l, t, te, fl | sign_flags(sign), slope);
                 sign = 0;
             } else {
                 sign = s;
             }
-            t = te;
+            ray_at *sw = at;
+            t = te, at = ae, ae = sw;
         }
         if (!(t < tb))
             return;
-        if (tx <= tz)
+        if (tx <= tz) {
             i += si;
-        else
+            if (i >= 0 && i < n)
+                tx = exit_t(g->xs, i, c->q[0], c->v[0]);
+        } else {
             j += sj;
+            if (j >= 0 && j < n)
+                tz = exit_t(g->zs, j, c->q[2], c->v[2]);
+        }
         if (i < 0 || i >= n || j < 0 || j >= n) {
             /* rounding left the grid before tb: the rest as it is */
             if (l->n >= l->max)
@@ -319,7 +351,9 @@ void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, s
     int sign = 0;
     if (ta > a0) {
         /* above or below every value of f before ta: that sign at ta */
-        rl_interval Y = ray_coord_iv(c, 1, a0, ta);
+        ray_at e0, e1;
+        ray_at_t(c, a0, &e0), ray_at_t(c, ta, &e1);
+        rl_interval Y = coord_iv(&e0, &e1, 1);
         sign = Y.lo > g->range.hi ? 1 : Y.hi < g->range.lo ? -1 : 0;
     }
     walk(g, c, ta, tb, sign, l);
