@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include <ctype.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -556,6 +557,141 @@ static void test_error_bound_encloses(void **st)
     rl_expr_free(p);
 }
 
+/* ---- the error bound's one switch against the two-level dispatch ---- */
+/* rl_expr_eval_err as it was before its hot loop (expr_err.c's arithmetic
+ * behind a switch on the arity, then one on the operator): the value and
+ * the bound must be the same bits. */
+#define U (DBL_EPSILON / 2)
+#define K (1 + 0x1p-40)
+#define TINY 1e-300
+
+typedef struct ref_ve { double v, e; } ref_ve;
+
+static ref_ve ref_fail(void) { return (ref_ve){NAN, INFINITY}; }
+
+/* fmax, but a NaN bound (inf times 0 upstream) stays NaN: no bound. */
+static double ref_max_e(double a, double b) { return isnan(a) || isnan(b) ? NAN : fmax(a, b); }
+
+/* n >= 2 or n < 0: |x^n - v^n| over |x - v| <= e. */
+static ref_ve ref_powi_err(ref_ve a, int n)
+{
+    double r = n == 2 ? a.v * a.v : n == 3 ? a.v * a.v * a.v : n == -1 ? 1 / a.v : n == -2 ? 1 / (a.v * a.v) : pow(a.v, n);
+    double m = fabs(a.v) - a.e, M = fabs(a.v) + a.e, d;
+    if (n > 0) {
+        d = n == 2 ? 2 * M : n == 3 ? 3 * M * M : n * pow(M, n - 1);
+    } else {
+        if (!(a.e < 0.5 * fabs(a.v)))
+            return ref_fail();  /* near the pole at 0 */
+        d = -n * pow(m, n - 1);
+    }
+    return (ref_ve){r, K * d * a.e + 8 * U * fabs(r) + TINY};
+}
+
+static ref_ve ref_unary(rl_expr_op op, int arg, ref_ve a)
+{
+    double r;
+    switch (op) {
+    case RL_OP_NEG: return (ref_ve){-a.v, a.e};
+    case RL_OP_ABS: return (ref_ve){fabs(a.v), a.e};
+    case RL_OP_POWI:
+        if (arg == 0)
+            return (ref_ve){1, 0};
+        return arg == 1 ? a : ref_powi_err(a, arg);
+    case RL_OP_EXP:
+        if (!(a.e <= 0.01))
+            return ref_fail();
+        r = exp(a.v);  /* exp(v) (exp(e) - 1) <= exp(v) e (1 + e) for e <= 1 */
+        return (ref_ve){r, K * r * (1 + 8 * U) * a.e * (1 + a.e) + 8 * U * r + TINY};
+    case RL_OP_SQRT:
+        if (!(a.e < 0.5 * a.v))
+            return ref_fail();  /* near the domain edge at 0 */
+        r = sqrt(a.v);      /* |sqrt x - sqrt v| <= e / sqrt v */
+        return (ref_ve){r, K * (1 + 4 * U) * a.e / r + 2 * U * r + TINY};
+    case RL_OP_LOG:
+        if (!(a.e < 0.5 * a.v))
+            return ref_fail();
+        r = log(a.v);  /* |log x - log v| <= e / (v - e) */
+        return (ref_ve){r, K * a.e / (a.v - a.e) + 8 * U * fabs(r) + TINY};
+    case RL_OP_SIN: r = sin(a.v); break;
+    case RL_OP_COS: r = cos(a.v); break;
+    case RL_OP_ATAN: r = atan(a.v); break;
+    default: return ref_fail();
+    }
+    return (ref_ve){r, K * a.e + 8 * U * fabs(r) + TINY};  /* sin, cos, atan: Lipschitz 1 */
+}
+
+static ref_ve ref_binary(rl_expr_op op, ref_ve a, ref_ve b)
+{
+    double r;
+    switch (op) {
+    case RL_OP_ADD: r = a.v + b.v; return (ref_ve){r, K * (a.e + b.e) + 2 * U * fabs(r)};
+    case RL_OP_SUB: r = a.v - b.v; return (ref_ve){r, K * (a.e + b.e) + 2 * U * fabs(r)};
+    case RL_OP_MUL:
+        r = a.v * b.v;
+        return (ref_ve){r, K * (fabs(a.v) * b.e + fabs(b.v) * a.e + a.e * b.e) + 2 * U * fabs(r) + TINY};
+    case RL_OP_DIV:
+        if (!(b.e < 0.5 * fabs(b.v)))
+            return ref_fail();  /* near a pole */
+        r = a.v / b.v;  /* |xa/xb - a/b| <= (|b| ea + |a| eb) / (|b| (|b| - eb)) */
+        return (ref_ve){r, K * (fabs(b.v) * a.e + fabs(a.v) * b.e) / (fabs(b.v) * (fabs(b.v) - b.e)) +
+                           2 * U * fabs(r) + TINY};
+    case RL_OP_MIN: return (ref_ve){fmin(a.v, b.v), ref_max_e(a.e, b.e)};
+    case RL_OP_MAX: return (ref_ve){fmax(a.v, b.v), ref_max_e(a.e, b.e)};
+    default: return ref_fail();
+    }
+}
+
+double ref_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err)
+{
+    ref_ve st[RL_EXPR_STACK];
+    ref_ve *sp = st;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        switch (in->arity) {
+        case 0:
+            if (in->op == RL_OP_NUM)
+                *sp++ = (ref_ve){in->num, K * fmax(in->num - in->num_iv.lo, in->num_iv.hi - in->num)};
+            else
+                *sp++ = (ref_ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+            break;
+        case 1:
+            sp[-1] = ref_unary(in->op, in->arg, sp[-1]);
+            break;
+        default:
+            sp--;
+            sp[-1] = ref_binary(in->op, sp[-1], sp[0]);
+            break;
+        }
+    }
+    *err = isfinite(st[0].v) && st[0].e < INFINITY ? st[0].e : INFINITY;
+    return st[0].v;
+}
+
+static void test_error_bound_hot_loop(void **st)
+{
+    (void)st;
+    static const char *const texts[] = {
+        "exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", "sqrt(x^2 + z^2 + 1) - 1/(x + 11)",
+        "log(x^2 + 1) * sin(3*z) + atan(x*z)", "abs(x - z) + min(x, z)^3 - max(x, 2)^-2",
+        "1e6*x^5 - 3e-7*z^2", "-x + 0.1*z - x*z^0 + exp(x)/(1 + z^2)", "tan(x) + z", "x^z + atan2(z, x)",
+    };
+    for (size_t c = 0; c < sizeof texts / sizeof *texts; c++) {
+        rl_expr *e = parse_ok(texts[c], &ENV_XZ);
+        for (int k = 0; k < 3000; k++) {
+            double v[2] = {test_range(-10, 10), test_range(-10, 10)}, ve[2] = {0, 0}, err, ref_err;
+            if (k % 3 == 1)
+                ve[0] = fabs(v[0]) * test_log_range(1e-17, 1e-2), ve[1] = fabs(v[1]) * test_log_range(1e-17, 1e-2);
+            if (k % 7 == 0)
+                v[k % 2] = 0;
+            double y = rl_expr_eval_err(e, v, k % 3 == 2 ? NULL : ve, &err);
+            double w = ref_eval_err(e, v, k % 3 == 2 ? NULL : ve, &ref_err);
+            if (!((same_bits(y, w) || (isnan(y) && isnan(w))) && same_bits(err, ref_err)))
+                fail_msg("%s at (%.17g, %.17g) +- (%.3g, %.3g): %.17g +- %.17g vs %.17g +- %.17g (seed %llu)", texts[c],
+                         v[0], v[1], ve[0], ve[1], y, err, w, ref_err, (unsigned long long)seed);
+        }
+        rl_expr_free(e);
+    }
+}
+
 int main(void)
 {
     seed = test_seed_or("test_expr", 20240611ull);
@@ -568,6 +704,7 @@ int main(void)
         cmocka_unit_test(test_folding),
         cmocka_unit_test(test_interval_encloses),
         cmocka_unit_test(test_error_bound_encloses),
+        cmocka_unit_test(test_error_bound_hot_loop),
         cmocka_unit_test(test_print_pov),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -101,24 +101,49 @@ static ve binary(rl_expr_op op, ve a, ve b)
     }
 }
 
+/* fmax, spelled out: the call to libm was a tenth of an evaluation. */
+static inline double max_num(double a, double b)
+{
+    return isnan(b) ? a : a > b ? a : b;
+}
+
+/* One switch on the operator, the common ones spelled out with the same
+ * arithmetic as unary() and binary() (bit for bit: tests/test_expr.c). */
 double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err)
 {
     ve st[RL_EXPR_STACK];
     ve *sp = st;
+    double r;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-        switch (in->arity) {
-        case 0:
-            if (in->op == RL_OP_NUM)
-                *sp++ = (ve){in->num, K * fmax(in->num - in->num_iv.lo, in->num_iv.hi - in->num)};
-            else
-                *sp++ = (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+        switch (in->op) {
+        case RL_OP_NUM:
+            *sp++ = (ve){in->num, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)};
             break;
-        case 1:
-            sp[-1] = unary(in->op, in->arg, sp[-1]);
+        case RL_OP_VAR:
+            *sp++ = (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+            break;
+        case RL_OP_ADD:
+            sp--;
+            r = sp[-1].v + sp[0].v;
+            sp[-1] = (ve){r, K * (sp[-1].e + sp[0].e) + 2 * U * fabs(r)};
+            break;
+        case RL_OP_MUL:
+            sp--;
+            r = sp[-1].v * sp[0].v;
+            sp[-1] = (ve){r, K * (fabs(sp[-1].v) * sp[0].e + fabs(sp[0].v) * sp[-1].e + sp[-1].e * sp[0].e) +
+                                 2 * U * fabs(r) + TINY};
+            break;
+        case RL_OP_COS:
+            r = cos(sp[-1].v);
+            sp[-1] = (ve){r, K * sp[-1].e + 8 * U * fabs(r) + TINY};
             break;
         default:
-            sp--;
-            sp[-1] = binary(in->op, sp[-1], sp[0]);
+            if (in->arity == 1) {
+                sp[-1] = unary(in->op, in->arg, sp[-1]);
+            } else {
+                sp--;
+                sp[-1] = binary(in->op, sp[-1], sp[0]);
+            }
             break;
         }
     }
