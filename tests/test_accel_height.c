@@ -286,12 +286,15 @@ static void test_leaf_trusts_proofs_only(void **state)
     static const double biases[] = {0, 1e-14, -1e-12, 1e-10, -1e-6, 1e-3, -0.2, -0.9, 1.5};
     static const double noises[] = {0, 1e-15, 3e-13, 1e-9};
     double root = log(2.0);
+    /* the structure's estimate of the root: none, either side of it, on it */
+    static const double ests[] = {NAN, 0.3, 0.6931471805599453, 0.95};
     const size_t nb = sizeof biases / sizeof *biases, nn = sizeof noises / sizeof *noises;
-    for (size_t i = 0; i < nb * nn; i++)
+    const size_t ne = sizeof ests / sizeof *ests;
+    for (size_t i = 0; i < nb * nn * ne; i++)
         for (int start = 0; start < 3; start++) {
-            liar c = {biases[i % nb], noises[i / nb], 0};
+            liar c = {biases[i % nb], noises[i / nb % nn], 0};
             rl_root_fn fn = {liar_h, liar_hd, liar_iv, &c, liar_iv_flags, liar_err};
-            rl_accel_span s = {0, 1, SPAN_UP | (start == 1 ? SPAN_NEG : 0), 1};
+            rl_accel_span s = {0, 1, SPAN_UP | (start == 1 ? SPAN_NEG : 0), 1, ests[i / nb / nn]};
             leaf_carry carry = {start == 2 ? 0.0 : NAN, -1};
             rl_root_opts ro = {0};
             ro.eps = 1e-12;
@@ -302,12 +305,13 @@ static void test_leaf_trusts_proofs_only(void **state)
             for (int k = 0; k < n; k++) {
                 bool holds = r[k].t - r[k].err <= root && root <= r[k].t + r[k].err;
                 if ((r[k].flags & RL_ROOT_CERTIFIED) && !holds)
-                    fail_msg("bias %g, noise %g, start %d: certified [%.17g, %.17g] misses ln 2", c.bias, c.noise, start,
+                    fail_msg("bias %g, noise %g, est %g, start %d: certified [%.17g, %.17g] misses ln 2", c.bias, c.noise,
+                             s.est, start,
                              r[k].t - r[k].err, r[k].t + r[k].err);
                 found |= holds;
             }
             if (!found)
-                fail_msg("bias %g, noise %g, start %d: ln 2 lost (%d roots)", c.bias, c.noise, start, n);
+                fail_msg("bias %g, noise %g, est %g, start %d: ln 2 lost (%d roots)", c.bias, c.noise, s.est, start, n);
         }
 }
 

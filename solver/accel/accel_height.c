@@ -43,7 +43,10 @@
  *   lower bound slope of |h'|): moving away from 0 from a sign proven at a
  *   it has none and keeps that sign to b (dropped); else it is kept with
  *   those facts for accel_leaf.c, which proves its one root or its none
- *   from point enclosures.  Where a tile's flags are set nothing is
+ *   from point enclosures, and with where the tangent plane of f at the
+ *   tile's centre (f and its gradient there in doubles, fm, gx, gz) meets
+ *   the ray: a guess that saves values, which no test here or there
+ *   trusts.  Where a tile's flags are set nothing is
  *   dropped or flagged; an empty F (f defined nowhere on T') drops the
  *   span, as the interval solver drops boxes where h is undefined.
  *   What it rests on: the inclusion property of rl_expr_eval_iv (libm
@@ -66,6 +69,7 @@
 
 typedef struct tile_iv {
     rl_interval F, fc, fx, fz;
+    double fm, gx, gz;  /* f and its gradient at the centre in doubles: a model, for guesses only */
     int ok;  /* no RL_IV_* flag on T': fc, fx, fz hold */
 } tile_iv;
 
@@ -93,7 +97,7 @@ static void edges(double *e, double *w, double *mid, int n, double lo, double hi
 
 static tile_iv tile_of(const rl_expr *f, const double *xw, const double *zw, double xc, double zc)
 {
-    tile_iv t = {rl_iv(-INFINITY, INFINITY), rl_iv_empty(), rl_iv_empty(), rl_iv_empty(), 0};
+    tile_iv t = {rl_iv(-INFINITY, INFINITY), rl_iv_empty(), rl_iv_empty(), rl_iv_empty(), NAN, NAN, NAN, 0};
     rl_interval v[2] = {rl_iv(xw[0], xw[1]), rl_iv(zw[0], zw[1])}, g[2];
     int flags = 0;
     rl_interval F = rl_expr_eval_iv_flags(f, v, g, &flags);
@@ -103,6 +107,9 @@ static tile_iv tile_of(const rl_expr *f, const double *xw, const double *zw, dou
     rl_interval c[2] = {rl_iv_point(xc), rl_iv_point(zc)};
     t.fc = rl_expr_eval_iv_flags(f, c, NULL, &flags);
     t.fx = g[0], t.fz = g[1];
+    double p[2] = {xc, zc}, d[2];
+    t.fm = rl_expr_eval_grad(f, p, d);
+    t.gx = d[0], t.gz = d[1];
     t.ok = !flags && !rl_iv_is_empty(F) && !rl_iv_is_empty(t.fc) && !rl_iv_is_empty(g[0]) &&
            !rl_iv_is_empty(g[1]);
     return t;
@@ -231,9 +238,9 @@ static rl_interval mean_value_iv(const tile_iv *t, rl_interval X, rl_interval Z,
  * monotony (from a known sign at a, h moving away from 0 keeps it to b),
  * the mean-value form last. */
 static int tile_test(const height *g, int i, int j, const ray_ctx *c, const ray_at *a, const ray_at *b, int sa,
-                     int *flags, int *sign, double *slope)
+                     int *flags, int *sign, double *slope, double *est)
 {
-    *flags = 0, *sign = 0, *slope = 0;
+    *flags = 0, *sign = 0, *slope = 0, *est = NAN;
     const tile_iv *t = &g->t[(size_t)j * g->n + i];
     rl_interval X = coord_iv(a, b, 0), Z = coord_iv(a, b, 2);
     const double *xw = g->xw + 2 * i, *zw = g->zw + 2 * j;
@@ -261,6 +268,11 @@ static int tile_test(const height *g, int i, int j, const ray_ctx *c, const ray_
     }
     *flags = sd > 0 ? SPAN_UP : sd < 0 ? SPAN_DOWN : 0;
     *slope = sd > 0 ? d.lo : sd < 0 ? -d.hi : 0;
+    if (sd != 0) {
+        /* the root of the tangent plane at the centre along the ray */
+        double xc = g->xc[i], zc = g->zc[j], m = c->v[1] - t->gx * c->v[0] - t->gz * c->v[2];
+        *est = (t->fm + t->gx * (c->q[0] - xc) + t->gz * (c->q[2] - zc) - c->q[1]) / m;
+    }
     return 1;
 }
 
@@ -301,10 +313,12 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
                 return;
             }
             int fl, s;
-            double slope;
+            double slope, est;
             ray_at_t(c, te, ae);
-            if (tile_test(g, i, j, c, at, ae, sign, &fl, &s, &slope)) {
+            if (tile_test(g, i, j, c, at, ae, sign, &fl, &s, &slope, &est)) {
                 span_add_flags(l, t, te, fl | sign_flags(sign), slope);
+                if (fl && l->n > 0 && l->s[l->n - 1].t1 == te)
+                    l->s[l->n - 1].est = est;
                 sign = 0;
             } else {
                 sign = s;

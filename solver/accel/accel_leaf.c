@@ -16,7 +16,9 @@
  * |h'| >= slope: accel_height.c) needs no enclosure over it: from a
  * certified sign at its start (the structure's, the previous span's end,
  * or a point enclosure) h moving away from 0 has no root; moving towards
- * 0, the values in doubles guess whether h changes sign, and a root is
+ * 0, the values in doubles guess whether h changes sign (the first one
+ * where the structure's model puts the root, rl_accel_span.est: a guess,
+ * like every value here), and a root is
  * proven by one point enclosure at the estimate t, whose signs at
  * t -+ eps/2 follow from the slope by the mean-value theorem (the two
  * point enclosures as above when that does not suffice), no root by the
@@ -155,8 +157,46 @@ static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, in
  * enclosure at b.
  * 1: one certified root in *r; 0: none; -1: undecided here.  *sb: the
  * certified sign at b (0: not known). */
-static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double eps,
-                         rl_root *r, rl_root_stats *st, int *sb)
+/* Regula falsi's bracket [*l, *u] in [a, b] with values *fl, *fu (of h's
+ * sign sa at a and of the other, when the values say there is a root) from
+ * as few values as it can: the structure's estimate est of the root (a
+ * model of h, when inside the span) splits the span by its value's sign;
+ * an end without a value takes the line with the least slope through the
+ * other (h is beyond it, so that line has h's sign there when it crosses
+ * 0 before), or the middle of the enclosure ha at a, else a value.  Only
+ * guesses: the caller proves what they lead to. */
+static void bracket(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double est,
+                    rl_interval ha, double *l, double *u, double *fl, double *fu, rl_root_stats *st)
+{
+    *l = a, *u = b, *fl = NAN, *fu = NAN;
+    if (est > a && est < b) {
+        double v = fn->h(fn->ctx, est);
+        st->evals++;
+        if (v != 0 && (v > 0) == (sa > 0))
+            *l = est, *fl = v;
+        else if (v != 0)
+            *u = est, *fu = v;
+    }
+    if (isnan(*fu)) {
+        double line = *fl + sd * slope * (b - *l);
+        if (!isnan(line) && line != 0 && (line > 0) != (sa > 0)) {
+            *fu = line;
+        } else {
+            *fu = fn->h(fn->ctx, b);
+            st->evals++;
+        }
+    }
+    if (isnan(*fl)) {
+        *fl = rl_iv_is_empty(ha) ? *fu - sd * slope * (*u - a) : rl_iv_mid(ha);
+        if (!((*fl > 0) == (sa > 0) && *fl != 0)) {
+            *fl = fn->h(fn->ctx, a);
+            st->evals++;
+        }
+    }
+}
+
+static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double est,
+                         double eps, rl_root *r, rl_root_stats *st, int *sb)
 {
     *sb = 0;
     rl_interval ha = rl_iv_empty();
@@ -168,23 +208,15 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
         *sb = sa;
         return 0;
     }
-    double fb = fn->h(fn->ctx, b);
-    st->evals++;
-    /* Regula falsi needs a value at a, not its certainty: the enclosure's
-     * middle when there is one, else the line through h(b) with the least
-     * slope (h(a) is beyond it, so it has h(a)'s sign), else a value. */
-    double fa = rl_iv_is_empty(ha) ? fb - sd * slope * (b - a) : rl_iv_mid(ha);
-    if (!((fa > 0) == (sa > 0) && fa != 0)) {
-        fa = fn->h(fn->ctx, a);
-        st->evals++;
-    }
+    double l, u, fa, fb;
+    bracket(fn, a, b, sa, sd, slope, est, ha, &l, &u, &fa, &fb, st);
     if ((fa > 0) == (sa > 0) && fb != 0 && (fb > 0) != (sa > 0)) {
         /* the slope proof holds where |h(t)| + its error < slope eps / 2 */
         bool guess;
-        double t = illinois(fn, a, b, fa, fb, eps, 0.125 * slope * eps, &guess, st);
+        double t = illinois(fn, l, u, fa, fb, eps, 0.125 * slope * eps, &guess, st);
         double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
         if (guess && !slope_proof(fn, t, lo, hi, sd, slope, st)) {
-            t = illinois(fn, a, b, fa, fb, eps, 0, &guess, st);
+            t = illinois(fn, l, u, fa, fb, eps, 0, &guess, st);
             lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
             guess = false;
         }
@@ -210,7 +242,7 @@ int accel_leaf_solve_span(const rl_root_method *m, const rl_root_fn *fn, const r
     carry->t = s->t1, carry->sign = 0;
     if (sd != 0 && max > 0 && fn->h) {
         double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
-        int k = monotone_span(fn, s->t0, s->t1, sa, sd, s->slope, eps, &roots[0], st, &carry->sign);
+        int k = monotone_span(fn, s->t0, s->t1, sa, sd, s->slope, s->est, eps, &roots[0], st, &carry->sign);
         if (k >= 0)
             return k;
         carry->sign = 0;
