@@ -64,7 +64,7 @@ int main(void)
     while (n < NRAYS) {
         rl_vec3 q = rl_v3(-12 + 24.0 * rand() / RAND_MAX, 1.5 + 0.5 * rand() / RAND_MAX, -12 + 24.0 * rand() / RAND_MAX);
         rl_vec3 aim = rl_v3(-12 + 24.0 * rand() / RAND_MAX, -1 + 1.5 * rand() / RAND_MAX, -12 + 24.0 * rand() / RAND_MAX);
-        ray_fn r = {f, true, {q, rl_v3_norm(rl_v3_sub(aim, q))}};
+        ray_fn r = {f, true, {q, rl_v3_norm(rl_v3_sub(aim, q))}, NULL};
         if (!box_span(r.r.q, r.r.v, &span[n][0], &span[n][1]))
             continue;
         rays[n++] = r;

@@ -21,7 +21,9 @@
  * the pyramid as with the tile walk.  And the leaf solve, given a span
  * proven monotone and a value in doubles that lies by up to 1.5, still
  * reports the root and no certified box without it: its answer rests on
- * its proofs, not on the estimates it iterates on.
+ * its proofs, not on the estimates it iterates on.  A first hit's normal
+ * and residual are those of the gradient at its point, bit for bit (the
+ * leaf solve's last enclosure keeps them: rl_expr_kept).
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -189,6 +191,23 @@ static bool excused(bool fa, const rl_hit *ha, const rl_spans *sa, bool fb, cons
     return fa && (!fb || ha->t < hb->t) && in_spans(sb, ha->t, ha->err_t);
 }
 
+/* A hit's normal and residual, which the leaf solve's last point
+ * enclosure may have kept (rl_expr_kept), are bit for bit those of the
+ * gradient evaluated at the hit's point. */
+static int normal_differs(const rl_object *o, const rl_hit *h, bool hit, int k)
+{
+    if (!hit || (h->flags & RL_HIT_UNRESOLVED))
+        return 0;
+    double v[2] = {h->p.x, h->p.z}, g[2];
+    double f = rl_expr_eval_grad(o->func.f, v, g), res = fabs(h->p.y - f);
+    rl_vec3 N = rl_v3(-g[0], 1, -g[1]);
+    if (!memcmp(&N, &h->N, sizeof N) && !memcmp(&res, &h->residual, sizeof res))
+        return 0;
+    print_error("ray %d: normal (%.17g %.17g %.17g) res %.3g, at the point (%.17g %.17g %.17g) res %.3g (seed %llu)\n",
+                k, h->N.x, h->N.y, h->N.z, h->residual, N.x, N.y, N.z, res, (unsigned long long)seed);
+    return 1;
+}
+
 static void run_case(const surface_case *sc, int nrays)
 {
     char text[1024];
@@ -212,6 +231,7 @@ static void run_case(const surface_case *sc, int nrays)
         bool fa = rl_scene_first_hit_spans(on, r, &first, &ha, &sa, NULL);
         bool fb = rl_scene_first_hit_spans(off, r, &first, &hb, &sb, NULL);
         hits += fb;
+        bad += normal_differs(o, &ha, fa, k);
         if (fa != fb || (fa && !same_root(&ha, &hb))) {
             if (excused(fa, &ha, &sa, fb, &hb, &sb)) {
                 undecided++;
@@ -293,7 +313,7 @@ static void test_leaf_trusts_proofs_only(void **state)
     for (size_t i = 0; i < nb * nn * ne; i++)
         for (int start = 0; start < 3; start++) {
             liar c = {biases[i % nb], noises[i / nb % nn], 0};
-            rl_root_fn fn = {liar_h, liar_hd, liar_iv, &c, liar_iv_flags, liar_err};
+            rl_root_fn fn = {liar_h, liar_hd, liar_iv, &c, liar_iv_flags, liar_err, NULL};
             rl_accel_span s = {0, 1, SPAN_UP | (start == 1 ? SPAN_NEG : 0), 1, ests[i / nb / nn]};
             leaf_carry carry = {start == 2 ? 0.0 : NAN, -1};
             rl_root_opts ro = {0};

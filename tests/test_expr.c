@@ -692,6 +692,40 @@ static void test_error_bound_hot_loop(void **st)
     }
 }
 
+
+/* rl_expr_eval_err_grad is both evaluations in one pass: value and bound
+ * bit for bit rl_expr_eval_err's, the partials rl_expr_eval_grad's
+ * wherever the bound is finite (past a failed bound the value is not
+ * claimed), on the operators it does itself and on those it hands on. */
+static void test_error_bound_with_gradient(void **st)
+{
+    (void)st;
+    static const char *const texts[] = {
+        "exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", "-x + 0.1*z - x*z^0 + sin(x)*cos(z) - (x - z)^3",
+        "exp(x)*x^-2 + z^-1 - x^1*5", "sqrt(x^2 + z^2 + 1) - 1/(x + 11)", "abs(x - z) + min(x, z)^3",
+        "tan(x) + z", "exp(20*x) + z",
+    };
+    for (size_t c = 0; c < sizeof texts / sizeof *texts; c++) {
+        rl_expr *e = parse_ok(texts[c], &ENV_XZ);
+        for (int k = 0; k < 3000; k++) {
+            double v[2] = {test_range(-10, 10), test_range(-10, 10)}, ve[2] = {0, 0}, err, err2, g[2], g2[2];
+            if (k % 3 == 1)
+                ve[0] = fabs(v[0]) * test_log_range(1e-17, 1e-2), ve[1] = fabs(v[1]) * test_log_range(1e-17, 1e-2);
+            if (k % 7 == 0)
+                v[k % 2] = 0;
+            double y = rl_expr_eval_err_grad(e, v, k % 3 == 2 ? NULL : ve, &err, g);
+            double w = rl_expr_eval_err(e, v, k % 3 == 2 ? NULL : ve, &err2), u = rl_expr_eval_grad(e, v, g2);
+            bool ok = (same_bits(y, w) || (isnan(y) && isnan(w))) && same_bits(err, err2);
+            if (err < INFINITY)
+                ok &= same_bits(y, u) && same_bits(g[0], g2[0]) && same_bits(g[1], g2[1]);
+            if (!ok)
+                fail_msg("%s at (%.17g, %.17g): %.17g +- %.3g (%.17g %.17g) vs %.17g +- %.3g, %.17g (%.17g %.17g) (seed %llu)",
+                         texts[c], v[0], v[1], y, err, g[0], g[1], w, err2, u, g2[0], g2[1], (unsigned long long)seed);
+        }
+        rl_expr_free(e);
+    }
+}
+
 int main(void)
 {
     seed = test_seed_or("test_expr", 20240611ull);
@@ -705,6 +739,7 @@ int main(void)
         cmocka_unit_test(test_interval_encloses),
         cmocka_unit_test(test_error_bound_encloses),
         cmocka_unit_test(test_error_bound_hot_loop),
+        cmocka_unit_test(test_error_bound_with_gradient),
         cmocka_unit_test(test_print_pov),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

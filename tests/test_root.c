@@ -255,7 +255,7 @@ static void test_sphere_all_methods(void **st)
         assert_ptr_equal(rl_method_find(m->name)->root, m);
         for (size_t i = 0; i < sizeof SPHERE_RAYS / sizeof *SPHERE_RAYS; i++) {
             const ray_case *rc = &SPHERE_RAYS[i];
-            ray_fn r = {f, false, {rc->q, rc->V}};
+            ray_fn r = {f, false, {rc->q, rc->V}, NULL};
             rl_root_fn fn = fn_of(&r);
             double t0 = 0, t1 = 20 / rl_v3_len(rc->V), want[2];
             int nw = sphere_roots(&s, rc->q, rc->V, t0, t1, want);
@@ -296,7 +296,7 @@ static void test_tangent_not_missed(void **st)
     (void)st;
     sphere s = {{0, 0, 0}, 1};
     rl_expr *f = parse("x^2 + y^2 + z^2 - R^2", XYZ, 3, sphere_lookup, &s);
-    ray_fn r = {f, false, {rl_v3(-3, 1, 0), rl_v3(1, 0, 0)}};
+    ray_fn r = {f, false, {rl_v3(-3, 1, 0), rl_v3(1, 0, 0)}, NULL};
     rl_root_fn fn = fn_of(&r);
     rl_root_opts o = {0, 1e-9, 0, 0, false, 0};
     rl_root got[8];
@@ -318,7 +318,7 @@ static void test_random_rays_interval_superset(void **st)
     for (int k = 0; k < 300; k++) {
         rl_vec3 q = rl_v3(-12 + 24 * test_uniform(), 1.5 + test_uniform(), -12 + 24 * test_uniform());
         rl_vec3 aim = rl_v3(-12 + 24 * test_uniform(), -1 + 1.5 * test_uniform(), -12 + 24 * test_uniform());
-        ray_fn r = {ex17.f, true, {q, rl_v3_norm(rl_v3_sub(aim, q))}};
+        ray_fn r = {ex17.f, true, {q, rl_v3_norm(rl_v3_sub(aim, q))}, NULL};
         double t0, t1;
         if (!box_span(r.r.q, r.r.v, rl_v3(-12, -2, -12), rl_v3(12, 2, 12), &t0, &t1))
             continue;

@@ -24,7 +24,12 @@
  * point enclosures as above when that does not suffice), no root by the
  * point enclosure at the end.  Anything else goes the careful way above.
  * Point enclosures take the value with a certified error bound
- * (rl_root_fn.h_err, rl_expr_eval_err) when the callbacks give one.
+ * (rl_root_fn.h_err, rl_expr_eval_err) when the callbacks give one.  A
+ * root proven by the one enclosure at t is reported at t (its box holds
+ * [t - eps/2, t + eps/2]), and that enclosure is asked through
+ * h_err_keep, which may keep f's gradient there for the hit's normal
+ * (rl_expr_kept): the same bits as an evaluation of its own, one pass
+ * instead of two.
  */
 #include "accel_impl.h"
 
@@ -48,6 +53,21 @@ static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
             rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
             return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
         }
+    }
+    return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
+}
+
+/* at(), where the caller reports the root if the enclosure proves it:
+ * the callbacks may keep what the hit needs there (rl_root_fn.h_err_keep). */
+static rl_interval at_keep(const rl_root_fn *fn, double t, rl_root_stats *st)
+{
+    if (!fn->h_err_keep)
+        return at(fn, t, st);
+    st->iv_evals++;
+    double e, v = fn->h_err_keep(fn->ctx, t, &e);
+    if (e < INFINITY) {
+        rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
+        return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
     }
     return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
 }
@@ -139,7 +159,7 @@ static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, in
 {
     if (!(slope > 0))
         return false;
-    rl_interval g = at(fn, t, st);
+    rl_interval g = at_keep(fn, t, st);
     if (sd < 0)
         g = rl_iv_neg(g);
     rl_interval up = rl_iv_mul_point(slope, rl_iv_sub(rl_iv_point(hi), rl_iv_point(t)));
@@ -215,15 +235,17 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
         bool guess;
         double t = illinois(fn, l, u, fa, fb, eps, 0.125 * slope * eps, &guess, st);
         double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
-        if (guess && !slope_proof(fn, t, lo, hi, sd, slope, st)) {
+        bool proven = guess && slope_proof(fn, t, lo, hi, sd, slope, st);
+        if (guess && !proven) {
             t = illinois(fn, l, u, fa, fb, eps, 0, &guess, st);
             lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
-            guess = false;
         }
-        if (!guess && !slope_proof(fn, t, lo, hi, sd, slope, st) &&
-            (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa))
+        proven = proven || slope_proof(fn, t, lo, hi, sd, slope, st);
+        if (!proven && (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa))
             return -1;
-        double m = 0.5 * lo + 0.5 * hi;
+        /* proven by the enclosure at t: reported at t, where the callbacks
+         * kept the normal's gradient; [t - err, t + err] holds [lo, hi] */
+        double m = proven ? t : 0.5 * lo + 0.5 * hi;
         r->t = m, r->err = fmax(m - lo, hi - m), r->flags = RL_ROOT_CERTIFIED;
         *sb = -sa;  /* past its one root h keeps the sign it has at hi */
         return 1;

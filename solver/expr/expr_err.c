@@ -21,6 +21,8 @@
 
 #include "expr_impl.h"
 
+#include <stdbool.h>
+
 #define U (DBL_EPSILON / 2)
 #define K (1 + 0x1p-40)
 #define TINY 1e-300
@@ -149,4 +151,105 @@ double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_
     }
     *err = isfinite(st[0].v) && st[0].e < INFINITY ? st[0].e : INFINITY;
     return st[0].v;
+}
+
+/* A slot of rl_expr_eval_err_grad: the value with its bound, the partials. */
+typedef struct veg {
+    ve a;
+    double d[RL_EXPR_MAXVARS];
+} veg;
+
+/* expr_eval.c's powi_d: the coefficient of POWI's partials. */
+static double powi_v(double a, int n)
+{
+    switch (n) {
+    case 0: return 1;
+    case 1: return a;
+    case 2: return a * a;
+    case 3: return a * a * a;
+    case -1: return 1 / a;
+    case -2: return 1 / (a * a);
+    default: return pow(a, n);
+    }
+}
+
+static inline void chain2_g(veg *a, int nv, double ca, const veg *b, double cb)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b->d[k] != 0)
+            d += cb * b->d[k];
+        a->d[k] = d;
+    }
+}
+
+static inline void chain1_g(veg *a, int nv, double ca)
+{
+    for (int k = 0; k < nv; k++)
+        a->d[k] = a->d[k] != 0 ? ca * a->d[k] : 0;
+}
+
+/* Value and bound with rl_expr_eval_err's arithmetic (its hot loop, or
+ * unary() itself), the partials with rl_expr_eval_grad's chain rule: the
+ * bits of both evaluations for the price of one pass (the hit's proof and
+ * its normal at the same point).  An operator whose value unary() and
+ * binary() might compute otherwise than expr_eval.c (the rest) sends the
+ * whole evaluation to the two of them. */
+double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad)
+{
+    veg st[RL_EXPR_STACK];
+    veg *sp = st;
+    int nv = e->nvars;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        double x, y, r;
+        switch (in->op) {
+        case RL_OP_NUM:
+        case RL_OP_VAR:
+            sp->a = in->op == RL_OP_NUM ? (ve){in->num, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)}
+                                        : (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
+            if (in->op == RL_OP_VAR)
+                sp->d[in->arg] = 1;
+            sp++;
+            break;
+        case RL_OP_ADD:
+        case RL_OP_SUB:
+            sp--, x = sp[-1].a.v, y = sp->a.v;
+            r = in->op == RL_OP_ADD ? x + y : x - y;
+            sp[-1].a = (ve){r, K * (sp[-1].a.e + sp->a.e) + 2 * U * fabs(r)};
+            chain2_g(&sp[-1], nv, 1, sp, in->op == RL_OP_ADD ? 1 : -1);
+            break;
+        case RL_OP_MUL:
+            sp--, x = sp[-1].a.v, y = sp->a.v, r = x * y;
+            sp[-1].a = (ve){r, K * (fabs(x) * sp->a.e + fabs(y) * sp[-1].a.e + sp[-1].a.e * sp->a.e) + 2 * U * fabs(r) +
+                                   TINY};
+            chain2_g(&sp[-1], nv, y, sp, x);
+            break;
+        case RL_OP_SIN:
+        case RL_OP_COS:
+            x = sp[-1].a.v;
+            r = in->op == RL_OP_SIN ? sin(x) : cos(x);
+            sp[-1].a = (ve){r, K * sp[-1].a.e + 8 * U * fabs(r) + TINY};
+            chain1_g(&sp[-1], nv, in->op == RL_OP_SIN ? cos(x) : -sin(x));
+            break;
+        case RL_OP_NEG:
+        case RL_OP_POWI:
+        case RL_OP_EXP:
+            x = sp[-1].a.v;
+            sp[-1].a = unary(in->op, in->arg, sp[-1].a);
+            chain1_g(&sp[-1], nv,
+                     in->op == RL_OP_NEG    ? -1
+                     : in->op == RL_OP_POWI ? (in->arg == 0 ? 0 : in->arg * powi_v(x, in->arg - 1))
+                                            : sp[-1].a.v);
+            break;
+        default:
+            rl_expr_eval_grad(e, vars, grad);
+            return rl_expr_eval_err(e, vars, var_err, err);
+        }
+    }
+    for (int k = 0; k < nv; k++)
+        grad[k] = st[0].d[k];
+    *err = isfinite(st[0].a.v) && st[0].a.e < INFINITY ? st[0].a.e : INFINITY;
+    return st[0].a.v;
 }

@@ -43,6 +43,11 @@
  *                                        cannot bound it (some functions, a
  *                                        pole or domain edge within the
  *                                        error): ask rl_expr_eval_iv then
+ *   rl_expr_eval_err_grad(e, vars, var_err, &err, grad)   both at once:
+ *                                        value and *err bit for bit
+ *                                        rl_expr_eval_err's, grad
+ *                                        rl_expr_eval_grad's (one libm call
+ *                                        per function instead of two)
  *   rl_expr_eval_iv2(e, vars, grad, hess)  the same with the Hessian's
  *                                        enclosure, hess[i * nvars + j] =
  *                                        d2f/dvar_i dvar_j over the box
@@ -91,6 +96,7 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
 rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags);
 double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err);
+double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad);
 rl_interval rl_expr_eval_iv2(const rl_expr *e, const rl_interval *vars, rl_interval *grad, rl_interval *hess);
 size_t rl_expr_print_pov(const rl_expr *e, const char *const *names, char *buf, size_t n);
 

@@ -53,6 +53,9 @@ typedef struct rl_root_fn {
     /* Optional: h(t) in doubles and *err, a certified bound on its error
      * (INFINITY: none; then hiv at the point).  A cheaper point enclosure. */
     double (*h_err)(void *ctx, double t, double *err);
+    /* Optional: h_err at the point a solver is about to report as a root;
+     * the callbacks may keep what they computed there (rl_expr_kept). */
+    double (*h_err_keep)(void *ctx, double t, double *err);
 } rl_root_fn;
 
 enum { RL_STOP_DELTA = 1, RL_STOP_RESIDUAL = 2 };   /* opts.stop bits: any set bit that holds stops */
@@ -108,10 +111,20 @@ extern const rl_root_method *const rl_root_methods[]; /* NULL-terminated; by nam
  * implicit or explicit surface is given: implicit h = f(q + V t), explicit
  * h = (q + V t).y - f(x, z), with exact derivative and interval enclosure
  * from the same tree.  rl_expr_ray_fn wraps a context that outlives it. */
+typedef struct rl_expr_kept {
+    bool valid;
+    double t, f, g[2];
+} rl_expr_kept;
+
+/* kept (may be NULL): where h_err_keep last ran (explicit surfaces), f and
+ * its gradient at that t, bit for bit rl_expr_eval_grad's at the point
+ * rl_v3_at(r.q, r.v, t), so that a hit reported there needs no
+ * evaluation of its own for its normal. */
 typedef struct rl_expr_ray {
     const rl_expr *f;
     bool is_explicit;
     rl_ray r;
+    rl_expr_kept *kept;
 } rl_expr_ray;
 
 rl_root_fn rl_expr_ray_fn(const rl_expr_ray *c);

@@ -120,8 +120,28 @@ static double h_err(void *ctx, double t, double *err)
     return rl_expr_eval_err(c->f, v, e, err);
 }
 
+/* h_err, with f and its gradient at the point kept (explicit surfaces:
+ * the only ones whose leaf solve proves a root at the point it reports). */
+static double h_err_keep(void *ctx, double t, double *err)
+{
+    const rl_expr_ray *c = ctx;
+    if (!c->kept || !c->is_explicit)
+        return h_err(ctx, t, err);
+    rl_vec3 q = c->r.q, V = c->r.v;
+    double v[2], e[2], ey, ef, g[2];
+    v[0] = coord_err(q.x, V.x, t, &e[0]);
+    double y = coord_err(q.y, V.y, t, &ey);
+    v[1] = coord_err(q.z, V.z, t, &e[1]);
+    double f = rl_expr_eval_err_grad(c->f, v, e, &ef, g);
+    double h = y - f;
+    *err = ef < INFINITY ? (1 + 0x1p-40) * (ey + ef) + DBL_EPSILON * fabs(h) : INFINITY;
+    /* past a failed bound the value may not be rl_expr_eval_grad's */
+    *c->kept = (rl_expr_kept){ef < INFINITY, t, f, {g[0], g[1]}};
+    return h;
+}
+
 rl_root_fn rl_expr_ray_fn(const rl_expr_ray *c)
 {
-    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c, h_iv_flags, h_err};
+    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c, h_iv_flags, h_err, h_err_keep};
     return fn;
 }

@@ -66,7 +66,15 @@ static void fill(const rl_object *o, const rl_expr_ray *c, const rl_root *root, 
     /* The residual comes with the gradient: the same operations on the
      * same point as rl_expr_ray_h(c, root->t), bit for bit, at no cost. */
     double f;
-    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, root->t), N = normal_at(o, p, &f);
+    rl_vec3 p = rl_v3_at(c->r.q, c->r.v, root->t), N;
+    const rl_expr_kept *k = c->kept;
+    if (c->is_explicit && k && k->valid && k->t == root->t) {
+        /* the leaf solve's proof ran at this point: normal_at's bits */
+        f = p.y - k->f;
+        N = rl_v3(-k->g[0], 1, -k->g[1]);
+    } else {
+        N = normal_at(o, p, &f);
+    }
     rl_hit_fill(h, c->r, root->t, root->err, N);
     h->residual = fabs(f);
     if (root->flags & RL_ROOT_CERTIFIED)
@@ -125,7 +133,8 @@ static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg,
     if (t1 < t0)
         return 0;
     const rl_root_method *m = cfg->method->root;
-    rl_expr_ray c = {o->func.f, o->kind == RL_SURF_EXPLICIT, r};
+    rl_expr_kept kept = {0};
+    rl_expr_ray c = {o->func.f, o->kind == RL_SURF_EXPLICIT, r, &kept};
     rl_root_fn fn = rl_expr_ray_fn(&c);
     rl_root_opts ro = {0};
     ro.dt = cfg->dt;
