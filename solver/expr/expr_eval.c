@@ -69,7 +69,7 @@ double rl_expr_eval(const rl_expr *e, const double *vars)
         case RL_OP_MUL: sp--; sp[-1] *= sp[0]; break;
         case RL_OP_DIV: sp--; sp[-1] /= sp[0]; break;
         case RL_OP_NEG: sp[-1] = -sp[-1]; break;
-        case RL_OP_POWI: sp[-1] = powi_d(sp[-1], in->arg); break;
+        case RL_OP_POWI: sp[-1] = in->arg == 2 ? sp[-1] * sp[-1] : powi_d(sp[-1], in->arg); break;
         case RL_OP_EXP: sp[-1] = exp(sp[-1]); break;
         case RL_OP_COS: sp[-1] = cos(sp[-1]); break;
         case RL_OP_SIN: sp[-1] = sin(sp[-1]); break;
