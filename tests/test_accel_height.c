@@ -313,8 +313,8 @@ static void test_leaf_trusts_proofs_only(void **state)
     for (size_t i = 0; i < nb * nn * ne; i++)
         for (int start = 0; start < 3; start++) {
             liar c = {biases[i % nb], noises[i / nb % nn], 0};
-            rl_root_fn fn = {liar_h, liar_hd, liar_iv, &c, liar_iv_flags, liar_err, NULL};
-            rl_accel_span s = {0, 1, SPAN_UP | (start == 1 ? SPAN_NEG : 0), 1, ests[i / nb / nn]};
+            rl_root_fn fn = {liar_h, liar_hd, liar_iv, &c, liar_iv_flags, liar_err, NULL, NULL};
+            rl_accel_span s = {0, 1, SPAN_UP | (start == 1 ? SPAN_NEG : 0), 1, ests[i / nb / nn], NULL};
             leaf_carry carry = {start == 2 ? 0.0 : NAN, -1};
             rl_root_opts ro = {0};
             ro.eps = 1e-12;

@@ -726,6 +726,58 @@ static void test_error_bound_with_gradient(void **st)
     }
 }
 
+
+static long double ld_mix(long double x, long double z)
+{
+    return x * x * x - 2 * x * z + expl(0.3L * z) * sinl(x) - fabsl(z) * fabsl(z) + cosl(x - z);
+}
+
+/* rl_expr_round_bound over a box bounds the rounding of rl_expr_eval at
+ * points of doubles in it (against long double), and not loosely; past
+ * the operators it reaches it claims nothing. */
+static void test_round_bound(void **st)
+{
+    (void)st;
+    static const struct { const char *text; ld_fn f; } cases[] = {
+        {"exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", ld_book},
+        {"x^3 - 2*x*z + exp(0.3*z)*sin(x) - abs(z)^2 + cos(x - z)", ld_mix},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        rl_expr *e = parse_ok(cases[c].text, &ENV_XZ);
+        for (int k = 0; k < 400; k++) {
+            double x0 = test_range(-10, 10), z0 = test_range(-10, 10), w = test_log_range(1e-6, 2);
+            rl_interval box[2] = {rl_iv(x0, x0 + w), rl_iv(z0, z0 + w * test_uniform())};
+            double E = rl_expr_round_bound(e, box);
+            if (!(E < INFINITY))
+                fail_msg("%s over [%.17g, %.17g] x [%.17g, %.17g]: no bound", cases[c].text, box[0].lo, box[0].hi,
+                         box[1].lo, box[1].hi);
+            double worst = 0, big = 0;
+            for (int s = 0; s < 40; s++) {
+                double p[2] = {box[0].lo + (box[0].hi - box[0].lo) * test_uniform(),
+                               box[1].lo + (box[1].hi - box[1].lo) * test_uniform()};
+                if (s == 0)
+                    p[0] = box[0].hi, p[1] = box[1].lo;
+                long double ref = cases[c].f(p[0], p[1]), d = fabsl((long double)rl_expr_eval(e, p) - ref);
+                worst = fmax(worst, (double)d), big = fmax(big, fabs((double)ref));
+                if (!(d <= (long double)E + 1e-18L * fabsl(ref)))
+                    fail_msg("%s at (%.17g, %.17g): off by %.3Lg, bound %.3g (seed %llu)", cases[c].text, p[0], p[1], d,
+                             E, (unsigned long long)seed);
+            }
+            if (!(E <= 1e-13 * (1 + big)))
+                fail_msg("%s: bound %.3g is loose (worst seen %.3g)", cases[c].text, E, worst);
+        }
+        rl_expr_free(e);
+    }
+    rl_interval box[2] = {rl_iv(1, 2), rl_iv(1, 2)};
+    static const char *const none[] = {"x/z", "sqrt(x) + z", "x^5", "log(x)", "min(x, z)", "exp(1000*x)"};
+    for (size_t c = 0; c < sizeof none / sizeof *none; c++) {
+        rl_expr *e = parse_ok(none[c], &ENV_XZ);
+        if (rl_expr_round_bound(e, box) < INFINITY)
+            fail_msg("%s: a bound it cannot give", none[c]);
+        rl_expr_free(e);
+    }
+}
+
 int main(void)
 {
     seed = test_seed_or("test_expr", 20240611ull);
@@ -740,6 +792,7 @@ int main(void)
         cmocka_unit_test(test_error_bound_encloses),
         cmocka_unit_test(test_error_bound_hot_loop),
         cmocka_unit_test(test_error_bound_with_gradient),
+        cmocka_unit_test(test_round_bound),
         cmocka_unit_test(test_print_pov),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

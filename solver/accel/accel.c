@@ -126,6 +126,7 @@ void span_add_flags(span_list *l, double a, double b, int flags, double slope)
         l->s[l->n].flags = flags;
         l->s[l->n].slope = slope;
         l->s[l->n].est = NAN;
+        l->s[l->n].bound = NULL;
         l->s[l->n++].t1 = b;
     } else {
         last->t1 = l->t1;  /* full: the last span takes the rest, which is safe */

@@ -46,7 +46,16 @@
  *   from point enclosures, and with where the tangent plane of f at the
  *   tile's centre (f and its gradient there in doubles, fm, gx, gz) meets
  *   the ray: a guess that saves values, which no test here or there
- *   trusts.  Where a tile's flags are set nothing is
+ *   trusts.  A kept monotone span also carries the tile's static bound
+ *   pb = {E, LX, LZ}: E bounds the rounding of f's value in doubles at any
+ *   point of doubles in T' (rl_expr_round_bound over T', once per tile),
+ *   LX, LZ the magnitudes of FX, FZ.  For t in S both the exact (x, z)(t)
+ *   and the computed one lie in X x Z, inside T' (the rounding of q + v t
+ *   is monotone in t, so the computed coordinates stay between those at
+ *   a and b), which is what rl_root_fn.h_bound asks of the region; the
+ *   bound goes only with a span of the tile's own (a cut keeps it inside
+ *   [a, b], a merge or an extension drops the flags and with them the
+ *   bound).  Where a tile's flags are set nothing is
  *   dropped or flagged; an empty F (f defined nowhere on T') drops the
  *   span, as the interval solver drops boxes where h is undefined.
  *   What it rests on: the inclusion property of rl_expr_eval_iv (libm
@@ -70,6 +79,7 @@
 typedef struct tile_iv {
     rl_interval F, fc, fx, fz;
     double fm, gx, gz;  /* f and its gradient at the centre in doubles: a model, for guesses only */
+    double pb[3];       /* E, LX, LZ: rl_root_fn.h_bound's b over T' (E infinite: none) */
     int ok;  /* no RL_IV_* flag on T': fc, fx, fz hold */
 } tile_iv;
 
@@ -97,7 +107,8 @@ static void edges(double *e, double *w, double *mid, int n, double lo, double hi
 
 static tile_iv tile_of(const rl_expr *f, const double *xw, const double *zw, double xc, double zc)
 {
-    tile_iv t = {rl_iv(-INFINITY, INFINITY), rl_iv_empty(), rl_iv_empty(), rl_iv_empty(), NAN, NAN, NAN, 0};
+    tile_iv t = {rl_iv(-INFINITY, INFINITY), rl_iv_empty(), rl_iv_empty(), rl_iv_empty(), NAN, NAN, NAN,
+                 {INFINITY, INFINITY, INFINITY}, 0};
     rl_interval v[2] = {rl_iv(xw[0], xw[1]), rl_iv(zw[0], zw[1])}, g[2];
     int flags = 0;
     rl_interval F = rl_expr_eval_iv_flags(f, v, g, &flags);
@@ -110,6 +121,8 @@ static tile_iv tile_of(const rl_expr *f, const double *xw, const double *zw, dou
     double p[2] = {xc, zc}, d[2];
     t.fm = rl_expr_eval_grad(f, p, d);
     t.gx = d[0], t.gz = d[1];
+    t.pb[0] = rl_expr_round_bound(f, v);
+    t.pb[1] = fmax(fabs(g[0].lo), fabs(g[0].hi)), t.pb[2] = fmax(fabs(g[1].lo), fabs(g[1].hi));
     t.ok = !flags && !rl_iv_is_empty(F) && !rl_iv_is_empty(t.fc) && !rl_iv_is_empty(g[0]) &&
            !rl_iv_is_empty(g[1]);
     return t;
@@ -238,9 +251,9 @@ static rl_interval mean_value_iv(const tile_iv *t, rl_interval X, rl_interval Z,
  * monotony (from a known sign at a, h moving away from 0 keeps it to b),
  * the mean-value form last. */
 static int tile_test(const height *g, int i, int j, const ray_ctx *c, const ray_at *a, const ray_at *b, int sa,
-                     int *flags, int *sign, double *slope, double *est)
+                     int *flags, int *sign, double *slope, double *est, const double **bound)
 {
-    *flags = 0, *sign = 0, *slope = 0, *est = NAN;
+    *flags = 0, *sign = 0, *slope = 0, *est = NAN, *bound = NULL;
     const tile_iv *t = &g->t[(size_t)j * g->n + i];
     rl_interval X = coord_iv(a, b, 0), Z = coord_iv(a, b, 2);
     const double *xw = g->xw + 2 * i, *zw = g->zw + 2 * j;
@@ -272,6 +285,8 @@ static int tile_test(const height *g, int i, int j, const ray_ctx *c, const ray_
         /* the root of the tangent plane at the centre along the ray */
         double xc = g->xc[i], zc = g->zc[j], m = c->v[1] - t->gx * c->v[0] - t->gz * c->v[2];
         *est = (t->fm + t->gx * (c->q[0] - xc) + t->gz * (c->q[2] - zc) - c->q[1]) / m;
+        if (t->pb[0] < INFINITY && t->pb[1] < INFINITY && t->pb[2] < INFINITY)
+            *bound = t->pb;
     }
     return 1;
 }
@@ -314,11 +329,15 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
             }
             int fl, s;
             double slope, est;
+            const double *bound;
             ray_at_t(c, te, ae);
-            if (tile_test(g, i, j, c, at, ae, sign, &fl, &s, &slope, &est)) {
+            if (tile_test(g, i, j, c, at, ae, sign, &fl, &s, &slope, &est, &bound)) {
+                int n0 = l->n;
                 span_add_flags(l, t, te, fl | sign_flags(sign), slope);
-                if (fl && l->n > 0 && l->s[l->n - 1].t1 == te)
-                    l->s[l->n - 1].est = est;
+                /* only on a span of its own, inside [t, te] (a cut keeps
+                 * it there): the bound holds on this tile's span alone */
+                if (fl && l->n == n0 + 1)
+                    l->s[n0].est = est, l->s[n0].bound = bound;
                 sign = 0;
             } else {
                 sign = s;

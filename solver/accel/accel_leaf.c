@@ -29,7 +29,11 @@
  * [t - eps/2, t + eps/2]), and that enclosure is asked through
  * h_err_keep, which may keep f's gradient there for the hit's normal
  * (rl_expr_kept): the same bits as an evaluation of its own, one pass
- * instead of two.
+ * instead of two.  On a span that carries the tile's static bound
+ * (rl_accel_span.bound) a point enclosure is the value in doubles widened
+ * by that bound and the coordinates' rounding times f's slopes
+ * (rl_root_fn.h_bound), which costs a value, not the error's propagation
+ * through f.
  */
 #include "accel_impl.h"
 
@@ -70,6 +74,22 @@ static rl_interval at_keep(const rl_root_fn *fn, double t, rl_root_stats *st)
         return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
     }
     return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
+}
+
+/* at() or at_keep() (keep), from the structure's static bound b of the
+ * span (rl_accel_span.bound) when there is one: a value and a few
+ * products instead of the error's propagation through f. */
+static rl_interval at_b(const rl_root_fn *fn, double t, const double *b, bool keep, rl_root_stats *st)
+{
+    if (b && fn->h_bound) {
+        double e, v = fn->h_bound(fn->ctx, t, b, keep, &e);
+        if (e < INFINITY) {
+            st->iv_evals++;
+            rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
+            return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
+        }
+    }
+    return keep ? at_keep(fn, t, st) : at(fn, t, st);
 }
 
 /* The root in (a, b), where h(a) = ha and h(b) = hb differ in sign, by
@@ -155,11 +175,11 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
  * opposite signs, so that the one root of the monotone span is in
  * [lo, hi].  Saves one of the two point enclosures of the plain proof. */
 static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, int sd, double slope,
-                        rl_root_stats *st)
+                        const double *bound, rl_root_stats *st)
 {
     if (!(slope > 0))
         return false;
-    rl_interval g = at_keep(fn, t, st);
+    rl_interval g = at_b(fn, t, bound, true, st);
     if (sd < 0)
         g = rl_iv_neg(g);
     rl_interval up = rl_iv_mul_point(slope, rl_iv_sub(rl_iv_point(hi), rl_iv_point(t)));
@@ -216,12 +236,13 @@ static void bracket(const rl_root_fn *fn, double a, double b, int sa, int sd, do
 }
 
 static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double est,
+                         const double *bound,
                          double eps, rl_root *r, rl_root_stats *st, int *sb)
 {
     *sb = 0;
     rl_interval ha = rl_iv_empty();
     if (sa == 0)
-        sa = sign_of(ha = at(fn, a, st));
+        sa = sign_of(ha = at_b(fn, a, bound, false, st));
     if (sa == 0)
         return -1;
     if (sa == sd) {
@@ -235,13 +256,13 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
         bool guess;
         double t = illinois(fn, l, u, fa, fb, eps, 0.125 * slope * eps, &guess, st);
         double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
-        bool proven = guess && slope_proof(fn, t, lo, hi, sd, slope, st);
+        bool proven = guess && slope_proof(fn, t, lo, hi, sd, slope, bound, st);
         if (guess && !proven) {
             t = illinois(fn, l, u, fa, fb, eps, 0, &guess, st);
             lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
         }
-        proven = proven || slope_proof(fn, t, lo, hi, sd, slope, st);
-        if (!proven && (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa))
+        proven = proven || slope_proof(fn, t, lo, hi, sd, slope, bound, st);
+        if (!proven && (sign_of(at_b(fn, lo, bound, false, st)) != sa || sign_of(at_b(fn, hi, bound, false, st)) != -sa))
             return -1;
         /* proven by the enclosure at t: reported at t, where the callbacks
          * kept the normal's gradient; [t - err, t + err] holds [lo, hi] */
@@ -250,7 +271,7 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
         *sb = -sa;  /* past its one root h keeps the sign it has at hi */
         return 1;
     }
-    int s = sign_of(at(fn, b, st));
+    int s = sign_of(at_b(fn, b, bound, false, st));
     if (s == sa)
         *sb = s;
     return s == sa ? 0 : -1;  /* the doubles missed a root, or h(b) ~ 0: the careful way */
@@ -264,7 +285,8 @@ int accel_leaf_solve_span(const rl_root_method *m, const rl_root_fn *fn, const r
     carry->t = s->t1, carry->sign = 0;
     if (sd != 0 && max > 0 && fn->h) {
         double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
-        int k = monotone_span(fn, s->t0, s->t1, sa, sd, s->slope, s->est, eps, &roots[0], st, &carry->sign);
+        int k = monotone_span(fn, s->t0, s->t1, sa, sd, s->slope, s->est, s->bound, eps, &roots[0], st,
+                              &carry->sign);
         if (k >= 0)
             return k;
         carry->sign = 0;

@@ -28,8 +28,9 @@
  * (accel_height.c: the argument that nothing is lost is in its header);
  * implicit: an octree of cells with 0 in F(cell) (accel_octree.c).  What a
  * structure proved of a kept span (h monotone, |h'| >= slope, the sign of h
- * at its start), and where a model of h puts its root (a guess), travels
- * in rl_accel_span to the leaf solve (accel_leaf.c).  The structure is one malloc'd
+ * at its start, a static bound for point enclosures), and where a model of
+ * h puts its root (a guess), travels in rl_accel_span to the leaf solve
+ * (accel_leaf.c).  The structure is one malloc'd
  * block owned by the object (rl_object.accel) and freed with it.
  * RAYLAB_ACCEL_STATS=1 in the environment prints each build on stderr.
  */
@@ -47,6 +48,7 @@ typedef struct rl_accel_span {
     int flags;     /* what the structure proved of h there (accel_impl.h); 0: nothing */
     double slope;  /* monotone (flags): |h'| >= slope > 0 on the span */
     double est;    /* monotone: where a model puts the root, a guess only (outside the span: none) */
+    const double *bound;  /* monotone, or NULL: rl_root_fn.h_bound's b for every t of the span */
 } rl_accel_span;
 
 typedef struct rl_accel_info {

@@ -253,3 +253,73 @@ double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double 
     *err = isfinite(st[0].a.v) && st[0].a.e < INFINITY ? st[0].a.e : INFINITY;
     return st[0].a.v;
 }
+
+/* ---- a static bound on the rounding of rl_expr_eval over a box ---- */
+
+/* A slot of the static bound: V encloses the exact subterm over the box,
+ * e bounds |computed - exact| at every double point of the box. */
+typedef struct vb {
+    rl_interval V;
+    double e;
+} vb;
+
+static double mag_iv(rl_interval v)
+{
+    return fmax(fabs(v.lo), fabs(v.hi));
+}
+
+/* The bound of one operator of rl_expr_eval's (expr_eval.c) arithmetic
+ * over the box, from the operands' (the same reasoning as unary() and
+ * binary(), each |a| of a point replaced by the largest over the box, A =
+ * mag(Va) + ea bounding the computed operand too); INFINITY for the
+ * operators it does not reach. */
+static double op_bound(rl_expr_op op, int arg, vb a, vb b, rl_interval r)
+{
+    double A = mag_iv(a.V) + a.e, B = mag_iv(b.V) + b.e;
+    switch (op) {
+    case RL_OP_NEG: case RL_OP_ABS: return a.e;
+    case RL_OP_ADD: case RL_OP_SUB:  /* |(a~ +- b~) - (a +- b)| <= ea + eb, rounding u |a~ +- b~| */
+        return K * (a.e + b.e + 2 * U * (mag_iv(r) + a.e + b.e)) + TINY;
+    case RL_OP_MUL:  /* |a~ b~ - a b| <= |a| eb + |b| ea + ea eb, rounding u |a~ b~| */
+        return K * (mag_iv(a.V) * b.e + mag_iv(b.V) * a.e + a.e * b.e + 2 * U * A * B) + TINY;
+    case RL_OP_POWI:
+        if (arg == 0)
+            return 0;
+        if (arg == 1)
+            return a.e;
+        if (arg == 2)  /* |a~^2 - a^2| <= ea (2 |a| + ea), one rounding */
+            return K * (a.e * (2 * mag_iv(a.V) + a.e) + 2 * U * A * A) + TINY;
+        if (arg == 3)  /* 3 A^2 ea, two roundings */
+            return K * (3 * A * A * a.e + 4 * U * A * A * A) + TINY;
+        return INFINITY;
+    case RL_OP_EXP: {  /* exp(max) ea, libm within 2 ulps */
+        double m = exp(a.V.hi + a.e) * (1 + 8 * U);
+        return K * (m * a.e + 8 * U * m) + TINY;
+    }
+    case RL_OP_SIN: case RL_OP_COS:  /* Lipschitz 1, |r| <= 1, libm within 2 ulps */
+        return K * (a.e + 8 * U) + TINY;
+    default:
+        return INFINITY;
+    }
+}
+
+double rl_expr_round_bound(const rl_expr *e, const rl_interval *box)
+{
+    vb st[RL_EXPR_STACK];
+    vb *sp = st;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        if (in->arity == 0) {
+            *sp++ = in->op == RL_OP_NUM ? (vb){in->num_iv, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)}
+                                        : (vb){box[in->arg], 0};
+            continue;
+        }
+        vb a = in->arity == 1 ? sp[-1] : sp[-2], b = in->arity == 1 ? (vb){rl_iv_point(0), 0} : sp[-1];
+        sp -= in->arity - 1;
+        rl_interval r = rl_expr_apply_iv(in->op, in->arg, a.V, b.V);
+        double eb = op_bound(in->op, in->arg, a, b, r);
+        if (!(eb < INFINITY) || rl_iv_is_empty(r) || !isfinite(r.lo) || !isfinite(r.hi))
+            return INFINITY;
+        sp[-1] = (vb){r, eb};
+    }
+    return st[0].e < INFINITY ? st[0].e : INFINITY;
+}

@@ -48,6 +48,13 @@
  *                                        rl_expr_eval_err's, grad
  *                                        rl_expr_eval_grad's (one libm call
  *                                        per function instead of two)
+ *   rl_expr_round_bound(e, box)          a bound on |rl_expr_eval(e, p) -
+ *                                        f(p)| at every point p of doubles
+ *                                        in the box (the rounding alone:
+ *                                        p exact); INFINITY where it cannot
+ *                                        bound it (operators beyond + - *
+ *                                        ^0..3 exp sin cos abs, a range
+ *                                        that is not finite)
  *   rl_expr_eval_iv2(e, vars, grad, hess)  the same with the Hessian's
  *                                        enclosure, hess[i * nvars + j] =
  *                                        d2f/dvar_i dvar_j over the box
@@ -97,6 +104,7 @@ rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interv
 rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags);
 double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err);
 double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad);
+double rl_expr_round_bound(const rl_expr *e, const rl_interval *box);
 rl_interval rl_expr_eval_iv2(const rl_expr *e, const rl_interval *vars, rl_interval *grad, rl_interval *hess);
 size_t rl_expr_print_pov(const rl_expr *e, const char *const *names, char *buf, size_t n);
 

@@ -56,6 +56,12 @@ typedef struct rl_root_fn {
     /* Optional: h_err at the point a solver is about to report as a root;
      * the callbacks may keep what they computed there (rl_expr_kept). */
     double (*h_err_keep)(void *ctx, double t, double *err);
+    /* Optional (explicit surfaces): h(t) in doubles and *err from a static
+     * bound b = {E, LX, LZ} of a region that holds (x, z) at t exactly and
+     * as computed: E bounds the rounding of f's value at any point of
+     * doubles there (rl_expr_round_bound), LX, LZ |df/dx|, |df/dz|.  keep:
+     * as h_err_keep (f's gradient kept, rl_expr_kept). */
+    double (*h_bound)(void *ctx, double t, const double *b, bool keep, double *err);
 } rl_root_fn;
 
 enum { RL_STOP_DELTA = 1, RL_STOP_RESIDUAL = 2 };   /* opts.stop bits: any set bit that holds stops */

@@ -140,8 +140,32 @@ static double h_err_keep(void *ctx, double t, double *err)
     return h;
 }
 
+/* |h~ - h| <= |y~ - y| + |f~(x~, z~) - f(x~, z~)| + |f(x~, z~) - f(x, z)| +
+ * the subtraction's rounding: ey + E + LX ex + LZ ez + u |h~| (the middle
+ * term by the mean-value theorem on the segment from (x, z) to (x~, z~),
+ * which the caller vouches lies in the region of b); the value and the
+ * kept gradient are rl_expr_eval's and rl_expr_eval_grad's bits. */
+static double h_bound(void *ctx, double t, const double *b, bool keep, double *err)
+{
+    const rl_expr_ray *c = ctx;
+    if (!c->is_explicit)
+        return keep ? h_err_keep(ctx, t, err) : h_err(ctx, t, err);
+    rl_vec3 q = c->r.q, V = c->r.v;
+    double v[2], e[2], ey, g[2];
+    v[0] = coord_err(q.x, V.x, t, &e[0]);
+    double y = coord_err(q.y, V.y, t, &ey);
+    v[1] = coord_err(q.z, V.z, t, &e[1]);
+    bool kept = keep && c->kept;
+    double f = kept ? rl_expr_eval_grad(c->f, v, g) : rl_expr_eval(c->f, v), h = y - f;
+    double s = ey + b[0] + b[1] * e[0] + b[2] * e[1];
+    *err = s < INFINITY ? (1 + 0x1p-40) * s + DBL_EPSILON * fabs(h) : INFINITY;
+    if (kept)
+        *c->kept = (rl_expr_kept){isfinite(f), t, f, {g[0], g[1]}};
+    return h;
+}
+
 rl_root_fn rl_expr_ray_fn(const rl_expr_ray *c)
 {
-    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c, h_iv_flags, h_err, h_err_keep};
+    rl_root_fn fn = {h_val, h_der, h_iv, (void *)c, h_iv_flags, h_err, h_err_keep, h_bound};
     return fn;
 }
