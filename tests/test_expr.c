@@ -778,6 +778,50 @@ static void test_round_bound(void **st)
     }
 }
 
+
+/* rl_expr_eval runs the fused code (expr_impl.h); the plain postfix code
+ * through rl_expr_apply must give the same bits, on the runs it fuses and
+ * around them. */
+static double ref_eval(const rl_expr *e, const double *vars)
+{
+    double st[RL_EXPR_STACK];
+    int sp = 0;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        if (in->arity == 0) {
+            st[sp++] = in->op == RL_OP_NUM ? in->num : vars[in->arg];
+        } else if (in->arity == 1) {
+            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], 0);
+        } else {
+            sp--;
+            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], st[sp]);
+        }
+    }
+    return st[0];
+}
+
+static void test_fused_value_loop(void **st)
+{
+    (void)st;
+    static const char *const texts[] = {
+        "exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", "2*x - x*3 + (x + 1)*2 + 2*(z + 1) + x*z*y - y^2*0.5",
+        "x^2^2 + (x*y)^2 + 3*x^2 - x^2*y + y*x^3 - z/2*x", "x", "7", "-x*2 + -(y*z) + sin(x)*y*cos(z)*0.25",
+    };
+    for (size_t c = 0; c < sizeof texts / sizeof *texts; c++) {
+        rl_expr *e = parse_ok(texts[c], &ENV_XYZ);
+        assert_true(e->nfast <= e->ncode);
+        for (int k = 0; k < 2000; k++) {
+            double p[3] = {test_range(-12, 12), test_range(-12, 12), test_range(-12, 12)};
+            if (k % 9 == 0)
+                p[k % 3] = k % 2 ? -0.0 : 0.0;
+            double v = rl_expr_eval(e, p), w = ref_eval(e, p);
+            if (!same_bits(v, w) && !(isnan(v) && isnan(w)))
+                fail_msg("%s at (%.17g, %.17g, %.17g): %.17g vs %.17g (seed %llu)", texts[c], p[0], p[1], p[2], v, w,
+                         (unsigned long long)seed);
+        }
+        rl_expr_free(e);
+    }
+}
+
 int main(void)
 {
     seed = test_seed_or("test_expr", 20240611ull);
@@ -793,6 +837,7 @@ int main(void)
         cmocka_unit_test(test_error_bound_hot_loop),
         cmocka_unit_test(test_error_bound_with_gradient),
         cmocka_unit_test(test_round_bound),
+        cmocka_unit_test(test_fused_value_loop),
         cmocka_unit_test(test_print_pov),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -38,13 +38,38 @@ static int emit(rl_expr *e, int i)
     return depth;
 }
 
+/* code -> fast (expr_impl.h): each fused run applies the operations the
+ * run would, to the same operands in the same order. */
+static void fuse(rl_expr *e)
+{
+    const rl_expr_ins *c = e->code;
+    int n = e->ncode, k = 0;
+    for (int i = 0; i < n; i++) {
+        rl_expr_fast f = {(int)c[i].op, c[i].arity, c[i].arg, c[i].num};
+        if (c[i].op == RL_OP_VAR && i + 1 < n && c[i + 1].op == RL_OP_POWI && c[i + 1].arg == 2) {
+            f.op = RL_FUSE_SQV, f.arity = 0, i += 1;
+        } else if (c[i].op == RL_OP_NUM && i + 2 < n && c[i + 1].op == RL_OP_VAR && c[i + 2].op == RL_OP_MUL) {
+            f.op = RL_FUSE_MULCV, f.arity = 0, f.arg = c[i + 1].arg, i += 2;
+        } else if (c[i].op == RL_OP_NUM && i + 1 < n && c[i + 1].op == RL_OP_MUL) {
+            f.op = RL_FUSE_MULC, f.arity = 1, i += 1;
+        } else if (c[i].op == RL_OP_VAR && i + 1 < n && c[i + 1].op == RL_OP_MUL) {
+            f.op = RL_FUSE_MULV, f.arity = 1, i += 1;
+        }
+        e->fast[k++] = f;
+    }
+    e->nfast = k;
+}
+
 rl_status rl_expr_compile(rl_expr *e)
 {
     free(e->code);
-    e->ncode = 0;
+    free(e->fast);
+    e->ncode = e->nfast = 0;
     e->code = malloc((size_t)e->nnodes * sizeof *e->code);
-    if (!e->code)
+    e->fast = malloc((size_t)e->nnodes * sizeof *e->fast);
+    if (!e->code || !e->fast)
         return RL_ENOMEM;
     e->stack = emit(e, e->root);
+    fuse(e);
     return e->stack > RL_EXPR_STACK ? RL_ELIMIT : RL_OK;
 }

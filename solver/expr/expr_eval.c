@@ -53,15 +53,21 @@ double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
     return NAN;
 }
 
-/* The hot loop: the common operators are spelled out so the compiler keeps
- * them in registers; the rest go through rl_expr_apply. */
+/* The hot loop, over the fused code (expr_impl.h: a third fewer
+ * dispatches on Example 1.7's f, the same operations): the common
+ * operators are spelled out so the compiler keeps them in registers; the
+ * rest go through rl_expr_apply. */
 double rl_expr_eval(const rl_expr *e, const double *vars)
 {
     assert(e);
     double st[RL_EXPR_STACK];
     double *sp = st;  /* next free slot */
-    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+    for (const rl_expr_fast *in = e->fast, *end = e->fast + e->nfast; in < end; in++) {
         switch (in->op) {
+        case RL_FUSE_SQV: *sp++ = vars[in->arg] * vars[in->arg]; break;
+        case RL_FUSE_MULCV: *sp++ = in->num * vars[in->arg]; break;
+        case RL_FUSE_MULC: sp[-1] *= in->num; break;
+        case RL_FUSE_MULV: sp[-1] *= vars[in->arg]; break;
         case RL_OP_NUM: *sp++ = in->num; break;
         case RL_OP_VAR: *sp++ = vars[in->arg]; break;
         case RL_OP_ADD: sp--; sp[-1] += sp[0]; break;
@@ -76,10 +82,10 @@ double rl_expr_eval(const rl_expr *e, const double *vars)
         case RL_OP_SQRT: sp[-1] = sqrt(sp[-1]); break;
         default:
             if (in->arity == 1) {
-                sp[-1] = rl_expr_apply(in->op, in->arg, sp[-1], 0);
+                sp[-1] = rl_expr_apply((rl_expr_op)in->op, in->arg, sp[-1], 0);
             } else {
                 sp--;
-                sp[-1] = rl_expr_apply(in->op, in->arg, sp[-1], sp[0]);
+                sp[-1] = rl_expr_apply((rl_expr_op)in->op, in->arg, sp[-1], sp[0]);
             }
             break;
         }

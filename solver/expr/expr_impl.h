@@ -5,7 +5,8 @@
  * built, each folded constant keeping an interval enclosure of its exact
  * value beside the double.  The compiler flattens the tree to postfix code
  * for a small value stack; every evaluator runs the same code with its own
- * number type (double, dual, interval, interval dual).
+ * number type (double, dual, interval, interval dual), the value loop a
+ * copy with its commonest runs fused (rl_expr_fast).
  */
 #ifndef RL_EXPR_IMPL_H
 #define RL_EXPR_IMPL_H
@@ -43,12 +44,30 @@ typedef struct rl_expr_ins {
     rl_interval num_iv;
 } rl_expr_ins;
 
+/* The value loop's own code (rl_expr_eval): the postfix code with the
+ * commonest runs fused into one instruction each, the same operations in
+ * the same order (so the same bits), fewer dispatches.  op is an
+ * rl_expr_op or one of these. */
+enum {
+    RL_FUSE_SQV = 64,  /* VAR k, POWI 2: push x_k * x_k */
+    RL_FUSE_MULCV,     /* NUM c, VAR k, MUL: push c * x_k */
+    RL_FUSE_MULC,      /* NUM c, MUL: top = top * c */
+    RL_FUSE_MULV       /* VAR k, MUL: top = top * x_k */
+};
+
+typedef struct rl_expr_fast {
+    int op, arity, arg;
+    double num;
+} rl_expr_fast;
+
 struct rl_expr {
     int nvars;
     rl_expr_node *nodes;
     int nnodes, root;
     rl_expr_ins *code;
     int ncode, stack;  /* instructions; stack slots the code needs */
+    rl_expr_fast *fast;
+    int nfast;
 };
 
 /* One function of the grammar: name in our text, name in POV-Ray SDL. */

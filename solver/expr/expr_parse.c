@@ -390,6 +390,7 @@ void rl_expr_free(rl_expr *e)
         return;
     free(e->nodes);
     free(e->code);
+    free(e->fast);
     free(e);
 }
 
