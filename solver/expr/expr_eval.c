@@ -168,9 +168,37 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
     dual st[RL_EXPR_STACK];
     dual *sp = st;  /* next free slot */
     int nv = e->nvars;
-    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+    for (const rl_expr_fast *in = e->fast, *end = e->fast + e->nfast; in < end; in++) {
         double x, y, v;
         switch (in->op) {
+        /* The fused runs, each with the chain rule of the steps it stands
+         * for: a pushed variable's partial is 1, a constant's 0, and the
+         * generic step's 0 + cb * 1 stays a sum (it keeps the sign of a zero). */
+        case RL_FUSE_SQV:
+            x = vars[in->arg];
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
+            sp->d[in->arg] = 2 * powi_d(x, 1);
+            sp->v = x * x;
+            sp++;
+            break;
+        case RL_FUSE_MULCV:
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
+            sp->d[in->arg] = 0.0 + in->num;
+            sp->v = in->num * vars[in->arg];
+            sp++;
+            break;
+        case RL_FUSE_MULC:
+            chain1(&sp[-1], nv, in->num);
+            sp[-1].v = sp[-1].v * in->num;
+            break;
+        case RL_FUSE_MULV:
+            x = sp[-1].v, y = vars[in->arg];
+            chain1(&sp[-1], nv, y);
+            sp[-1].d[in->arg] += x;
+            sp[-1].v = x * y;
+            break;
         case RL_OP_NUM:
         case RL_OP_VAR:
             sp->v = in->op == RL_OP_NUM ? in->num : vars[in->arg];
@@ -221,10 +249,10 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
             break;
         default:
             if (in->arity == 1) {
-                apply_dual(in->op, in->arg, &sp[-1], NULL, nv);
+                apply_dual((rl_expr_op)in->op, in->arg, &sp[-1], NULL, nv);
             } else {
                 sp--;
-                apply_dual(in->op, in->arg, &sp[-1], sp, nv);
+                apply_dual((rl_expr_op)in->op, in->arg, &sp[-1], sp, nv);
             }
             break;
         }
