@@ -367,15 +367,36 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
     }
 }
 
+/* slab_span (accel.c) of the y slab [lo, hi] over [*ta, *tb], its
+ * arithmetic for one axis written out (a call and a copy of the ray were
+ * a third of a walk's setup). */
+static bool y_slab(const ray_ctx *c, double lo, double hi, double *ta, double *tb)
+{
+    double q = c->q[1], v = c->v[1];
+    if (v == 0)
+        return !(q < lo || q > hi) && *ta <= *tb;
+    double e0 = (lo - q) / v, e1 = (hi - q) / v;
+    if (e0 > e1) {
+        double s = e0;
+        e0 = e1;
+        e1 = s;
+    }
+    e0 -= 8 * DBL_EPSILON * fabs(e0) + 1e-300;
+    e1 += 8 * DBL_EPSILON * fabs(e1) + 1e-300;
+    if (e0 > *ta)
+        *ta = e0;
+    if (e1 < *tb)
+        *tb = e1;
+    return *ta <= *tb;
+}
+
 void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l)
 {
     const height *g = a;
     if (rl_iv_is_empty(g->range))
         return;  /* f defined nowhere in the box */
-    double ylo[3] = {0, g->range.lo, 0}, yhi[3] = {0, g->range.hi, 0}, ta = a0, tb = b0;
-    ray_ctx cc = *c;
-    cc.t0 = a0, cc.t1 = b0;
-    if (isfinite(g->range.lo) && isfinite(g->range.hi) && !slab_span(&cc, ylo, yhi, (const int[]){1}, 1, &ta, &tb))
+    double ta = a0, tb = b0;
+    if (isfinite(g->range.lo) && isfinite(g->range.hi) && !y_slab(c, g->range.lo, g->range.hi, &ta, &tb))
         return;  /* y stays above or below every value of f */
     if (!(ta < tb)) {
         span_add(l, ta, tb);  /* one point: no tile to walk, searched as it is */
