@@ -14,11 +14,13 @@
 #include <cmocka.h>
 
 #include <ctype.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "expr_impl.h"
 #include "rl_expr.h"
 #include "util.h"
 
@@ -215,6 +217,117 @@ static void test_values_and_gradients(void **st)
             assert_true(rel_err(v, want) <= 1e-13);
             assert_true(vg == v);
             assert_true(rel_err(g[0], h[0]) <= 1e-11 && rel_err(g[1], h[1]) <= 1e-11);
+        }
+        rl_expr_free(e);
+    }
+}
+
+/* ---- the gradient's hot loop against the generic dual step ---- */
+/* The forward mode as it was before the hot loop (one generic step per
+ * operator, rl_expr_apply for the value): rl_expr_eval_grad must give the
+ * same bits, value and partials, on every operator. */
+typedef struct ref_dual { double v, d[RL_EXPR_MAXVARS]; } ref_dual;
+
+static void ref_chain(ref_dual *r, int nv, double ca, const ref_dual *a, double cb, const ref_dual *b)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b && b->d[k] != 0)
+            d += cb * b->d[k];
+        r->d[k] = d;
+    }
+}
+
+static double ref_powi(double a, int n)
+{
+    return n == 0 ? 1 : n == 1 ? a : n == 2 ? a * a : n == 3 ? a * a * a : n == -1 ? 1 / a : n == -2 ? 1 / (a * a) : pow(a, n);
+}
+
+static void ref_apply(rl_expr_op op, int arg, ref_dual *a, const ref_dual *b, int nv)
+{
+    double x = a->v, y = b ? b->v : 0, v = rl_expr_apply(op, arg, x, y);
+    ref_dual r = {v, {0}};
+    switch (op) {
+    case RL_OP_NUM: case RL_OP_VAR: return;
+    case RL_OP_NEG: ref_chain(&r, nv, -1, a, 0, NULL); break;
+    case RL_OP_ADD: ref_chain(&r, nv, 1, a, 1, b); break;
+    case RL_OP_SUB: ref_chain(&r, nv, 1, a, -1, b); break;
+    case RL_OP_MUL: ref_chain(&r, nv, y, a, x, b); break;
+    case RL_OP_DIV: ref_chain(&r, nv, 1 / y, a, -v / y, b); break;
+    case RL_OP_POWI: ref_chain(&r, nv, arg == 0 ? 0 : arg * ref_powi(x, arg - 1), a, 0, NULL); break;
+    case RL_OP_POW: ref_chain(&r, nv, y * pow(x, y - 1), a, v * log(x), b); break;
+    case RL_OP_SQRT: ref_chain(&r, nv, 0.5 / v, a, 0, NULL); break;
+    case RL_OP_EXP: ref_chain(&r, nv, v, a, 0, NULL); break;
+    case RL_OP_LOG: ref_chain(&r, nv, 1 / x, a, 0, NULL); break;
+    case RL_OP_SIN: ref_chain(&r, nv, cos(x), a, 0, NULL); break;
+    case RL_OP_COS: ref_chain(&r, nv, -sin(x), a, 0, NULL); break;
+    case RL_OP_TAN: ref_chain(&r, nv, 1 + v * v, a, 0, NULL); break;
+    case RL_OP_ASIN: ref_chain(&r, nv, 1 / sqrt(1 - x * x), a, 0, NULL); break;
+    case RL_OP_ACOS: ref_chain(&r, nv, -1 / sqrt(1 - x * x), a, 0, NULL); break;
+    case RL_OP_ATAN: ref_chain(&r, nv, 1 / (1 + x * x), a, 0, NULL); break;
+    case RL_OP_ABS: ref_chain(&r, nv, x < 0 ? -1 : 1, a, 0, NULL); break;
+    case RL_OP_ATAN2: {
+        double q = x * x + y * y;
+        ref_chain(&r, nv, y / q, a, -x / q, b);
+        break;
+    }
+    case RL_OP_MIN: ref_chain(&r, nv, x <= y ? 1 : 0, a, x <= y ? 0 : 1, b); break;
+    case RL_OP_MAX: ref_chain(&r, nv, x >= y ? 1 : 0, a, x >= y ? 0 : 1, b); break;
+    }
+    *a = r;
+}
+
+static double ref_grad(const rl_expr *e, const double *vars, double *grad)
+{
+    ref_dual st[RL_EXPR_STACK];
+    int sp = 0, nv = e->nvars;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        if (in->arity == 0) {
+            ref_dual d = {in->op == RL_OP_NUM ? in->num : vars[in->arg], {0}};
+            if (in->op == RL_OP_VAR)
+                d.d[in->arg] = 1;
+            st[sp++] = d;
+        } else if (in->arity == 1) {
+            ref_apply(in->op, in->arg, &st[sp - 1], NULL, nv);
+        } else {
+            sp--;
+            ref_apply(in->op, in->arg, &st[sp - 1], &st[sp], nv);
+        }
+    }
+    for (int k = 0; k < nv; k++)
+        grad[k] = st[0].d[k];
+    return st[0].v;
+}
+
+static bool same_bits(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+static void test_grad_hot_loop(void **st)
+{
+    (void)st;
+    static const char *const xyz[] = {
+        "x*y - z/(1 + y^2) + sqrt(x^2 + 1) - exp(-z)*sin(y) + cos(x - z)*y^3",
+        "-(x - y)^-2 + abs(z)*min(x, y) - max(z, 0)^2 + log(2 + x^2)*atan(y)",
+        "x^0 + 0*x + z^4 - y^-1 + tan(0.1*x) + pow(1 + y^2, 0.5*x) + atan2(y, x + 20)",
+        "x", "3", "y*0 - z*0 + x*x",
+    };
+    for (size_t i = 0; i < sizeof VALS / sizeof *VALS + sizeof xyz / sizeof *xyz; i++) {
+        bool two = i < sizeof VALS / sizeof *VALS;
+        rl_expr *e = parse_ok(two ? VALS[i].text : xyz[i - sizeof VALS / sizeof *VALS], two ? &ENV_XZ : &ENV_XYZ);
+        for (int k = 0; k < 3000; k++) {
+            double p[3], g[3] = {0}, h[3] = {0};
+            for (int c = 0; c < 3; c++)  /* zeros and signed zeros too: the partials skip them */
+                p[c] = k % 7 == 0 ? (k % 2 ? -0.0 : 0.0) : k % 5 == 0 ? (double)(k % 3) : test_range(-12, 12);
+            double v = rl_expr_eval_grad(e, p, g), w = ref_grad(e, p, h);
+            bool ok = same_bits(v, w);
+            for (int c = 0; c < rl_expr_nvars(e); c++)
+                ok &= same_bits(g[c], h[c]);
+            if (!ok)
+                fail_msg("case %zu at (%.17g, %.17g, %.17g): %.17g (%.17g %.17g %.17g) vs %.17g (%.17g %.17g %.17g), "
+                         "seed %llu", i, p[0], p[1], p[2], v, g[0], g[1], g[2], w, h[0], h[1], h[2],
+                         (unsigned long long)seed);
         }
         rl_expr_free(e);
     }
@@ -444,6 +557,271 @@ static void test_error_bound_encloses(void **st)
     rl_expr_free(p);
 }
 
+/* ---- the error bound's one switch against the two-level dispatch ---- */
+/* rl_expr_eval_err as it was before its hot loop (expr_err.c's arithmetic
+ * behind a switch on the arity, then one on the operator): the value and
+ * the bound must be the same bits. */
+#define U (DBL_EPSILON / 2)
+#define K (1 + 0x1p-40)
+#define TINY 1e-300
+
+typedef struct ref_ve { double v, e; } ref_ve;
+
+static ref_ve ref_fail(void) { return (ref_ve){NAN, INFINITY}; }
+
+/* fmax, but a NaN bound (inf times 0 upstream) stays NaN: no bound. */
+static double ref_max_e(double a, double b) { return isnan(a) || isnan(b) ? NAN : fmax(a, b); }
+
+/* n >= 2 or n < 0: |x^n - v^n| over |x - v| <= e. */
+static ref_ve ref_powi_err(ref_ve a, int n)
+{
+    double r = n == 2 ? a.v * a.v : n == 3 ? a.v * a.v * a.v : n == -1 ? 1 / a.v : n == -2 ? 1 / (a.v * a.v) : pow(a.v, n);
+    double m = fabs(a.v) - a.e, M = fabs(a.v) + a.e, d;
+    if (n > 0) {
+        d = n == 2 ? 2 * M : n == 3 ? 3 * M * M : n * pow(M, n - 1);
+    } else {
+        if (!(a.e < 0.5 * fabs(a.v)))
+            return ref_fail();  /* near the pole at 0 */
+        d = -n * pow(m, n - 1);
+    }
+    return (ref_ve){r, K * d * a.e + 8 * U * fabs(r) + TINY};
+}
+
+static ref_ve ref_unary(rl_expr_op op, int arg, ref_ve a)
+{
+    double r;
+    switch (op) {
+    case RL_OP_NEG: return (ref_ve){-a.v, a.e};
+    case RL_OP_ABS: return (ref_ve){fabs(a.v), a.e};
+    case RL_OP_POWI:
+        if (arg == 0)
+            return (ref_ve){1, 0};
+        return arg == 1 ? a : ref_powi_err(a, arg);
+    case RL_OP_EXP:
+        if (!(a.e <= 0.01))
+            return ref_fail();
+        r = exp(a.v);  /* exp(v) (exp(e) - 1) <= exp(v) e (1 + e) for e <= 1 */
+        return (ref_ve){r, K * r * (1 + 8 * U) * a.e * (1 + a.e) + 8 * U * r + TINY};
+    case RL_OP_SQRT:
+        if (!(a.e < 0.5 * a.v))
+            return ref_fail();  /* near the domain edge at 0 */
+        r = sqrt(a.v);      /* |sqrt x - sqrt v| <= e / sqrt v */
+        return (ref_ve){r, K * (1 + 4 * U) * a.e / r + 2 * U * r + TINY};
+    case RL_OP_LOG:
+        if (!(a.e < 0.5 * a.v))
+            return ref_fail();
+        r = log(a.v);  /* |log x - log v| <= e / (v - e) */
+        return (ref_ve){r, K * a.e / (a.v - a.e) + 8 * U * fabs(r) + TINY};
+    case RL_OP_SIN: r = sin(a.v); break;
+    case RL_OP_COS: r = cos(a.v); break;
+    case RL_OP_ATAN: r = atan(a.v); break;
+    default: return ref_fail();
+    }
+    return (ref_ve){r, K * a.e + 8 * U * fabs(r) + TINY};  /* sin, cos, atan: Lipschitz 1 */
+}
+
+static ref_ve ref_binary(rl_expr_op op, ref_ve a, ref_ve b)
+{
+    double r;
+    switch (op) {
+    case RL_OP_ADD: r = a.v + b.v; return (ref_ve){r, K * (a.e + b.e) + 2 * U * fabs(r)};
+    case RL_OP_SUB: r = a.v - b.v; return (ref_ve){r, K * (a.e + b.e) + 2 * U * fabs(r)};
+    case RL_OP_MUL:
+        r = a.v * b.v;
+        return (ref_ve){r, K * (fabs(a.v) * b.e + fabs(b.v) * a.e + a.e * b.e) + 2 * U * fabs(r) + TINY};
+    case RL_OP_DIV:
+        if (!(b.e < 0.5 * fabs(b.v)))
+            return ref_fail();  /* near a pole */
+        r = a.v / b.v;  /* |xa/xb - a/b| <= (|b| ea + |a| eb) / (|b| (|b| - eb)) */
+        return (ref_ve){r, K * (fabs(b.v) * a.e + fabs(a.v) * b.e) / (fabs(b.v) * (fabs(b.v) - b.e)) +
+                           2 * U * fabs(r) + TINY};
+    case RL_OP_MIN: return (ref_ve){fmin(a.v, b.v), ref_max_e(a.e, b.e)};
+    case RL_OP_MAX: return (ref_ve){fmax(a.v, b.v), ref_max_e(a.e, b.e)};
+    default: return ref_fail();
+    }
+}
+
+double ref_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err)
+{
+    ref_ve st[RL_EXPR_STACK];
+    ref_ve *sp = st;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        switch (in->arity) {
+        case 0:
+            if (in->op == RL_OP_NUM)
+                *sp++ = (ref_ve){in->num, K * fmax(in->num - in->num_iv.lo, in->num_iv.hi - in->num)};
+            else
+                *sp++ = (ref_ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+            break;
+        case 1:
+            sp[-1] = ref_unary(in->op, in->arg, sp[-1]);
+            break;
+        default:
+            sp--;
+            sp[-1] = ref_binary(in->op, sp[-1], sp[0]);
+            break;
+        }
+    }
+    *err = isfinite(st[0].v) && st[0].e < INFINITY ? st[0].e : INFINITY;
+    return st[0].v;
+}
+
+static void test_error_bound_hot_loop(void **st)
+{
+    (void)st;
+    static const char *const texts[] = {
+        "exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", "sqrt(x^2 + z^2 + 1) - 1/(x + 11)",
+        "log(x^2 + 1) * sin(3*z) + atan(x*z)", "abs(x - z) + min(x, z)^3 - max(x, 2)^-2",
+        "1e6*x^5 - 3e-7*z^2", "-x + 0.1*z - x*z^0 + exp(x)/(1 + z^2)", "tan(x) + z", "x^z + atan2(z, x)",
+    };
+    for (size_t c = 0; c < sizeof texts / sizeof *texts; c++) {
+        rl_expr *e = parse_ok(texts[c], &ENV_XZ);
+        for (int k = 0; k < 3000; k++) {
+            double v[2] = {test_range(-10, 10), test_range(-10, 10)}, ve[2] = {0, 0}, err, ref_err;
+            if (k % 3 == 1)
+                ve[0] = fabs(v[0]) * test_log_range(1e-17, 1e-2), ve[1] = fabs(v[1]) * test_log_range(1e-17, 1e-2);
+            if (k % 7 == 0)
+                v[k % 2] = 0;
+            double y = rl_expr_eval_err(e, v, k % 3 == 2 ? NULL : ve, &err);
+            double w = ref_eval_err(e, v, k % 3 == 2 ? NULL : ve, &ref_err);
+            if (!((same_bits(y, w) || (isnan(y) && isnan(w))) && same_bits(err, ref_err)))
+                fail_msg("%s at (%.17g, %.17g) +- (%.3g, %.3g): %.17g +- %.17g vs %.17g +- %.17g (seed %llu)", texts[c],
+                         v[0], v[1], ve[0], ve[1], y, err, w, ref_err, (unsigned long long)seed);
+        }
+        rl_expr_free(e);
+    }
+}
+
+
+/* rl_expr_eval_err_grad is both evaluations in one pass: value and bound
+ * bit for bit rl_expr_eval_err's, the partials rl_expr_eval_grad's
+ * wherever the bound is finite (past a failed bound the value is not
+ * claimed), on the operators it does itself and on those it hands on. */
+static void test_error_bound_with_gradient(void **st)
+{
+    (void)st;
+    static const char *const texts[] = {
+        "exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", "-x + 0.1*z - x*z^0 + sin(x)*cos(z) - (x - z)^3",
+        "exp(x)*x^-2 + z^-1 - x^1*5", "sqrt(x^2 + z^2 + 1) - 1/(x + 11)", "abs(x - z) + min(x, z)^3",
+        "tan(x) + z", "exp(20*x) + z",
+    };
+    for (size_t c = 0; c < sizeof texts / sizeof *texts; c++) {
+        rl_expr *e = parse_ok(texts[c], &ENV_XZ);
+        for (int k = 0; k < 3000; k++) {
+            double v[2] = {test_range(-10, 10), test_range(-10, 10)}, ve[2] = {0, 0}, err, err2, g[2], g2[2];
+            if (k % 3 == 1)
+                ve[0] = fabs(v[0]) * test_log_range(1e-17, 1e-2), ve[1] = fabs(v[1]) * test_log_range(1e-17, 1e-2);
+            if (k % 7 == 0)
+                v[k % 2] = 0;
+            double y = rl_expr_eval_err_grad(e, v, k % 3 == 2 ? NULL : ve, &err, g);
+            double w = rl_expr_eval_err(e, v, k % 3 == 2 ? NULL : ve, &err2), u = rl_expr_eval_grad(e, v, g2);
+            bool ok = (same_bits(y, w) || (isnan(y) && isnan(w))) && same_bits(err, err2);
+            if (err < INFINITY)
+                ok &= same_bits(y, u) && same_bits(g[0], g2[0]) && same_bits(g[1], g2[1]);
+            if (!ok)
+                fail_msg("%s at (%.17g, %.17g): %.17g +- %.3g (%.17g %.17g) vs %.17g +- %.3g, %.17g (%.17g %.17g) (seed %llu)",
+                         texts[c], v[0], v[1], y, err, g[0], g[1], w, err2, u, g2[0], g2[1], (unsigned long long)seed);
+        }
+        rl_expr_free(e);
+    }
+}
+
+
+static long double ld_mix(long double x, long double z)
+{
+    return x * x * x - 2 * x * z + expl(0.3L * z) * sinl(x) - fabsl(z) * fabsl(z) + cosl(x - z);
+}
+
+/* rl_expr_round_bound over a box bounds the rounding of rl_expr_eval at
+ * points of doubles in it (against long double), and not loosely; past
+ * the operators it reaches it claims nothing. */
+static void test_round_bound(void **st)
+{
+    (void)st;
+    static const struct { const char *text; ld_fn f; } cases[] = {
+        {"exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", ld_book},
+        {"x^3 - 2*x*z + exp(0.3*z)*sin(x) - abs(z)^2 + cos(x - z)", ld_mix},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof *cases; c++) {
+        rl_expr *e = parse_ok(cases[c].text, &ENV_XZ);
+        for (int k = 0; k < 400; k++) {
+            double x0 = test_range(-10, 10), z0 = test_range(-10, 10), w = test_log_range(1e-6, 2);
+            rl_interval box[2] = {rl_iv(x0, x0 + w), rl_iv(z0, z0 + w * test_uniform())};
+            double E = rl_expr_round_bound(e, box);
+            if (!(E < INFINITY))
+                fail_msg("%s over [%.17g, %.17g] x [%.17g, %.17g]: no bound", cases[c].text, box[0].lo, box[0].hi,
+                         box[1].lo, box[1].hi);
+            double worst = 0, big = 0;
+            for (int s = 0; s < 40; s++) {
+                double p[2] = {box[0].lo + (box[0].hi - box[0].lo) * test_uniform(),
+                               box[1].lo + (box[1].hi - box[1].lo) * test_uniform()};
+                if (s == 0)
+                    p[0] = box[0].hi, p[1] = box[1].lo;
+                long double ref = cases[c].f(p[0], p[1]), d = fabsl((long double)rl_expr_eval(e, p) - ref);
+                worst = fmax(worst, (double)d), big = fmax(big, fabs((double)ref));
+                if (!(d <= (long double)E + 1e-18L * fabsl(ref)))
+                    fail_msg("%s at (%.17g, %.17g): off by %.3Lg, bound %.3g (seed %llu)", cases[c].text, p[0], p[1], d,
+                             E, (unsigned long long)seed);
+            }
+            if (!(E <= 1e-13 * (1 + big)))
+                fail_msg("%s: bound %.3g is loose (worst seen %.3g)", cases[c].text, E, worst);
+        }
+        rl_expr_free(e);
+    }
+    rl_interval box[2] = {rl_iv(1, 2), rl_iv(1, 2)};
+    static const char *const none[] = {"x/z", "sqrt(x) + z", "x^5", "log(x)", "min(x, z)", "exp(1000*x)"};
+    for (size_t c = 0; c < sizeof none / sizeof *none; c++) {
+        rl_expr *e = parse_ok(none[c], &ENV_XZ);
+        if (rl_expr_round_bound(e, box) < INFINITY)
+            fail_msg("%s: a bound it cannot give", none[c]);
+        rl_expr_free(e);
+    }
+}
+
+
+/* rl_expr_eval runs the fused code (expr_impl.h); the plain postfix code
+ * through rl_expr_apply must give the same bits, on the runs it fuses and
+ * around them. */
+static double ref_eval(const rl_expr *e, const double *vars)
+{
+    double st[RL_EXPR_STACK];
+    int sp = 0;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        if (in->arity == 0) {
+            st[sp++] = in->op == RL_OP_NUM ? in->num : vars[in->arg];
+        } else if (in->arity == 1) {
+            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], 0);
+        } else {
+            sp--;
+            st[sp - 1] = rl_expr_apply(in->op, in->arg, st[sp - 1], st[sp]);
+        }
+    }
+    return st[0];
+}
+
+static void test_fused_value_loop(void **st)
+{
+    (void)st;
+    static const char *const texts[] = {
+        "exp(-a*(x^2 + z^2)) * cos(wx*x) * cos(wz*z)", "2*x - x*3 + (x + 1)*2 + 2*(z + 1) + x*z*y - y^2*0.5",
+        "x^2^2 + (x*y)^2 + 3*x^2 - x^2*y + y*x^3 - z/2*x", "x", "7", "-x*2 + -(y*z) + sin(x)*y*cos(z)*0.25",
+    };
+    for (size_t c = 0; c < sizeof texts / sizeof *texts; c++) {
+        rl_expr *e = parse_ok(texts[c], &ENV_XYZ);
+        assert_true(e->nfast <= e->ncode);
+        for (int k = 0; k < 2000; k++) {
+            double p[3] = {test_range(-12, 12), test_range(-12, 12), test_range(-12, 12)};
+            if (k % 9 == 0)
+                p[k % 3] = k % 2 ? -0.0 : 0.0;
+            double v = rl_expr_eval(e, p), w = ref_eval(e, p);
+            if (!same_bits(v, w) && !(isnan(v) && isnan(w)))
+                fail_msg("%s at (%.17g, %.17g, %.17g): %.17g vs %.17g (seed %llu)", texts[c], p[0], p[1], p[2], v, w,
+                         (unsigned long long)seed);
+        }
+        rl_expr_free(e);
+    }
+}
+
 int main(void)
 {
     seed = test_seed_or("test_expr", 20240611ull);
@@ -451,10 +829,15 @@ int main(void)
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_limits),
         cmocka_unit_test(test_values_and_gradients),
+        cmocka_unit_test(test_grad_hot_loop),
         cmocka_unit_test(test_precedence),
         cmocka_unit_test(test_folding),
         cmocka_unit_test(test_interval_encloses),
         cmocka_unit_test(test_error_bound_encloses),
+        cmocka_unit_test(test_error_bound_hot_loop),
+        cmocka_unit_test(test_error_bound_with_gradient),
+        cmocka_unit_test(test_round_bound),
+        cmocka_unit_test(test_fused_value_loop),
         cmocka_unit_test(test_print_pov),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

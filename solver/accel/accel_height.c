@@ -43,7 +43,19 @@
  *   lower bound slope of |h'|): moving away from 0 from a sign proven at a
  *   it has none and keeps that sign to b (dropped); else it is kept with
  *   those facts for accel_leaf.c, which proves its one root or its none
- *   from point enclosures.  Where a tile's flags are set nothing is
+ *   from point enclosures, and with where the tangent plane of f at the
+ *   tile's centre (f and its gradient there in doubles, fm, gx, gz) meets
+ *   the ray: a guess that saves values, which no test here or there
+ *   trusts.  A kept monotone span also carries the tile's static bound
+ *   pb = {E, LX, LZ}: E bounds the rounding of f's value in doubles at any
+ *   point of doubles in T' (rl_expr_round_bound over T', once per tile),
+ *   LX, LZ the magnitudes of FX, FZ.  For t in S both the exact (x, z)(t)
+ *   and the computed one lie in X x Z, inside T' (the rounding of q + v t
+ *   is monotone in t, so the computed coordinates stay between those at
+ *   a and b), which is what rl_root_fn.h_bound asks of the region; the
+ *   bound goes only with a span of the tile's own (a cut keeps it inside
+ *   [a, b], a merge or an extension drops the flags and with them the
+ *   bound).  Where a tile's flags are set nothing is
  *   dropped or flagged; an empty F (f defined nowhere on T') drops the
  *   span, as the interval solver drops boxes where h is undefined.
  *   What it rests on: the inclusion property of rl_expr_eval_iv (libm
@@ -66,6 +78,8 @@
 
 typedef struct tile_iv {
     rl_interval F, fc, fx, fz;
+    double fm, gx, gz;  /* f and its gradient at the centre in doubles: a model, for guesses only */
+    double pb[3];       /* E, LX, LZ: rl_root_fn.h_bound's b over T' (E infinite: none) */
     int ok;  /* no RL_IV_* flag on T': fc, fx, fz hold */
 } tile_iv;
 
@@ -93,7 +107,8 @@ static void edges(double *e, double *w, double *mid, int n, double lo, double hi
 
 static tile_iv tile_of(const rl_expr *f, const double *xw, const double *zw, double xc, double zc)
 {
-    tile_iv t = {rl_iv(-INFINITY, INFINITY), rl_iv_empty(), rl_iv_empty(), rl_iv_empty(), 0};
+    tile_iv t = {rl_iv(-INFINITY, INFINITY), rl_iv_empty(), rl_iv_empty(), rl_iv_empty(), NAN, NAN, NAN,
+                 {INFINITY, INFINITY, INFINITY}, 0};
     rl_interval v[2] = {rl_iv(xw[0], xw[1]), rl_iv(zw[0], zw[1])}, g[2];
     int flags = 0;
     rl_interval F = rl_expr_eval_iv_flags(f, v, g, &flags);
@@ -103,6 +118,11 @@ static tile_iv tile_of(const rl_expr *f, const double *xw, const double *zw, dou
     rl_interval c[2] = {rl_iv_point(xc), rl_iv_point(zc)};
     t.fc = rl_expr_eval_iv_flags(f, c, NULL, &flags);
     t.fx = g[0], t.fz = g[1];
+    double p[2] = {xc, zc}, d[2];
+    t.fm = rl_expr_eval_grad(f, p, d);
+    t.gx = d[0], t.gz = d[1];
+    t.pb[0] = rl_expr_round_bound(f, v);
+    t.pb[1] = fmax(fabs(g[0].lo), fabs(g[0].hi)), t.pb[2] = fmax(fabs(g[1].lo), fabs(g[1].hi));
     t.ok = !flags && !rl_iv_is_empty(F) && !rl_iv_is_empty(t.fc) && !rl_iv_is_empty(g[0]) &&
            !rl_iv_is_empty(g[1]);
     return t;
@@ -146,15 +166,37 @@ void *accel_height_build(const rl_object *o, rl_accel_info *info)
     return g;
 }
 
-/* q + v [a, b] enclosed, as ray_coord_iv but in a few operations: each
- * end q + v t rounds twice, by at most 2.01 u (|q| + |v t|) together (u =
- * 2^-53), and subtracting 4 u (|q| + |v t|) (itself and the subtraction
- * rounded) still moves it out past that; 1e-300 covers an underflow. */
-static inline rl_interval coord_iv(const ray_ctx *c, int k, double a, double b)
+/* The ray's x, y, z at one t in doubles with a bound on their rounding:
+ * each q + v t rounds twice, by at most 2.01 u (|q| + |v t|) together (u =
+ * 2^-53), and 4 u (|q| + |v t|) (itself and the subtraction or addition
+ * that applies it rounded) still moves an end out past that; 1e-300
+ * covers an underflow.  A walk computes it once at each tile boundary, for
+ * the span that ends there and the one that begins there. */
+typedef struct ray_at {
+    double p[3], e[3];
+} ray_at;
+
+static inline double coord_at(const ray_ctx *c, int k, double t, double *e)
 {
-    double q = c->q[k], pa = c->v[k] * a, pb = c->v[k] * b, xa = q + pa, xb = q + pb;
-    double ea = 2 * DBL_EPSILON * (fabs(q) + fabs(pa)) + 1e-300, eb = 2 * DBL_EPSILON * (fabs(q) + fabs(pb)) + 1e-300;
-    return xa <= xb ? rl_iv(xa - ea, xb + eb) : rl_iv(xb - eb, xa + ea);
+    double q = c->q[k], pt = c->v[k] * t;
+    *e = 2 * DBL_EPSILON * (fabs(q) + fabs(pt)) + 1e-300;
+    return q + pt;
+}
+
+static inline void ray_at_t(const ray_ctx *c, double t, ray_at *r)
+{
+    r->p[0] = coord_at(c, 0, t, &r->e[0]);
+    r->p[1] = coord_at(c, 1, t, &r->e[1]);
+    r->p[2] = coord_at(c, 2, t, &r->e[2]);
+}
+
+/* q + v [a, b] enclosed from the ends' coordinates (ray_at_t): the hull of
+ * the two ends widened by their bounds, in a few operations where the
+ * interval arithmetic of ray_coord_iv takes a few dozen. */
+static inline rl_interval coord_iv(const ray_at *a, const ray_at *b, int k)
+{
+    double xa = a->p[k], xb = b->p[k];
+    return xa <= xb ? rl_iv(xa - a->e[k], xb + b->e[k]) : rl_iv(xb - b->e[k], xa + a->e[k]);
 }
 
 static int sign_of(rl_interval h)
@@ -208,18 +250,18 @@ static rl_interval mean_value_iv(const tile_iv *t, rl_interval X, rl_interval Z,
  * proves, with |h'| >= *slope.  The cheap tests first: the range, then the
  * monotony (from a known sign at a, h moving away from 0 keeps it to b),
  * the mean-value form last. */
-static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, double b, int sa, int *flags,
-                     int *sign, double *slope)
+static int tile_test(const height *g, int i, int j, const ray_ctx *c, const ray_at *a, const ray_at *b, int sa,
+                     int *flags, int *sign, double *slope, double *est, const double **bound)
 {
-    *flags = 0, *sign = 0, *slope = 0;
+    *flags = 0, *sign = 0, *slope = 0, *est = NAN, *bound = NULL;
     const tile_iv *t = &g->t[(size_t)j * g->n + i];
-    rl_interval X = coord_iv(c, 0, a, b), Z = coord_iv(c, 2, a, b);
+    rl_interval X = coord_iv(a, b, 0), Z = coord_iv(a, b, 2);
     const double *xw = g->xw + 2 * i, *zw = g->zw + 2 * j;
     if (!(X.lo >= xw[0] && X.hi <= xw[1] && Z.lo >= zw[0] && Z.hi <= zw[1]))
         return 1;  /* not the tile the walk thought: searched in full */
     if (rl_iv_is_empty(t->F))
         return 0;  /* f defined nowhere on T' */
-    rl_interval Y = coord_iv(c, 1, a, b);
+    rl_interval Y = coord_iv(a, b, 1);
     if (Y.hi < t->F.lo || Y.lo > t->F.hi) {
         *sign = Y.lo > t->F.hi ? 1 : -1;
         return 0;
@@ -239,6 +281,13 @@ static int tile_test(const height *g, int i, int j, const ray_ctx *c, double a, 
     }
     *flags = sd > 0 ? SPAN_UP : sd < 0 ? SPAN_DOWN : 0;
     *slope = sd > 0 ? d.lo : sd < 0 ? -d.hi : 0;
+    if (sd != 0) {
+        /* the root of the tangent plane at the centre along the ray */
+        double xc = g->xc[i], zc = g->zc[j], m = c->v[1] - t->gx * c->v[0] - t->gz * c->v[2];
+        *est = (t->fm + t->gx * (c->q[0] - xc) + t->gz * (c->q[2] - zc) - c->q[1]) / m;
+        if (t->pb[0] < INFINITY && t->pb[1] < INFINITY && t->pb[2] < INFINITY)
+            *bound = t->pb;
+    }
     return 1;
 }
 
@@ -259,16 +308,19 @@ static int sign_flags(int s)
     return s > 0 ? SPAN_POS : s < 0 ? SPAN_NEG : 0;
 }
 
-/* The DDA over [t, tb], spans into l; sign: h's sign at t (0: unknown). */
+/* The DDA over [t, tb], spans into l; sign: h's sign at t (0: unknown).
+ * Each exit is recomputed only when the walk leaves by it, and the ray's
+ * coordinates at a tile boundary serve the spans on both sides. */
 static void walk(const height *g, const ray_ctx *c, double t, double tb, int sign, span_list *l)
 {
     int n = g->n;
-    double x = c->q[0] + c->v[0] * t, z = c->q[2] + c->v[2] * t;
-    int i = clampi((x - g->h.lo[0]) / (g->h.hi[0] - g->h.lo[0]) * n, n);
-    int j = clampi((z - g->h.lo[2]) / (g->h.hi[2] - g->h.lo[2]) * n, n);
+    ray_at ends[2], *at = &ends[0], *ae = &ends[1];
+    ray_at_t(c, t, at);
+    int i = clampi((at->p[0] - g->h.lo[0]) / (g->h.hi[0] - g->h.lo[0]) * n, n);
+    int j = clampi((at->p[2] - g->h.lo[2]) / (g->h.hi[2] - g->h.lo[2]) * n, n);
     int si = c->v[0] > 0 ? 1 : c->v[0] < 0 ? -1 : 0, sj = c->v[2] > 0 ? 1 : c->v[2] < 0 ? -1 : 0;
+    double tx = exit_t(g->xs, i, c->q[0], c->v[0]), tz = exit_t(g->zs, j, c->q[2], c->v[2]);
     for (;;) {
-        double tx = exit_t(g->xs, i, c->q[0], c->v[0]), tz = exit_t(g->zs, j, c->q[2], c->v[2]);
         double te = min2(min2(tx, tz), tb);
         if (te > t) {
             if (l->n >= l->max) {
@@ -276,21 +328,34 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
                 return;
             }
             int fl, s;
-            double slope;
-            if (tile_test(g, i, j, c, t, te, sign, &fl, &s, &slope)) {
+            double slope, est;
+            const double *bound;
+            ray_at_t(c, te, ae);
+            if (tile_test(g, i, j, c, at, ae, sign, &fl, &s, &slope, &est, &bound)) {
+                int n0 = l->n;
                 span_add_flags(l, t, te, fl | sign_flags(sign), slope);
+                /* only on a span of its own, inside [t, te] (a cut keeps
+                 * it there): the bound holds on this tile's span alone */
+                if (fl && l->n == n0 + 1)
+                    l->s[n0].est = est, l->s[n0].bound = bound;
                 sign = 0;
             } else {
                 sign = s;
             }
-            t = te;
+            ray_at *sw = at;
+            t = te, at = ae, ae = sw;
         }
         if (!(t < tb))
             return;
-        if (tx <= tz)
+        if (tx <= tz) {
             i += si;
-        else
+            if (i >= 0 && i < n)
+                tx = exit_t(g->xs, i, c->q[0], c->v[0]);
+        } else {
             j += sj;
+            if (j >= 0 && j < n)
+                tz = exit_t(g->zs, j, c->q[2], c->v[2]);
+        }
         if (i < 0 || i >= n || j < 0 || j >= n) {
             /* rounding left the grid before tb: the rest as it is */
             if (l->n >= l->max)
@@ -302,15 +367,36 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
     }
 }
 
+/* slab_span (accel.c) of the y slab [lo, hi] over [*ta, *tb], its
+ * arithmetic for one axis written out (a call and a copy of the ray were
+ * a third of a walk's setup). */
+static bool y_slab(const ray_ctx *c, double lo, double hi, double *ta, double *tb)
+{
+    double q = c->q[1], v = c->v[1];
+    if (v == 0)
+        return !(q < lo || q > hi) && *ta <= *tb;
+    double e0 = (lo - q) / v, e1 = (hi - q) / v;
+    if (e0 > e1) {
+        double s = e0;
+        e0 = e1;
+        e1 = s;
+    }
+    e0 -= 8 * DBL_EPSILON * fabs(e0) + 1e-300;
+    e1 += 8 * DBL_EPSILON * fabs(e1) + 1e-300;
+    if (e0 > *ta)
+        *ta = e0;
+    if (e1 < *tb)
+        *tb = e1;
+    return *ta <= *tb;
+}
+
 void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l)
 {
     const height *g = a;
     if (rl_iv_is_empty(g->range))
         return;  /* f defined nowhere in the box */
-    double ylo[3] = {0, g->range.lo, 0}, yhi[3] = {0, g->range.hi, 0}, ta = a0, tb = b0;
-    ray_ctx cc = *c;
-    cc.t0 = a0, cc.t1 = b0;
-    if (isfinite(g->range.lo) && isfinite(g->range.hi) && !slab_span(&cc, ylo, yhi, (const int[]){1}, 1, &ta, &tb))
+    double ta = a0, tb = b0;
+    if (isfinite(g->range.lo) && isfinite(g->range.hi) && !y_slab(c, g->range.lo, g->range.hi, &ta, &tb))
         return;  /* y stays above or below every value of f */
     if (!(ta < tb)) {
         span_add(l, ta, tb);  /* one point: no tile to walk, searched as it is */
@@ -319,7 +405,9 @@ void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, s
     int sign = 0;
     if (ta > a0) {
         /* above or below every value of f before ta: that sign at ta */
-        rl_interval Y = ray_coord_iv(c, 1, a0, ta);
+        ray_at e0, e1;
+        ray_at_t(c, a0, &e0), ray_at_t(c, ta, &e1);
+        rl_interval Y = coord_iv(&e0, &e1, 1);
         sign = Y.lo > g->range.hi ? 1 : Y.hi < g->range.lo ? -1 : 0;
     }
     walk(g, c, ta, tb, sign, l);

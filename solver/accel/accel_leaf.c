@@ -16,18 +16,30 @@
  * |h'| >= slope: accel_height.c) needs no enclosure over it: from a
  * certified sign at its start (the structure's, the previous span's end,
  * or a point enclosure) h moving away from 0 has no root; moving towards
- * 0, the values in doubles guess whether h changes sign, and a root is
+ * 0, the values in doubles guess whether h changes sign (the first one
+ * where the structure's model puts the root, rl_accel_span.est: a guess,
+ * like every value here), and a root is
  * proven by one point enclosure at the estimate t, whose signs at
  * t -+ eps/2 follow from the slope by the mean-value theorem (the two
  * point enclosures as above when that does not suffice), no root by the
  * point enclosure at the end.  Anything else goes the careful way above.
  * Point enclosures take the value with a certified error bound
- * (rl_root_fn.h_err, rl_expr_eval_err) when the callbacks give one.
+ * (rl_root_fn.h_err, rl_expr_eval_err) when the callbacks give one.  A
+ * root proven by the one enclosure at t is reported at t (its box holds
+ * [t - eps/2, t + eps/2]), and that enclosure is asked through
+ * h_err_keep, which may keep f's gradient there for the hit's normal
+ * (rl_expr_kept): the same bits as an evaluation of its own, one pass
+ * instead of two.  On a span that carries the tile's static bound
+ * (rl_accel_span.bound) a point enclosure is the value in doubles widened
+ * by that bound and the coordinates' rounding times f's slopes
+ * (rl_root_fn.h_bound), which costs a value, not the error's propagation
+ * through f.
  */
 #include "accel_impl.h"
 
 #include <float.h>
 #include <math.h>
+#include <stdbool.h>
 
 static int sign_of(rl_interval h)
 {
@@ -49,19 +61,57 @@ static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
     return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
 }
 
+/* at(), where the caller reports the root if the enclosure proves it:
+ * the callbacks may keep what the hit needs there (rl_root_fn.h_err_keep). */
+static rl_interval at_keep(const rl_root_fn *fn, double t, rl_root_stats *st)
+{
+    if (!fn->h_err_keep)
+        return at(fn, t, st);
+    st->iv_evals++;
+    double e, v = fn->h_err_keep(fn->ctx, t, &e);
+    if (e < INFINITY) {
+        rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
+        return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
+    }
+    return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
+}
+
+/* at() or at_keep() (keep), from the structure's static bound b of the
+ * span (rl_accel_span.bound) when there is one: a value and a few
+ * products instead of the error's propagation through f. */
+static rl_interval at_b(const rl_root_fn *fn, double t, const double *b, bool keep, rl_root_stats *st)
+{
+    if (b && fn->h_bound) {
+        double e, v = fn->h_bound(fn->ctx, t, b, keep, &e);
+        if (e < INFINITY) {
+            st->iv_evals++;
+            rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
+            return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
+        }
+    }
+    return keep ? at_keep(fn, t, st) : at(fn, t, st);
+}
+
 /* The root in (a, b), where h(a) = ha and h(b) = hb differ in sign, by
  * regula falsi with the Anderson-Bjorck weighting of an end kept twice
  * (superlinear, and it needs only values: a value costs a quarter of a
  * value with derivative; inverse quadratic steps were tried and saved
  * under 1 % of the values).  Only an estimate: the caller proves it or
- * goes the careful way. */
-static double illinois(const rl_root_fn *fn, double a, double b, double ha, double hb, double eps,
-                       rl_root_stats *st)
+ * goes the careful way.
+ * near > 0: the secant step past the last value is taken without a value
+ * of its own (*guess set) once the quadratic through the last three
+ * values puts |h| there below near, where the caller's proof from one
+ * point enclosure is expected to hold: the value that would only confirm
+ * it is saved (the caller asks again with near = 0 when the proof fails). */
+static double illinois(const rl_root_fn *fn, double a, double b, double ha, double hb, double eps, double near,
+                       bool *guess, rl_root_stats *st)
 {
-    double prev = b, hprev = hb;
+    double prev = b, hprev = hb, p2 = a, s0 = NAN;
+    *guess = false;
     for (int k = 0; k < 100 && fabs(b - a) > 0.25 * eps; k++) {
+        double lo = a < b ? a : b, hi = a < b ? b : a;
         double c = b - hb * (b - a) / (hb - ha);
-        if (!(c > fmin(a, b) && c < fmax(a, b)))
+        if (!(c > lo && c < hi))
             c = 0.5 * a + 0.5 * b;
         double hc = fn->h(fn->ctx, c);
         st->evals++;
@@ -72,6 +122,20 @@ static double illinois(const rl_root_fn *fn, double a, double b, double ha, doub
          * values more). */
         if (hc == 0 || fabs(hc * (c - prev)) <= 0.0625 * eps * fabs(hc - hprev))
             return c;
+        /* h(x) = h[p2, prev, c] (x - prev)(x - c) + (a third-order term)
+         * at the secant's root x: the second divided difference of the
+         * last three values (the slopes s0, s1 of two secants) stands in
+         * for h[prev, c, x]; s0 is a secant of two values from the second
+         * step on (ha may be a model). */
+        double s1 = (hc - hprev) / (c - prev);
+        if (near > 0 && k > 0) {
+            double x = c - hc / s1;
+            if (x > lo && x < hi && fabs((s1 - s0) * (x - prev) * (x - c)) <= near * fabs(c - p2)) {
+                *guess = true;
+                return x;
+            }
+        }
+        p2 = prev, s0 = s1;
         prev = c, hprev = hc;
         if ((hc > 0) != (hb > 0)) {
             a = b, ha = hb;
@@ -94,7 +158,8 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
         return 0;
     if (sa == 0 || sb == 0)
         return -1;
-    double t = illinois(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), eps, st);
+    bool guess;
+    double t = illinois(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), eps, 0, &guess, st);
     double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
     if (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa)
         return -1;
@@ -110,11 +175,11 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
  * opposite signs, so that the one root of the monotone span is in
  * [lo, hi].  Saves one of the two point enclosures of the plain proof. */
 static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, int sd, double slope,
-                        rl_root_stats *st)
+                        const double *bound, rl_root_stats *st)
 {
     if (!(slope > 0))
         return false;
-    rl_interval g = at(fn, t, st);
+    rl_interval g = at_b(fn, t, bound, true, st);
     if (sd < 0)
         g = rl_iv_neg(g);
     rl_interval up = rl_iv_mul_point(slope, rl_iv_sub(rl_iv_point(hi), rl_iv_point(t)));
@@ -132,41 +197,81 @@ static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, in
  * enclosure at b.
  * 1: one certified root in *r; 0: none; -1: undecided here.  *sb: the
  * certified sign at b (0: not known). */
-static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double eps,
-                         rl_root *r, rl_root_stats *st, int *sb)
+/* Regula falsi's bracket [*l, *u] in [a, b] with values *fl, *fu (of h's
+ * sign sa at a and of the other, when the values say there is a root) from
+ * as few values as it can: the structure's estimate est of the root (a
+ * model of h, when inside the span) splits the span by its value's sign;
+ * an end without a value takes the line with the least slope through the
+ * other (h is beyond it, so that line has h's sign there when it crosses
+ * 0 before), or the middle of the enclosure ha at a, else a value.  Only
+ * guesses: the caller proves what they lead to. */
+static void bracket(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double est,
+                    rl_interval ha, double *l, double *u, double *fl, double *fu, rl_root_stats *st)
+{
+    *l = a, *u = b, *fl = NAN, *fu = NAN;
+    if (est > a && est < b) {
+        double v = fn->h(fn->ctx, est);
+        st->evals++;
+        if (v != 0 && (v > 0) == (sa > 0))
+            *l = est, *fl = v;
+        else if (v != 0)
+            *u = est, *fu = v;
+    }
+    if (isnan(*fu)) {
+        double line = *fl + sd * slope * (b - *l);
+        if (!isnan(line) && line != 0 && (line > 0) != (sa > 0)) {
+            *fu = line;
+        } else {
+            *fu = fn->h(fn->ctx, b);
+            st->evals++;
+        }
+    }
+    if (isnan(*fl)) {
+        *fl = rl_iv_is_empty(ha) ? *fu - sd * slope * (*u - a) : rl_iv_mid(ha);
+        if (!((*fl > 0) == (sa > 0) && *fl != 0)) {
+            *fl = fn->h(fn->ctx, a);
+            st->evals++;
+        }
+    }
+}
+
+static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double est,
+                         const double *bound,
+                         double eps, rl_root *r, rl_root_stats *st, int *sb)
 {
     *sb = 0;
     rl_interval ha = rl_iv_empty();
     if (sa == 0)
-        sa = sign_of(ha = at(fn, a, st));
+        sa = sign_of(ha = at_b(fn, a, bound, false, st));
     if (sa == 0)
         return -1;
     if (sa == sd) {
         *sb = sa;
         return 0;
     }
-    double fb = fn->h(fn->ctx, b);
-    st->evals++;
-    /* Regula falsi needs a value at a, not its certainty: the enclosure's
-     * middle when there is one, else the line through h(b) with the least
-     * slope (h(a) is beyond it, so it has h(a)'s sign), else a value. */
-    double fa = rl_iv_is_empty(ha) ? fb - sd * slope * (b - a) : rl_iv_mid(ha);
-    if (!((fa > 0) == (sa > 0) && fa != 0)) {
-        fa = fn->h(fn->ctx, a);
-        st->evals++;
-    }
+    double l, u, fa, fb;
+    bracket(fn, a, b, sa, sd, slope, est, ha, &l, &u, &fa, &fb, st);
     if ((fa > 0) == (sa > 0) && fb != 0 && (fb > 0) != (sa > 0)) {
-        double t = illinois(fn, a, b, fa, fb, eps, st);
+        /* the slope proof holds where |h(t)| + its error < slope eps / 2 */
+        bool guess;
+        double t = illinois(fn, l, u, fa, fb, eps, 0.125 * slope * eps, &guess, st);
         double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
-        if (!slope_proof(fn, t, lo, hi, sd, slope, st) &&
-            (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa))
+        bool proven = guess && slope_proof(fn, t, lo, hi, sd, slope, bound, st);
+        if (guess && !proven) {
+            t = illinois(fn, l, u, fa, fb, eps, 0, &guess, st);
+            lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
+        }
+        proven = proven || slope_proof(fn, t, lo, hi, sd, slope, bound, st);
+        if (!proven && (sign_of(at_b(fn, lo, bound, false, st)) != sa || sign_of(at_b(fn, hi, bound, false, st)) != -sa))
             return -1;
-        double m = 0.5 * lo + 0.5 * hi;
+        /* proven by the enclosure at t: reported at t, where the callbacks
+         * kept the normal's gradient; [t - err, t + err] holds [lo, hi] */
+        double m = proven ? t : 0.5 * lo + 0.5 * hi;
         r->t = m, r->err = fmax(m - lo, hi - m), r->flags = RL_ROOT_CERTIFIED;
         *sb = -sa;  /* past its one root h keeps the sign it has at hi */
         return 1;
     }
-    int s = sign_of(at(fn, b, st));
+    int s = sign_of(at_b(fn, b, bound, false, st));
     if (s == sa)
         *sb = s;
     return s == sa ? 0 : -1;  /* the doubles missed a root, or h(b) ~ 0: the careful way */
@@ -180,7 +285,8 @@ int accel_leaf_solve_span(const rl_root_method *m, const rl_root_fn *fn, const r
     carry->t = s->t1, carry->sign = 0;
     if (sd != 0 && max > 0 && fn->h) {
         double eps = ro && ro->eps > 0 ? ro->eps : 1e-9;  /* the root methods' default */
-        int k = monotone_span(fn, s->t0, s->t1, sa, sd, s->slope, eps, &roots[0], st, &carry->sign);
+        int k = monotone_span(fn, s->t0, s->t1, sa, sd, s->slope, s->est, s->bound, eps, &roots[0], st,
+                              &carry->sign);
         if (k >= 0)
             return k;
         carry->sign = 0;

@@ -21,6 +21,8 @@
 
 #include "expr_impl.h"
 
+#include <stdbool.h>
+
 #define U (DBL_EPSILON / 2)
 #define K (1 + 0x1p-40)
 #define TINY 1e-300
@@ -101,27 +103,223 @@ static ve binary(rl_expr_op op, ve a, ve b)
     }
 }
 
+/* fmax, spelled out: the call to libm was a tenth of an evaluation. */
+static inline double max_num(double a, double b)
+{
+    return isnan(b) ? a : a > b ? a : b;
+}
+
+/* One switch on the operator, the common ones spelled out with the same
+ * arithmetic as unary() and binary() (bit for bit: tests/test_expr.c). */
 double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err)
 {
     ve st[RL_EXPR_STACK];
     ve *sp = st;
+    double r;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-        switch (in->arity) {
-        case 0:
-            if (in->op == RL_OP_NUM)
-                *sp++ = (ve){in->num, K * fmax(in->num - in->num_iv.lo, in->num_iv.hi - in->num)};
-            else
-                *sp++ = (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+        switch (in->op) {
+        case RL_OP_NUM:
+            *sp++ = (ve){in->num, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)};
             break;
-        case 1:
-            sp[-1] = unary(in->op, in->arg, sp[-1]);
+        case RL_OP_VAR:
+            *sp++ = (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+            break;
+        case RL_OP_ADD:
+            sp--;
+            r = sp[-1].v + sp[0].v;
+            sp[-1] = (ve){r, K * (sp[-1].e + sp[0].e) + 2 * U * fabs(r)};
+            break;
+        case RL_OP_MUL:
+            sp--;
+            r = sp[-1].v * sp[0].v;
+            sp[-1] = (ve){r, K * (fabs(sp[-1].v) * sp[0].e + fabs(sp[0].v) * sp[-1].e + sp[-1].e * sp[0].e) +
+                                 2 * U * fabs(r) + TINY};
+            break;
+        case RL_OP_COS:
+            r = cos(sp[-1].v);
+            sp[-1] = (ve){r, K * sp[-1].e + 8 * U * fabs(r) + TINY};
             break;
         default:
-            sp--;
-            sp[-1] = binary(in->op, sp[-1], sp[0]);
+            if (in->arity == 1) {
+                sp[-1] = unary(in->op, in->arg, sp[-1]);
+            } else {
+                sp--;
+                sp[-1] = binary(in->op, sp[-1], sp[0]);
+            }
             break;
         }
     }
     *err = isfinite(st[0].v) && st[0].e < INFINITY ? st[0].e : INFINITY;
     return st[0].v;
+}
+
+/* A slot of rl_expr_eval_err_grad: the value with its bound, the partials. */
+typedef struct veg {
+    ve a;
+    double d[RL_EXPR_MAXVARS];
+} veg;
+
+/* expr_eval.c's powi_d: the coefficient of POWI's partials. */
+static double powi_v(double a, int n)
+{
+    switch (n) {
+    case 0: return 1;
+    case 1: return a;
+    case 2: return a * a;
+    case 3: return a * a * a;
+    case -1: return 1 / a;
+    case -2: return 1 / (a * a);
+    default: return pow(a, n);
+    }
+}
+
+static inline void chain2_g(veg *a, int nv, double ca, const veg *b, double cb)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b->d[k] != 0)
+            d += cb * b->d[k];
+        a->d[k] = d;
+    }
+}
+
+static inline void chain1_g(veg *a, int nv, double ca)
+{
+    for (int k = 0; k < nv; k++)
+        a->d[k] = a->d[k] != 0 ? ca * a->d[k] : 0;
+}
+
+/* Value and bound with rl_expr_eval_err's arithmetic (its hot loop, or
+ * unary() itself), the partials with rl_expr_eval_grad's chain rule: the
+ * bits of both evaluations for the price of one pass (the hit's proof and
+ * its normal at the same point).  An operator whose value unary() and
+ * binary() might compute otherwise than expr_eval.c (the rest) sends the
+ * whole evaluation to the two of them. */
+double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad)
+{
+    veg st[RL_EXPR_STACK];
+    veg *sp = st;
+    int nv = e->nvars;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        double x, y, r;
+        switch (in->op) {
+        case RL_OP_NUM:
+        case RL_OP_VAR:
+            sp->a = in->op == RL_OP_NUM ? (ve){in->num, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)}
+                                        : (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
+            if (in->op == RL_OP_VAR)
+                sp->d[in->arg] = 1;
+            sp++;
+            break;
+        case RL_OP_ADD:
+        case RL_OP_SUB:
+            sp--, x = sp[-1].a.v, y = sp->a.v;
+            r = in->op == RL_OP_ADD ? x + y : x - y;
+            sp[-1].a = (ve){r, K * (sp[-1].a.e + sp->a.e) + 2 * U * fabs(r)};
+            chain2_g(&sp[-1], nv, 1, sp, in->op == RL_OP_ADD ? 1 : -1);
+            break;
+        case RL_OP_MUL:
+            sp--, x = sp[-1].a.v, y = sp->a.v, r = x * y;
+            sp[-1].a = (ve){r, K * (fabs(x) * sp->a.e + fabs(y) * sp[-1].a.e + sp[-1].a.e * sp->a.e) + 2 * U * fabs(r) +
+                                   TINY};
+            chain2_g(&sp[-1], nv, y, sp, x);
+            break;
+        case RL_OP_SIN:
+        case RL_OP_COS:
+            x = sp[-1].a.v;
+            r = in->op == RL_OP_SIN ? sin(x) : cos(x);
+            sp[-1].a = (ve){r, K * sp[-1].a.e + 8 * U * fabs(r) + TINY};
+            chain1_g(&sp[-1], nv, in->op == RL_OP_SIN ? cos(x) : -sin(x));
+            break;
+        case RL_OP_NEG:
+        case RL_OP_POWI:
+        case RL_OP_EXP:
+            x = sp[-1].a.v;
+            sp[-1].a = unary(in->op, in->arg, sp[-1].a);
+            chain1_g(&sp[-1], nv,
+                     in->op == RL_OP_NEG    ? -1
+                     : in->op == RL_OP_POWI ? (in->arg == 0 ? 0 : in->arg * powi_v(x, in->arg - 1))
+                                            : sp[-1].a.v);
+            break;
+        default:
+            rl_expr_eval_grad(e, vars, grad);
+            return rl_expr_eval_err(e, vars, var_err, err);
+        }
+    }
+    for (int k = 0; k < nv; k++)
+        grad[k] = st[0].d[k];
+    *err = isfinite(st[0].a.v) && st[0].a.e < INFINITY ? st[0].a.e : INFINITY;
+    return st[0].a.v;
+}
+
+/* ---- a static bound on the rounding of rl_expr_eval over a box ---- */
+
+/* A slot of the static bound: V encloses the exact subterm over the box,
+ * e bounds |computed - exact| at every double point of the box. */
+typedef struct vb {
+    rl_interval V;
+    double e;
+} vb;
+
+static double mag_iv(rl_interval v)
+{
+    return fmax(fabs(v.lo), fabs(v.hi));
+}
+
+/* The bound of one operator of rl_expr_eval's (expr_eval.c) arithmetic
+ * over the box, from the operands' (the same reasoning as unary() and
+ * binary(), each |a| of a point replaced by the largest over the box, A =
+ * mag(Va) + ea bounding the computed operand too); INFINITY for the
+ * operators it does not reach. */
+static double op_bound(rl_expr_op op, int arg, vb a, vb b, rl_interval r)
+{
+    double A = mag_iv(a.V) + a.e, B = mag_iv(b.V) + b.e;
+    switch (op) {
+    case RL_OP_NEG: case RL_OP_ABS: return a.e;
+    case RL_OP_ADD: case RL_OP_SUB:  /* |(a~ +- b~) - (a +- b)| <= ea + eb, rounding u |a~ +- b~| */
+        return K * (a.e + b.e + 2 * U * (mag_iv(r) + a.e + b.e)) + TINY;
+    case RL_OP_MUL:  /* |a~ b~ - a b| <= |a| eb + |b| ea + ea eb, rounding u |a~ b~| */
+        return K * (mag_iv(a.V) * b.e + mag_iv(b.V) * a.e + a.e * b.e + 2 * U * A * B) + TINY;
+    case RL_OP_POWI:
+        if (arg == 0)
+            return 0;
+        if (arg == 1)
+            return a.e;
+        if (arg == 2)  /* |a~^2 - a^2| <= ea (2 |a| + ea), one rounding */
+            return K * (a.e * (2 * mag_iv(a.V) + a.e) + 2 * U * A * A) + TINY;
+        if (arg == 3)  /* 3 A^2 ea, two roundings */
+            return K * (3 * A * A * a.e + 4 * U * A * A * A) + TINY;
+        return INFINITY;
+    case RL_OP_EXP: {  /* exp(max) ea, libm within 2 ulps */
+        double m = exp(a.V.hi + a.e) * (1 + 8 * U);
+        return K * (m * a.e + 8 * U * m) + TINY;
+    }
+    case RL_OP_SIN: case RL_OP_COS:  /* Lipschitz 1, |r| <= 1, libm within 2 ulps */
+        return K * (a.e + 8 * U) + TINY;
+    default:
+        return INFINITY;
+    }
+}
+
+double rl_expr_round_bound(const rl_expr *e, const rl_interval *box)
+{
+    vb st[RL_EXPR_STACK];
+    vb *sp = st;
+    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+        if (in->arity == 0) {
+            *sp++ = in->op == RL_OP_NUM ? (vb){in->num_iv, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)}
+                                        : (vb){box[in->arg], 0};
+            continue;
+        }
+        vb a = in->arity == 1 ? sp[-1] : sp[-2], b = in->arity == 1 ? (vb){rl_iv_point(0), 0} : sp[-1];
+        sp -= in->arity - 1;
+        rl_interval r = rl_expr_apply_iv(in->op, in->arg, a.V, b.V);
+        double eb = op_bound(in->op, in->arg, a, b, r);
+        if (!(eb < INFINITY) || rl_iv_is_empty(r) || !isfinite(r.lo) || !isfinite(r.hi))
+            return INFINITY;
+        sp[-1] = (vb){r, eb};
+    }
+    return st[0].e < INFINITY ? st[0].e : INFINITY;
 }

@@ -53,15 +53,21 @@ double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
     return NAN;
 }
 
-/* The hot loop: the common operators are spelled out so the compiler keeps
- * them in registers; the rest go through rl_expr_apply. */
+/* The hot loop, over the fused code (expr_impl.h: a third fewer
+ * dispatches on Example 1.7's f, the same operations): the common
+ * operators are spelled out so the compiler keeps them in registers; the
+ * rest go through rl_expr_apply. */
 double rl_expr_eval(const rl_expr *e, const double *vars)
 {
     assert(e);
     double st[RL_EXPR_STACK];
     double *sp = st;  /* next free slot */
-    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
+    for (const rl_expr_fast *in = e->fast, *end = e->fast + e->nfast; in < end; in++) {
         switch (in->op) {
+        case RL_FUSE_SQV: *sp++ = vars[in->arg] * vars[in->arg]; break;
+        case RL_FUSE_MULCV: *sp++ = in->num * vars[in->arg]; break;
+        case RL_FUSE_MULC: sp[-1] *= in->num; break;
+        case RL_FUSE_MULV: sp[-1] *= vars[in->arg]; break;
         case RL_OP_NUM: *sp++ = in->num; break;
         case RL_OP_VAR: *sp++ = vars[in->arg]; break;
         case RL_OP_ADD: sp--; sp[-1] += sp[0]; break;
@@ -69,17 +75,17 @@ double rl_expr_eval(const rl_expr *e, const double *vars)
         case RL_OP_MUL: sp--; sp[-1] *= sp[0]; break;
         case RL_OP_DIV: sp--; sp[-1] /= sp[0]; break;
         case RL_OP_NEG: sp[-1] = -sp[-1]; break;
-        case RL_OP_POWI: sp[-1] = powi_d(sp[-1], in->arg); break;
+        case RL_OP_POWI: sp[-1] = in->arg == 2 ? sp[-1] * sp[-1] : powi_d(sp[-1], in->arg); break;
         case RL_OP_EXP: sp[-1] = exp(sp[-1]); break;
         case RL_OP_COS: sp[-1] = cos(sp[-1]); break;
         case RL_OP_SIN: sp[-1] = sin(sp[-1]); break;
         case RL_OP_SQRT: sp[-1] = sqrt(sp[-1]); break;
         default:
             if (in->arity == 1) {
-                sp[-1] = rl_expr_apply(in->op, in->arg, sp[-1], 0);
+                sp[-1] = rl_expr_apply((rl_expr_op)in->op, in->arg, sp[-1], 0);
             } else {
                 sp--;
-                sp[-1] = rl_expr_apply(in->op, in->arg, sp[-1], sp[0]);
+                sp[-1] = rl_expr_apply((rl_expr_op)in->op, in->arg, sp[-1], sp[0]);
             }
             break;
         }
@@ -135,25 +141,119 @@ static void apply_dual(rl_expr_op op, int arg, dual *a, const dual *b, int nv)
     *a = r;
 }
 
+/* The common operators of the dual hot loop, with apply_dual's
+ * arithmetic (the same value, the same chain rule, the same order), so
+ * that the gradient is bit for bit what apply_dual gives (tests/test_expr.c
+ * keeps that loop as the reference): the generic step costs a call, a
+ * second switch and a copy of the slot per operator, two thirds of a
+ * normal's evaluation. */
+static inline void chain1(dual *a, int nv, double ca)
+{
+    for (int k = 0; k < nv; k++)
+        a->d[k] = a->d[k] != 0 ? ca * a->d[k] : 0;
+}
+
+static inline void chain2(dual *a, int nv, double ca, const dual *b, double cb)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b->d[k] != 0)
+            d += cb * b->d[k];
+        a->d[k] = d;
+    }
+}
+
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
 {
     dual st[RL_EXPR_STACK];
-    int sp = 0, nv = e->nvars;
-    for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
-        switch (in->arity) {
-        case 0: {
-            dual d = {in->op == RL_OP_NUM ? in->num : vars[in->arg], {0}};
-            if (in->op == RL_OP_VAR)
-                d.d[in->arg] = 1;
-            st[sp++] = d;
+    dual *sp = st;  /* next free slot */
+    int nv = e->nvars;
+    for (const rl_expr_fast *in = e->fast, *end = e->fast + e->nfast; in < end; in++) {
+        double x, y, v;
+        switch (in->op) {
+        /* The fused runs, each with the chain rule of the steps it stands
+         * for: a pushed variable's partial is 1, a constant's 0, and the
+         * generic step's 0 + cb * 1 stays a sum (it keeps the sign of a zero). */
+        case RL_FUSE_SQV:
+            x = vars[in->arg];
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
+            sp->d[in->arg] = 2 * powi_d(x, 1);
+            sp->v = x * x;
+            sp++;
             break;
-        }
-        case 1:
-            apply_dual(in->op, in->arg, &st[sp - 1], NULL, nv);
+        case RL_FUSE_MULCV:
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
+            sp->d[in->arg] = 0.0 + in->num;
+            sp->v = in->num * vars[in->arg];
+            sp++;
+            break;
+        case RL_FUSE_MULC:
+            chain1(&sp[-1], nv, in->num);
+            sp[-1].v = sp[-1].v * in->num;
+            break;
+        case RL_FUSE_MULV:
+            x = sp[-1].v, y = vars[in->arg];
+            chain1(&sp[-1], nv, y);
+            sp[-1].d[in->arg] += x;
+            sp[-1].v = x * y;
+            break;
+        case RL_OP_NUM:
+        case RL_OP_VAR:
+            sp->v = in->op == RL_OP_NUM ? in->num : vars[in->arg];
+            for (int k = 0; k < nv; k++)
+                sp->d[k] = 0;
+            if (in->op == RL_OP_VAR)
+                sp->d[in->arg] = 1;
+            sp++;
+            break;
+        case RL_OP_ADD:
+            sp--, x = sp[-1].v, y = sp->v;
+            chain2(&sp[-1], nv, 1, sp, 1);
+            sp[-1].v = x + y;
+            break;
+        case RL_OP_SUB:
+            sp--, x = sp[-1].v, y = sp->v;
+            chain2(&sp[-1], nv, 1, sp, -1);
+            sp[-1].v = x - y;
+            break;
+        case RL_OP_MUL:
+            sp--, x = sp[-1].v, y = sp->v;
+            chain2(&sp[-1], nv, y, sp, x);
+            sp[-1].v = x * y;
+            break;
+        case RL_OP_NEG:
+            chain1(&sp[-1], nv, -1);
+            sp[-1].v = -sp[-1].v;
+            break;
+        case RL_OP_POWI:
+            x = sp[-1].v, v = powi_d(x, in->arg);
+            chain1(&sp[-1], nv, in->arg == 0 ? 0 : in->arg * powi_d(x, in->arg - 1));
+            sp[-1].v = v;
+            break;
+        case RL_OP_EXP:
+            v = exp(sp[-1].v);
+            chain1(&sp[-1], nv, v);
+            sp[-1].v = v;
+            break;
+        case RL_OP_SIN:
+            x = sp[-1].v;
+            chain1(&sp[-1], nv, cos(x));
+            sp[-1].v = sin(x);
+            break;
+        case RL_OP_COS:
+            x = sp[-1].v;
+            chain1(&sp[-1], nv, -sin(x));
+            sp[-1].v = cos(x);
             break;
         default:
-            sp--;
-            apply_dual(in->op, in->arg, &st[sp - 1], &st[sp], nv);
+            if (in->arity == 1) {
+                apply_dual((rl_expr_op)in->op, in->arg, &sp[-1], NULL, nv);
+            } else {
+                sp--;
+                apply_dual((rl_expr_op)in->op, in->arg, &sp[-1], sp, nv);
+            }
             break;
         }
     }
