@@ -67,18 +67,21 @@ static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3],
     }
 }
 
-/* No RL_IV_* flag over u x v in any component: p is C1 there. */
-static bool p_smooth(void *ctx, rl_interval u, rl_interval v)
+/* p_u, p_v over u x v, as p_eval_iv gives them (the same evaluation:
+ * the flags do not change the bounds); true when no RL_IV_* flag is
+ * raised in any component: p is C1 there. */
+static bool p_derivs(void *ctx, rl_interval u, rl_interval v, rl_interval pu[3], rl_interval pv[3])
 {
     const rl_object *o = ctx;
     rl_interval x[2] = {u, v}, g[2];
+    bool smooth = true;
     for (int i = 0; i < 3; i++) {
         int flags = 0;
         rl_interval val = rl_expr_eval_iv_flags(o->param.p[i], x, g, &flags);
-        if (flags || rl_iv_is_empty(val))
-            return false;
+        pu[i] = g[0], pv[i] = g[1];
+        smooth = smooth && !flags && !rl_iv_is_empty(val);
     }
-    return true;
+    return smooth;
 }
 
 void *accel_patch_build(const rl_object *o, rl_accel_info *info)
@@ -92,7 +95,7 @@ void *accel_patch_build(const rl_object *o, rl_accel_info *info)
     if (!a)
         return NULL;
     *a = (patch_accel){0};
-    a->tree = rl_param_tree_init((char *)a + head, &fn, p_smooth, DEPTH);
+    a->tree = rl_param_tree_init((char *)a + head, &fn, p_derivs, DEPTH);
     if (!a->tree) {
         free(a);
         return NULL;

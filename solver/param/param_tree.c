@@ -66,8 +66,7 @@ static void build_slab(rl_param_tree_leaf *L, rl_interval U, rl_interval V)
     L->has_slab = !rl_iv_is_empty(s) && isfinite(s.lo) && isfinite(s.hi);
 }
 
-static void build_leaf(rl_param_tree *t, const rl_param_fn *fn, bool (*smooth)(void *, rl_interval, rl_interval),
-                       int i, int j)
+static void build_leaf(rl_param_tree *t, const rl_param_fn *fn, rl_param_tree_derivs derivs, int i, int j)
 {
     rl_interval U = rl_iv(t->eu[i], t->eu[i + 1]), V = rl_iv(t->ev[j], t->ev[j + 1]), P[3];
     fn->eval_iv(fn->ctx, U, V, P, NULL, NULL);
@@ -78,9 +77,14 @@ static void build_leaf(rl_param_tree *t, const rl_param_fn *fn, bool (*smooth)(v
     L->v = rl_param_inflate(V);
     L->cu = rl_iv_mid(L->u);
     L->cv = rl_iv_mid(L->v);
-    fn->eval_iv(fn->ctx, L->u, L->v, P, L->pu, L->pv);
+    /* one evaluation gives the partials and says whether p is C1 there */
+    bool smooth = false;
+    if (derivs)
+        smooth = derivs(fn->ctx, L->u, L->v, L->pu, L->pv);
+    else
+        fn->eval_iv(fn->ctx, L->u, L->v, P, L->pu, L->pv);
     fn->eval_iv(fn->ctx, rl_iv_point(L->cu), rl_iv_point(L->cv), L->pc, NULL, NULL);
-    if (smooth && smooth(fn->ctx, L->u, L->v))
+    if (smooth)
         build_slab(L, U, V);
 }
 
@@ -109,8 +113,7 @@ static void cuts(double *e, int n, double lo, double hi)
         e[i] = i == n ? hi : lo + (hi - lo) * ((double)i / n);
 }
 
-rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn,
-                                  bool (*smooth)(void *ctx, rl_interval u, rl_interval v), int depth)
+rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn, rl_param_tree_derivs derivs, int depth)
 {
     size_t bytes = rl_param_tree_bytes(depth);
     if (!bytes || !fn->eval_iv || !(isfinite(fn->umin) && isfinite(fn->umax) && isfinite(fn->vmin) &&
@@ -133,7 +136,7 @@ rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn,
     cuts(t->ev, n, fn->vmin, fn->vmax);
     for (int i = 0; i < n; i++)
         for (int j = 0; j < n; j++)
-            build_leaf(t, fn, smooth, i, j);
+            build_leaf(t, fn, derivs, i, j);
     build_inner(t);
     fn->eval_iv(fn->ctx, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax), t->whole, NULL, NULL);
     for (int k = 0; k < 3; k++)

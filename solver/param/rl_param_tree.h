@@ -6,13 +6,15 @@
  * Contract.
  *   rl_param_tree_bytes(depth)   bytes rl_param_tree_init needs for a tree of
  *       that depth (1..RL_PARAM_TREE_MAX_DEPTH); 0 otherwise.
- *   rl_param_tree_init(mem, fn, smooth, depth)   builds the tree of fn in
+ *   rl_param_tree_init(mem, fn, derivs, depth)   builds the tree of fn in
  *       mem (that many bytes, aligned as malloc aligns) and returns it, or
  *       NULL when the domain is not finite or fn has no eval_iv.  Nothing
- *       points outside mem: the block is freed as one.  smooth(ctx, u, v)
- *       (may be NULL: never) says p is defined and continuously
- *       differentiable over the box u x v (no pole, domain edge or jump),
- *       where the mean value theorem bounds p by its partials.
+ *       points outside mem: the block is freed as one.  derivs(ctx, u, v,
+ *       pu, pv) (may be NULL: fn->eval_iv, never smooth) puts in pu, pv
+ *       what fn->eval_iv would over the box u x v, and says whether p is
+ *       defined and continuously differentiable there (no pole, domain edge
+ *       or jump), where the mean value theorem bounds p by its partials:
+ *       one evaluation for both, a third of the build.
  *   The tree is a complete quadtree over fn's domain, cut at the doubles
  *   eu[0..n], ev[0..n] (n = 2^depth, eu[0] = umin, eu[n] = umax exactly),
  *   shared by neighbours, so the leaves tile the domain with no gap.
@@ -25,7 +27,7 @@
  *       (u x v), the enclosures of p_u and p_v, and of p at the middle
  *       (cu, cv) of that widened patch: all that a Krawczyk test of a box
  *       [ta, tb] x u x v needs, for every ray, without evaluating p.
- *       Where smooth() holds over the widened patch, also a slab: a unit
+ *       Where derivs says p is C1 over the widened patch, also a slab: a unit
  *       vector nrm (the normal at the middle, rounded: any vector would do)
  *       and an interval s holding nrm . p(u, v) over the (unwidened)
  *       patch, by the mean value form nrm . p(c) + (nrm . p_u)(u - cu) +
@@ -77,7 +79,8 @@ static inline int rl_param_tree_node(int l, int i, int j)
 }
 
 size_t rl_param_tree_bytes(int depth);
-rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn,
-                                  bool (*smooth)(void *ctx, rl_interval u, rl_interval v), int depth);
+typedef bool (*rl_param_tree_derivs)(void *ctx, rl_interval u, rl_interval v, rl_interval pu[3], rl_interval pv[3]);
+
+rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn, rl_param_tree_derivs derivs, int depth);
 
 #endif
