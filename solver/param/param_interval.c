@@ -134,15 +134,21 @@ static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], 
                        const rl_interval Fc[3], box *K)
 {
     bool inside = true;
+    /* Y is a point matrix: rl_iv_mul_point is rl_iv_mul(rl_iv_point(y), .)
+     * bound for bound at half the products; X - c once per side */
+    rl_interval D[3];
+    for (int l = 0; l < 3; l++)
+        D[l] = rl_iv_sub(X->x[l], rl_iv_point(cx[l]));
     for (int i = 0; i < 3; i++) {
         rl_interval k = rl_iv_point(cx[i]);
+        const double *y = &Y[3 * i];
         for (int j = 0; j < 3; j++)
-            k = rl_iv_sub(k, rl_iv_mul(rl_iv_point(Y[3 * i + j]), Fc[j]));
+            k = rl_iv_sub(k, rl_iv_mul_point(y[j], Fc[j]));
         for (int l = 0; l < 3; l++) {
             rl_interval r = rl_iv_point(i == l ? 1.0 : 0.0);
             for (int j = 0; j < 3; j++)
-                r = rl_iv_sub(r, rl_iv_mul(rl_iv_point(Y[3 * i + j]), M[3 * j + l]));
-            k = rl_iv_add(k, rl_iv_mul(r, rl_iv_sub(X->x[l], rl_iv_point(cx[l]))));
+                r = rl_iv_sub(r, rl_iv_mul_point(y[j], M[3 * j + l]));
+            k = rl_iv_add(k, rl_iv_mul(r, D[l]));
         }
         if (rl_iv_is_empty(k))
             return K_FAIL;
@@ -557,31 +563,56 @@ static void step_box(search *s, box X)
     decide(s, X, M, r, &K);
 }
 
-/* Krawczyk once more, on K widened (within E): a leaf is far wider than
- * the K its solution gives, and a solution near its edge is not proven by
- * the first step, which only narrows E to K.  M (F' over E) holds over any
- * part of E, so only F at the new centre is evaluated, a point.  UNIQUE or
- * NONE decide E as a whole (a solution of E is in K); otherwise K is left
- * as the first step gave it, for decide() to cut. */
-static int again(search *s, const box *E, const rl_interval M[9], const double Y[9], box *K)
+/* Krawczyk again, on K widened (within E), up to AGAIN_MAX times while
+ * it gains: a leaf is far wider than the K its solution gives, and a
+ * solution near its edge is not proven by the first step, which only
+ * narrows E to K.  M (F' over E) holds over any part of E, so only F at
+ * each new centre is evaluated, a point.  Every solution of E is in each
+ * K (K(E2) holds every solution of E2, which holds K), so UNIQUE or NONE
+ * decide E as a whole, and the K that is left is the intersection of all
+ * of them, for decide() to cut X (the leaf's box, t >= t0) with.  The
+ * iteration is what drops a shadow ray's own surface, a hair behind its
+ * origin: the first K reaches past t0, the next ones end before it, and
+ * X n K is empty (no bisection with fresh enclosures). */
+#define AGAIN_MAX 4
+
+static int again(search *s, const box *X, const box *E, const rl_interval M[9], const double Y[9], box *K)
 {
-    box E2 = inflate(K), K2;
-    double cx[3];
-    rl_interval P[3], Fc[3];
-    for (int k = 0; k < 3; k++) {
-        E2.x[k] = rl_iv_intersect(E2.x[k], E->x[k]);
-        cx[k] = rl_iv_mid(E2.x[k]);
-    }
-    s->c.fn->eval_iv(s->c.fn->ctx, rl_iv_point(cx[1]), rl_iv_point(cx[2]), P, NULL, NULL);
-    s->c.st->iv_evals++;
     const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
-    for (int i = 0; i < 3; i++)
-        Fc[i] = rl_iv_sub(P[i], lin(q[i], V[i], rl_iv_point(cx[0])));
-    K2.lvl = -1;
-    int r = krawczyk_at(&E2, M, Y, cx, Fc, &K2);
-    if (r == K_UNIQUE)
-        *K = K2;
-    return r == K_UNIQUE || r == K_NONE ? r : K_CONTRACT;
+    for (int n = 0; n < AGAIN_MAX; n++) {
+        box E2 = inflate(K), K2;
+        double cx[3], w = 0, w2 = 0;
+        rl_interval P[3], Fc[3];
+        for (int k = 0; k < 3; k++) {
+            E2.x[k] = rl_iv_intersect(E2.x[k], E->x[k]);
+            cx[k] = rl_iv_mid(E2.x[k]);
+        }
+        s->c.fn->eval_iv(s->c.fn->ctx, rl_iv_point(cx[1]), rl_iv_point(cx[2]), P, NULL, NULL);
+        s->c.st->iv_evals++;
+        for (int i = 0; i < 3; i++)
+            Fc[i] = rl_iv_sub(P[i], lin(q[i], V[i], rl_iv_point(cx[0])));
+        K2.lvl = -1;
+        int r = krawczyk_at(&E2, M, Y, cx, Fc, &K2);
+        if (r == K_UNIQUE)
+            *K = K2;
+        if (r == K_UNIQUE || r == K_NONE)
+            return r;
+        if (r == K_FAIL)
+            break;
+        bool gone = false;
+        for (int k = 0; k < 3; k++) {
+            double sk = fmax(mag(M[k]), fmax(mag(M[3 + k]), mag(M[6 + k])));
+            w = fmax(w, rl_iv_width(K->x[k]) * sk);
+            K->x[k] = rl_iv_intersect(K->x[k], K2.x[k]);
+            w2 = fmax(w2, rl_iv_width(K->x[k]) * sk);
+            gone = gone || rl_iv_is_empty(K->x[k]) || rl_iv_is_empty(rl_iv_intersect(K->x[k], X->x[k]));
+        }
+        if (gone)
+            return K_NONE; /* no solution of E in X */
+        if (!(w2 <= 0.5 * w))
+            break;
+    }
+    return K_CONTRACT;
 }
 
 /* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
@@ -628,7 +659,7 @@ static void step_leaf(search *s, const box *X)
     K.lvl = -1;
     int r = mid_inverse(M, Y) ? krawczyk_at(&E, M, Y, cx, Fc, &K) : K_FAIL;
     if (r == K_CONTRACT)
-        r = again(s, &E, M, Y, &K);
+        r = again(s, &Xt, &E, M, Y, &K);
     decide(s, Xt, M, r, &K);
 }
 
