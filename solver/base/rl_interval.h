@@ -126,8 +126,10 @@ static inline rl_interval rl_iv_mul(rl_interval a, rl_interval b)
 /* rl_iv_mul(rl_iv_point(v), a), bound for bound (either order of the
  * factors): of its four products two are repeats, and the zero sign its
  * ordered min and max may pick is lost in the outward step.  Why: a ray's
- * coordinates q + v t are this product, three per enclosure of h(t). */
-static inline rl_interval rl_iv_mul_point(double v, rl_interval a)
+ * coordinates q + v t are this product, three per enclosure of h(t);
+ * forced inline: left to itself the compiler called it from the Krawczyk
+ * step (param_interval.c), 9 % of a parametric render in calls. */
+__attribute__((always_inline)) static inline rl_interval rl_iv_mul_point(double v, rl_interval a)
 {
     if (isnan(v) || rl_iv_is_empty(a))
         return rl_iv_empty_();

@@ -118,14 +118,9 @@ static bool mid_inverse(const rl_interval M[9], double Y[9])
     double mid[9];
     for (int i = 0; i < 9; i++)
         mid[i] = rl_iv_mid(M[i]);
-    for (int j = 0; j < 3; j++) {
-        double e[3] = {j == 0, j == 1, j == 2}, col[3];
-        if (rl_solve3(mid, e, col, NULL) != RL_OK)
-            return false;
-        for (int i = 0; i < 3; i++)
-            Y[3 * i + j] = col[i];
-    }
-    return true;
+    /* the inverse rl_solve3 computes for its condition number: the same
+     * columns as a solve against each unit vector, one LU for the three */
+    return rl_inverse3(mid, Y, NULL) == RL_OK;
 }
 
 /* K(X) = c - Y F(c) + (I - Y M)(X - c) for any c in X, Fc enclosing F(c):
