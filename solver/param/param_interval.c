@@ -123,28 +123,59 @@ static bool mid_inverse(const rl_interval M[9], double Y[9])
     return rl_inverse3(mid, Y, NULL) == RL_OK;
 }
 
+/* Upper bound of max |a - m| over a = [lo, hi]: each difference is
+ * within u of its value (RN), krawczyk_at's final factor covers that. */
+static inline double radius_of(rl_interval a, double m)
+{
+    return fmax(fmax(a.hi - m, m - a.lo), 0.0);
+}
+
+#define U_ 1.1102230246251565e-16 /* 2^-53, the unit roundoff */
+
 /* K(X) = c - Y F(c) + (I - Y M)(X - c) for any c in X, Fc enclosing F(c):
- * see krawczyk(). */
+ * see krawczyk().  The first two terms in interval arithmetic; the third
+ * as [-b, b], b_i = sum_l mag(R_il) d_l, R = I - Y M, d = mag(X - c): for
+ * every J in M and x in X, |((I - Y J)(x - c))_i| <= b_i.  With M = m +-
+ * rad (m its middles), |R_il| <= |e_il| + sum_j |y_ij| rad_jl, e = I - Y m
+ * computed in floating point, off by at most gamma_4 (delta_il + sum_j
+ * |y_ij m_jl|) (a dot product of four terms, RN).  Every sum is of
+ * nonnegative terms, so each computed one is within gamma_n (n < 20) of
+ * its value: the factor 1 + 64 u and 1e-300 (underflow: 2^-1075 a
+ * product) put it above.  Nine interval products instead of forty-five,
+ * the same K to a few ulps of b; a bound that is not finite (inf, NaN)
+ * gives no information, not an exclusion. */
 static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], const double cx[3],
                        const rl_interval Fc[3], box *K)
 {
     bool inside = true;
-    /* Y is a point matrix: rl_iv_mul_point is rl_iv_mul(rl_iv_point(y), .)
-     * bound for bound at half the products; X - c once per side */
-    rl_interval D[3];
+    double m[9], rad[9], d[3];
+    for (int n = 0; n < 9; n++) {
+        m[n] = rl_iv_mid(M[n]);
+        rad[n] = radius_of(M[n], m[n]);
+    }
     for (int l = 0; l < 3; l++)
-        D[l] = rl_iv_sub(X->x[l], rl_iv_point(cx[l]));
+        d[l] = radius_of(X->x[l], cx[l]);
+    const double grow = 1 + 64 * U_, tiny = 1e-300, gam = 8 * U_;
     for (int i = 0; i < 3; i++) {
         rl_interval k = rl_iv_point(cx[i]);
         const double *y = &Y[3 * i];
         for (int j = 0; j < 3; j++)
             k = rl_iv_sub(k, rl_iv_mul_point(y[j], Fc[j]));
+        double b = 0;
         for (int l = 0; l < 3; l++) {
-            rl_interval r = rl_iv_point(i == l ? 1.0 : 0.0);
-            for (int j = 0; j < 3; j++)
-                r = rl_iv_sub(r, rl_iv_mul_point(y[j], M[3 * j + l]));
-            k = rl_iv_add(k, rl_iv_mul(r, D[l]));
+            double e = i == l ? 1.0 : 0.0, sum = e, r = 0;
+            for (int j = 0; j < 3; j++) {
+                e -= y[j] * m[3 * j + l];
+                sum += fabs(y[j] * m[3 * j + l]);
+                r += fabs(y[j]) * rad[3 * j + l];
+            }
+            double mag_il = (fabs(e) + gam * sum + r) * grow + tiny;
+            b += mag_il * d[l];
         }
+        b = b * grow + tiny;
+        if (!(b <= 1.7976931348623157e308))
+            b = INFINITY; /* NaN too: the whole line */
+        k = rl_iv_add(k, rl_iv(-b, b));
         if (rl_iv_is_empty(k))
             return K_FAIL;
         inside = inside && k.lo > X->x[i].lo && k.hi < X->x[i].hi;
