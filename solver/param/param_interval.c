@@ -67,6 +67,10 @@ typedef struct ctx {
     const rl_param_fn *fn;
     rl_vec3 q, V;
     rl_param_stats *st;
+    /* node_span's per-ray constants: q, 1 / V, and whether every |V_i|
+     * is at least 1e-20 (else every node takes span_in) */
+    double qa[3], inv[3];
+    bool fast;
 } ctx;
 
 static rl_interval lin(double q, double V, rl_interval t)
@@ -690,30 +694,35 @@ static void step_leaf(search *s, const box *X)
 }
 
 /* span_in for a node's box, the hot loop of the traversal: the slab ends
- * in round to nearest, then widened by 8 ulps and 1e-300, as accel.c's
- * slab_span: two roundings (the difference, the quotient) move an end by
- * at most 2.3e-16 of its size, and below |v| = 1e-20 or at a bound that
- * is not finite (where an underflow or overflow could pass the margin)
- * the rounded interval arithmetic of span_in is used instead. */
+ * in round to nearest, (b - q) times the rounded 1 / V, then widened by 8
+ * ulps and 1e-300, as accel.c's slab_span: three roundings (the
+ * difference, the reciprocal, the product) move an end by at most 3.4e-16
+ * of its size, and below |v| = 1e-20 or at a bound that is not finite
+ * (where an underflow or overflow could pass the margin) the rounded
+ * interval arithmetic of span_in is used instead.  Comparisons, not
+ * fmax/fmin (calls, here): the ends are finite. */
 static bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
 {
-    const double q[3] = {c->q.x, c->q.y, c->q.z}, V[3] = {c->V.x, c->V.y, c->V.z};
     double ta = T->lo, tb = T->hi;
-    for (int i = 0; i < 3; i++) {
-        double a = (b->lo[i] - q[i]) / V[i], e = (b->hi[i] - q[i]) / V[i];
-        if (!(fabs(V[i]) >= 1e-20) || !isfinite(a) || !isfinite(e)) {
-            rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
-            return span_in(c, P, T);
-        }
+    for (int i = 0; c->fast && i < 3; i++) {
+        double a = (b->lo[i] - c->qa[i]) * c->inv[i], e = (b->hi[i] - c->qa[i]) * c->inv[i];
+        if (!isfinite(a) || !isfinite(e))
+            break;
         if (a > e) {
             double w = a;
             a = e, e = w;
         }
-        ta = fmax(ta, a - (8 * 2.220446049250313e-16 * fabs(a) + 1e-300));
-        tb = fmin(tb, e + (8 * 2.220446049250313e-16 * fabs(e) + 1e-300));
+        a -= 8 * 2.220446049250313e-16 * fabs(a) + 1e-300;
+        e += 8 * 2.220446049250313e-16 * fabs(e) + 1e-300;
+        ta = a > ta ? a : ta;
+        tb = e < tb ? e : tb;
+        if (i == 2) {
+            *T = rl_iv(ta, tb);
+            return ta <= tb;
+        }
     }
-    *T = rl_iv(ta, tb);
-    return ta <= tb;
+    rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
+    return span_in(c, P, T);
 }
 
 /* The tree's node X (lvl, i, j) at the ray's span X.x[0]: its children
@@ -754,6 +763,13 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     search s = {.c = {fn, q, V, stats ? stats : &local}, .t0 = t0, .t1 = t1, .stop_t = INFINITY,
                 .sols = sols, .max = max};
     s.o = rl_param_opts_resolve(opts, IV_DEFAULT_BUDGET);
+    const double qa[3] = {q.x, q.y, q.z}, va[3] = {V.x, V.y, V.z};
+    s.c.fast = true;
+    for (int i = 0; i < 3; i++) {
+        s.c.qa[i] = qa[i];
+        s.c.inv[i] = 1 / va[i];
+        s.c.fast = s.c.fast && fabs(va[i]) >= 1e-20 && isfinite(va[i]);
+    }
     if (!(s.o.eps > 0) || !(t0 <= t1) || isnan(t0) || isnan(t1) || !fn->eval_iv)
         return -RL_EINVAL;
     s.tree = tree_of(fn, &s.o);
