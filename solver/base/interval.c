@@ -175,7 +175,8 @@ static rl_interval periodic(rl_interval a, double (*f)(double), double shift)
         return rl_iv_empty();
     if (!(a.hi - a.lo < 2 * PI_D) || fabs(a.lo) > BIG_ARG || fabs(a.hi) > BIG_ARG)
         return rl_iv(-1, 1);
-    double fl = f(a.lo), fh = f(a.hi);
+    /* a point (the centre of a Krawczyk step) needs one call of f */
+    double fl = f(a.lo), fh = a.hi == a.lo ? fl : f(a.hi);
     double lo = dn2(fmin_d(fl, fh)), hi = up2(fmax_d(fl, fh));
     long first, last;
     multiples(a.lo, a.hi, shift, &first, &last);
