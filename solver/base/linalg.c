@@ -71,15 +71,17 @@ static double norm1(const double A[9])
     return m;
 }
 
-/* LU of A in M, perm and its inverse: the steps rl_solve3 and
- * rl_inverse3 share, so that both give the same doubles. */
-static rl_status lu3_inverse(const double A[9], double M[9], int perm[3], double inv[9], double *cond)
+rl_status rl_solve3(const double A[9], const double b[3], double x[3], double *cond)
 {
-    memcpy(M, A, 9 * sizeof *M);
+    assert(A && b && x);
+    double M[9];
+    int perm[3];
+    memcpy(M, A, sizeof M);
     if (lu3(M, perm) != 0)
         return RL_ESINGULAR;
     /* The exact inverse is cheap at 3x3, so the condition number is computed,
      * not estimated. */
+    double inv[9];
     for (int j = 0; j < 3; j++) {
         double e[3] = {0, 0, 0}, c[3];
         e[j] = 1;
@@ -93,25 +95,6 @@ static rl_status lu3_inverse(const double A[9], double M[9], int perm[3], double
         *cond = k;
     if (!isfinite(k) || k > 1.0 / (64 * DBL_EPSILON))
         return RL_ESINGULAR;
-    return RL_OK;
-}
-
-rl_status rl_solve3(const double A[9], const double b[3], double x[3], double *cond)
-{
-    assert(A && b && x);
-    double M[9], inv[9];
-    int perm[3];
-    rl_status st = lu3_inverse(A, M, perm, inv, cond);
-    if (st != RL_OK)
-        return st;
     lu3_solve(M, perm, b, x);
     return RL_OK;
-}
-
-rl_status rl_inverse3(const double A[9], double inv[9], double *cond)
-{
-    assert(A && inv);
-    double M[9];
-    int perm[3];
-    return lu3_inverse(A, M, perm, inv, cond);
 }

@@ -5,9 +5,6 @@
  *       when a pivot vanishes or the 1-norm condition estimate exceeds
  *       1/(64 DBL_EPSILON) (the answer would have no correct digit); x is
  *       then untouched.  cond (may be NULL) gets ||A||_1 ||A^-1||_1.
- *   rl_inverse3(A, inv, &cond) A^-1 row-major, the same doubles as the
- *       solves against the unit vectors and the same RL_ESINGULAR test,
- *       from one LU instead of three.
  *   rl_det3(A)                 determinant
  */
 #ifndef RL_LINALG_H
@@ -16,7 +13,6 @@
 #include "rl_status.h"
 
 rl_status rl_solve3(const double A[9], const double b[3], double x[3], double *cond);
-rl_status rl_inverse3(const double A[9], double inv[9], double *cond);
 double rl_det3(const double A[9]);
 
 #endif

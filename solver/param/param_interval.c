@@ -116,15 +116,31 @@ static void scaled_widths(const box *X, const rl_interval M[9], double s[3])
 
 enum { K_NONE, K_UNIQUE, K_CONTRACT, K_FAIL };
 
-/* Y ~ (mid M)^-1; false when mid M is singular. */
+/* Y ~ (mid M)^-1; false when mid M is singular.  Any Y gives a valid
+ * Krawczyk step (only how much it contracts depends on Y), so the
+ * adjugate over the determinant does, a tenth of an LU; the same
+ * condition limit as rl_solve3 (1-norm, 1 / (64 eps)) says when to give
+ * up. */
 static bool mid_inverse(const rl_interval M[9], double Y[9])
 {
-    double mid[9];
+    double a[9];
     for (int i = 0; i < 9; i++)
-        mid[i] = rl_iv_mid(M[i]);
-    /* the inverse rl_solve3 computes for its condition number: the same
-     * columns as a solve against each unit vector, one LU for the three */
-    return rl_inverse3(mid, Y, NULL) == RL_OK;
+        a[i] = rl_iv_mid(M[i]);
+    double c0 = a[4] * a[8] - a[5] * a[7], c1 = a[5] * a[6] - a[3] * a[8], c2 = a[3] * a[7] - a[4] * a[6];
+    double det = a[0] * c0 + a[1] * c1 + a[2] * c2;
+    if (!(fabs(det) > 0) || !isfinite(det))
+        return false;
+    double r = 1 / det;
+    Y[0] = c0 * r, Y[1] = (a[2] * a[7] - a[1] * a[8]) * r, Y[2] = (a[1] * a[5] - a[2] * a[4]) * r;
+    Y[3] = c1 * r, Y[4] = (a[0] * a[8] - a[2] * a[6]) * r, Y[5] = (a[2] * a[3] - a[0] * a[5]) * r;
+    Y[6] = c2 * r, Y[7] = (a[1] * a[6] - a[0] * a[7]) * r, Y[8] = (a[0] * a[4] - a[1] * a[3]) * r;
+    double na = 0, ny = 0;
+    for (int j = 0; j < 3; j++) {
+        na = fmax(na, fabs(a[j]) + fabs(a[3 + j]) + fabs(a[6 + j]));
+        ny = fmax(ny, fabs(Y[j]) + fabs(Y[3 + j]) + fabs(Y[6 + j]));
+    }
+    double k = na * ny;
+    return isfinite(k) && k <= 1.0 / (64 * 2.220446049250313e-16);
 }
 
 /* Upper bound of max |a - m| over a = [lo, hi]: each difference is
