@@ -259,12 +259,14 @@ static void narrow_krawczyk(const ctx *c, box *X, double eps)
 /* Point Newton from x, kept inside X (the unique solution is there, and
  * Newton converges to it from close enough): false when a step leaves X
  * or the Jacobian is singular. */
-static bool newton_in(const ctx *c, const box *X, double x[3])
+static bool newton_in(const ctx *c, const box *X, double x[3], double *ps)
 {
     for (int it = 0; it < 12; it++) {
         rl_vec3 p, pu, pv;
         c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
         c->st->evals++;
+        if (ps)
+            *ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z)));
         double F[3] = {p.x - c->q.x - c->V.x * x[0], p.y - c->q.y - c->V.y * x[0], p.z - c->q.z - c->V.z * x[0]};
         double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, rhs[3] = {-F[0], -F[1], -F[2]}, dx[3];
         if (rl_solve3(J, rhs, dx, NULL) != RL_OK)
@@ -321,14 +323,15 @@ static void narrow(const ctx *c, box *X, double eps)
 {
     narrow_krawczyk(c, X, eps);
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
-    if (newton_in(c, X, x))
+    if (newton_in(c, X, x, NULL))
         prove_near(c, X, x, 8 * 2.220446049250313e-16, NULL, NULL);
 }
 
 /* The same, Newton first: from a patch-sized box Newton mostly converges
  * at once, and then the Krawczyk steps (an interval evaluation each) buy
  * nothing.  The proof box is scaled to where F's rounding puts the
- * solution: in t, eps (|p| + |q|) / |V| (not |t|: a shadow ray's own
+ * solution: in t, eps (|p| + |q|) / |V| (|p| at Newton's last point,
+ * a step of a few ulps from x: a scale, not a bound) (not |t|: a shadow ray's own
  * surface is at t ~ 0, and a box relative to t, or to a patch-sized X,
  * came out 1e4 times wider than the old narrowing's and put that root on
  * the wrong side of tmin); in u, v the domain's size.  A proof no tighter
@@ -337,11 +340,9 @@ static void narrow(const ctx *c, box *X, double eps)
 static void narrow_fast(const ctx *c, box *X, double eps, const rl_interval M[9])
 {
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
-    if (newton_in(c, X, x)) {
-        rl_vec3 p, pu, pv;
-        c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
-        c->st->evals++;
-        double ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z))), qs = fmax(fabs(c->q.x), fmax(fabs(c->q.y), fabs(c->q.z)));
+    double ps = 0;
+    if (newton_in(c, X, x, &ps)) {
+        double qs = fmax(fabs(c->q.x), fmax(fabs(c->q.y), fabs(c->q.z)));
         double vs = fmax(fabs(c->V.x), fmax(fabs(c->V.y), fabs(c->V.z)));
         double scale[3] = {(ps + qs) / vs, c->fn->umax - c->fn->umin, c->fn->vmax - c->fn->vmin};
         /* First with the F' that proved X (valid over any part of it): B
