@@ -46,6 +46,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "param_impl.h"
 #include "rl_param_tree.h"
@@ -445,21 +446,28 @@ static bool span_in(const ctx *c, const rl_interval P[3], rl_interval *T)
     return !rl_iv_is_empty(*T);
 }
 
-/* A binary min-heap of boxes by their lowest t. */
+/* A binary min-heap of boxes by their lowest t, in the caller's `first`
+ * (not cleared: cap boxes) until it outgrows it (most rays: a tree search
+ * keeps a few dozen boxes waiting, and a malloc and free a ray were 1% of
+ * a render). */
+#define HEAP_FIRST 64
+
 typedef struct heap {
-    box *b;
+    box *b, *first;
     size_t n, cap;
 } heap;
 
 static bool heap_push(heap *h, box x)
 {
     if (h->n == h->cap) {
-        size_t cap = h->cap ? 2 * h->cap : 256;
+        size_t cap = 2 * h->cap;
         if (cap > IV_HEAP_MAX)
             return false;
-        box *nb = realloc(h->b, cap * sizeof *nb);
+        box *nb = h->b == h->first ? malloc(cap * sizeof *nb) : realloc(h->b, cap * sizeof *nb);
         if (!nb)
             return false;
+        if (h->b == h->first)
+            memcpy(nb, h->first, h->n * sizeof *nb);
         h->b = nb;
         h->cap = cap;
     }
@@ -501,7 +509,8 @@ static bool heap_pop(heap *h, box *out)
 
 static void heap_free(heap *h)
 {
-    free(h->b);
+    if (h->b != h->first)
+        free(h->b);
 }
 
 /* One search: the ray, its options, the heap and the answer so far. */
@@ -662,6 +671,8 @@ static int again(search *s, const box *X, const box *E, const rl_interval M[9], 
     return K_CONTRACT;
 }
 
+static bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T);
+
 /* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
  * the enclosures the tree holds for every ray (rl_param_tree.h) in place of
  * fresh ones; the centre of the widened box is (mid t, cu, cv). */
@@ -671,7 +682,7 @@ static void step_leaf(search *s, const box *X)
     const rl_param_tree_box *b = &tr->box[rl_param_tree_node(X->lvl, X->i, X->j)];
     const rl_param_tree_leaf *L = &tr->leaf[X->i * tr->n + X->j];
     const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
-    rl_interval F[3], M[9], Fc[3];
+    rl_interval M[9], Fc[3];
     box E = *X, K;
     if (L->has_slab) {
         /* nrm . (q + V t) must be in s where the ray meets the patch */
@@ -687,9 +698,9 @@ static void step_leaf(search *s, const box *X)
         if (rl_iv_is_empty(E.x[0]))
             return;
     }
-    for (int i = 0; i < 3; i++)
-        F[i] = rl_iv_sub(rl_iv(b->lo[i], b->hi[i]), lin(q[i], V[i], E.x[0]));
-    if (excludes_zero(F))
+    /* the leaf's box against the span the slab left (without a slab the
+     * span is the box's own, from the push) */
+    if (L->has_slab && !node_span(&s->c, b, &E.x[0]))
         return;
     box Xt = *X;
     Xt.x[0] = E.x[0];
@@ -821,6 +832,8 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
             return 0;
         root.lvl = 0;
     }
+    box first[HEAP_FIRST];
+    s.h = (heap){first, first, 0, HEAP_FIRST};
     if (!heap_push(&s.h, root))
         return -RL_ENOMEM;
     box X;
