@@ -671,7 +671,7 @@ static int again(search *s, const box *X, const box *E, const rl_interval M[9], 
     return K_CONTRACT;
 }
 
-static bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T);
+static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T);
 
 /* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
  * the enclosures the tree holds for every ray (rl_param_tree.h) in place of
@@ -725,32 +725,29 @@ static void step_leaf(search *s, const box *X)
  * in round to nearest, (b - q) times the rounded 1 / V, then widened by 8
  * ulps and 1e-300, as accel.c's slab_span: three roundings (the
  * difference, the reciprocal, the product) move an end by at most 3.4e-16
- * of its size, and below |v| = 1e-20 or at a bound that is not finite
- * (where an underflow or overflow could pass the margin) the rounded
- * interval arithmetic of span_in is used instead.  Comparisons, not
- * fmax/fmin (calls, here): the ends are finite. */
-static bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
+ * of its size, and an underflow by less than 1e-300.  An end that
+ * overflowed to an infinity stays one (-inf below, +inf above: no
+ * constraint) or becomes NaN (inf - inf), which the comparisons never
+ * take: an axis that cannot be bounded constrains nothing, it never
+ * excludes.  Below |v| = 1e-20 in any axis (c->fast false) the rounded
+ * interval arithmetic of span_in is used instead. */
+static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
 {
-    double ta = T->lo, tb = T->hi;
-    for (int i = 0; c->fast && i < 3; i++) {
-        double a = (b->lo[i] - c->qa[i]) * c->inv[i], e = (b->hi[i] - c->qa[i]) * c->inv[i];
-        if (!isfinite(a) || !isfinite(e))
-            break;
-        if (a > e) {
-            double w = a;
-            a = e, e = w;
-        }
-        a -= 8 * 2.220446049250313e-16 * fabs(a) + 1e-300;
-        e += 8 * 2.220446049250313e-16 * fabs(e) + 1e-300;
-        ta = a > ta ? a : ta;
-        tb = e < tb ? e : tb;
-        if (i == 2) {
-            *T = rl_iv(ta, tb);
-            return ta <= tb;
-        }
+    if (!c->fast) {
+        rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
+        return span_in(c, P, T);
     }
-    rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
-    return span_in(c, P, T);
+    double ta = T->lo, tb = T->hi;
+    for (int i = 0; i < 3; i++) {
+        double a = (b->lo[i] - c->qa[i]) * c->inv[i], e = (b->hi[i] - c->qa[i]) * c->inv[i];
+        double lo = c->inv[i] > 0 ? a : e, hi = c->inv[i] > 0 ? e : a;
+        lo -= 8 * 2.220446049250313e-16 * fabs(lo) + 1e-300;
+        hi += 8 * 2.220446049250313e-16 * fabs(hi) + 1e-300;
+        ta = lo > ta ? lo : ta;
+        tb = hi < tb ? hi : tb;
+    }
+    *T = rl_iv(ta, tb);
+    return ta <= tb;
 }
 
 /* The tree's node X (lvl, i, j) at the ray's span X.x[0]: its children
