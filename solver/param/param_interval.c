@@ -369,9 +369,12 @@ static int emit(const ctx *c, const box *X, int flags, double t0, double t1, dou
     if (x[0] < t0 - eps || x[0] > t1 + eps || !rl_param_inside(c->fn, x[1], x[2], eps))
         return n;
     rl_param_wrap(c->fn, &x[1], &x[2]);
+    rl_vec3 pu, pv;
+    double J = rl_param_residual(c->fn, c->q, c->V, x, F, &pu, &pv, c->st);
     rl_param_sol s = {
         .t = x[0], .u = x[1], .v = x[2],
-        .J = rl_param_residual(c->fn, c->q, c->V, x, F, NULL, NULL, c->st),
+        .J = J,
+        .has_partials = true, .pu = pu, .pv = pv,
         .err = 0.5 * rl_iv_width(X->x[0]) + 2.220446049250313e-16 * fabs(x[0]),
         .flags = flags,
         .start = -1,
@@ -398,6 +401,7 @@ static int emit_unresolved(const ctx *c, const box *X, double t0, double t1, dou
         if (J < sols[i].J && rl_param_inside(c->fn, x[1], x[2], eps)) {
             rl_param_wrap(c->fn, &x[1], &x[2]);
             sols[i].u = x[1], sols[i].v = x[2], sols[i].J = J;
+            sols[i].has_partials = false;
         }
         a = fmin(a, lo), b = fmax(b, hi);
         sols[i].t = 0.5 * (a + b);

@@ -95,6 +95,9 @@ typedef struct rl_param_sol {
                           estimate (the t-part of one more Newton step) */
     int flags;
     int start;         /* index of the first start that reached it (-1: interval method) */
+    bool has_partials; /* pu, pv are p_u, p_v at (u, v) (the interval method,
+                          from the evaluation that gave J); false: not set */
+    rl_vec3 pu, pv;
 } rl_param_sol;
 
 typedef struct rl_param_stats {

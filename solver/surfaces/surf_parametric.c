@@ -92,8 +92,11 @@ static void add_stats(rl_trace_stats *st, const rl_param_stats *ps)
 
 static void fill(const rl_object *o, rl_ray r, const rl_param_sol *sol, rl_hit *h, rl_trace_stats *st)
 {
-    rl_vec3 pu, pv;
-    p_eval((void *)o, sol->u, sol->v, NULL, &pu, &pv);
+    /* the interval method's solutions carry p_u, p_v at (u, v), from the
+     * same p_eval */
+    rl_vec3 pu = sol->pu, pv = sol->pv;
+    if (!sol->has_partials)
+        p_eval((void *)o, sol->u, sol->v, NULL, &pu, &pv);
     rl_hit_fill(h, r, sol->t, sol->err, rl_v3_cross(pu, pv));
     h->u = sol->u;
     h->v = sol->v;
