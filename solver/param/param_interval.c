@@ -817,8 +817,16 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
         for (int i = 0; i < 3; i++)
             size = fmax(size, rl_iv_width(P[i]));
     }
+    /* with a tree its root's box closes the span: the hull of the
+     * leaves' boxes, another enclosure of p over the domain (and seldom
+     * wider than the whole's), so the whole's span would be a second
+     * test of the same thing */
     rl_interval T = rl_iv(t0, t1);
-    if (!span_in(&s.c, P, &T))
+    const rl_param_tree_box *b0 = s.tree ? &s.tree->box[0] : NULL;
+    rl_interval B0[3];
+    for (int i = 0; b0 && i < 3; i++)
+        B0[i] = rl_iv(b0->lo[i], b0->hi[i]);
+    if (!span_in(&s.c, b0 ? B0 : P, &T))
         return 0;
     if (!isfinite(T.lo) || !isfinite(T.hi))
         return -RL_EINVAL;
@@ -827,9 +835,7 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     s.gap = 16 * s.floor_ / fmax(rl_v3_len(V), 1e-300);
     box root = {{T, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}, -1, 0, 0};
     if (s.tree) {
-        const rl_param_tree_box *b = &s.tree->box[0];
-        rl_interval B[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
-        if (!(b->lo[0] <= b->hi[0]) || !span_in(&s.c, B, &root.x[0]))
+        if (!(b0->lo[0] <= b0->hi[0]))
             return 0;
         root.lvl = 0;
     }
