@@ -50,7 +50,6 @@
 
 #include "param_impl.h"
 #include "rl_param_tree.h"
-#include "rl_linalg.h"
 #include "rl_status.h"
 
 #define IV_DEFAULT_BUDGET 200   /* thousands of boxes */
@@ -117,16 +116,13 @@ static void scaled_widths(const box *X, const rl_interval M[9], double s[3])
 
 enum { K_NONE, K_UNIQUE, K_CONTRACT, K_FAIL };
 
-/* Y ~ (mid M)^-1; false when mid M is singular.  Any Y gives a valid
- * Krawczyk step (only how much it contracts depends on Y), so the
- * adjugate over the determinant does, a tenth of an LU; the same
- * condition limit as rl_solve3 (1-norm, 1 / (64 eps)) says when to give
- * up. */
-static bool mid_inverse(const rl_interval M[9], double Y[9])
+/* Y ~ a^-1 by the adjugate over the determinant, a tenth of an LU;
+ * false when a is singular by rl_solve3's limit (1-norm condition above
+ * 1 / (64 eps)).  Its uses need no more than an approximate inverse: any
+ * Y gives a valid Krawczyk step (only its contraction depends on Y), and
+ * Newton's steps correct themselves. */
+static bool inverse3(const double a[9], double Y[9])
 {
-    double a[9];
-    for (int i = 0; i < 9; i++)
-        a[i] = rl_iv_mid(M[i]);
     double c0 = a[4] * a[8] - a[5] * a[7], c1 = a[5] * a[6] - a[3] * a[8], c2 = a[3] * a[7] - a[4] * a[6];
     double det = a[0] * c0 + a[1] * c1 + a[2] * c2;
     if (!(fabs(det) > 0) || !isfinite(det))
@@ -142,6 +138,15 @@ static bool mid_inverse(const rl_interval M[9], double Y[9])
     }
     double k = na * ny;
     return isfinite(k) && k <= 1.0 / (64 * 2.220446049250313e-16);
+}
+
+/* Y ~ (mid M)^-1; false when mid M is singular. */
+static bool mid_inverse(const rl_interval M[9], double Y[9])
+{
+    double a[9];
+    for (int i = 0; i < 9; i++)
+        a[i] = rl_iv_mid(M[i]);
+    return inverse3(a, Y);
 }
 
 /* Upper bound of max |a - m| over a = [lo, hi]: each difference is
@@ -269,9 +274,11 @@ static bool newton_in(const ctx *c, const box *X, double x[3], double *ps)
         if (ps)
             *ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z)));
         double F[3] = {p.x - c->q.x - c->V.x * x[0], p.y - c->q.y - c->V.y * x[0], p.z - c->q.z - c->V.z * x[0]};
-        double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, rhs[3] = {-F[0], -F[1], -F[2]}, dx[3];
-        if (rl_solve3(J, rhs, dx, NULL) != RL_OK)
+        double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, Y[9], dx[3];
+        if (!inverse3(J, Y))
             return false;
+        for (int k = 0; k < 3; k++)
+            dx[k] = -(Y[3 * k] * F[0] + Y[3 * k + 1] * F[1] + Y[3 * k + 2] * F[2]);
         double y[3] = {x[0] + dx[0], x[1] + dx[1], x[2] + dx[2]};
         for (int k = 0; k < 3; k++)
             if (!rl_iv_contains(X->x[k], y[k]))
