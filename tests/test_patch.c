@@ -331,6 +331,75 @@ static void test_shadow_rays(void **state)
     rl_scene_free(off);
 }
 
+/* Shadow rays from points of every surface: the spawning surface's own
+ * root lies a hair behind tmin, in the widened box of the leaf the ray
+ * starts in, and the leaf's repeated Krawczyk steps drop it without a
+ * polish; any hit with the tree agrees with the whole-box search and with
+ * the full solve. */
+static void test_shadow_rays_all(void **state)
+{
+    (void)state;
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        rl_scene *on = test_scene(cases[c].text), *off = test_scene(cases[c].text);
+        on->defaults.accel = 1;
+        off->defaults.accel = -1;
+        const rl_object *o = &on->objects[0];
+        const rl_param_geom *g = &o->param;
+        double size = size_of(o);
+        int n = 0, blocked = 0;
+        for (int k = 0; k < 150; k++) {
+            rl_ray r = ray_at(o, test_range(g->umin, g->umax), test_range(g->vmin, g->vmax), 0, size);
+            rl_trace_opts first = {{0}, 0, true};
+            rl_hit h;
+            if (!rl_scene_first_hit(on, r, &first, &h, NULL))
+                continue;
+            rl_vec3 d = rl_v3(test_range(-1, 1), test_range(-1, 1), test_range(-1, 1));
+            rl_vec3 light = rl_v3_add(h.p, rl_v3_scale(d, 3 * size / fmax(rl_v3_len(d), 1e-3)));
+            rl_ray sr = rl_hit_spawn(&h, rl_v3_sub(light, h.p));
+            rl_hit all[RL_MAX_HITS];
+            int m = rl_scene_all_hits(on, sr, NULL, all, RL_MAX_HITS, NULL);
+            if (any_unresolved(all, m))
+                continue;
+            bool want = m > 0 && all[0].t < 1, ya = rl_scene_any_hit(on, sr, NULL, 1, NULL);
+            bool yb = rl_scene_any_hit(off, sr, NULL, 1, NULL);
+            if (ya != want || yb != want)
+                fail_msg("%s shadow ray %d: any hit %d with the tree, %d without, full solve %d (seed %llu)",
+                         cases[c].name, k, ya, yb, want, (unsigned long long)seed);
+            n++, blocked += want;
+        }
+        printf("%s: %d shadow rays, %d blocked\n", cases[c].name, n, blocked);
+        assert_true(n > 30);
+        rl_scene_free(on);
+        rl_scene_free(off);
+    }
+}
+
+/* The leaves' p_u, p_v are what rl_expr_eval_iv gives over the widened
+ * patch, bit for bit: the build takes them from the evaluation that also
+ * says whether p is C1 there. */
+static void test_tree_partials(void **state)
+{
+    (void)state;
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        rl_scene *s = test_scene(cases[c].text);
+        const rl_object *o = &s->objects[0];
+        const rl_param_tree *t = rl_accel_param_tree(o);
+        assert_non_null(t);
+        for (int k = 0; k < 300; k++) {
+            int i = (int)(test_uniform() * t->n), j = (int)(test_uniform() * t->n);
+            const rl_param_tree_leaf *L = &t->leaf[i * t->n + j];
+            rl_interval x[2] = {L->u, L->v}, gr[2];
+            for (int d = 0; d < 3; d++) {
+                rl_expr_eval_iv(o->param.p[d], x, gr);
+                if (memcmp(&gr[0], &L->pu[d], sizeof gr[0]) || memcmp(&gr[1], &L->pv[d], sizeof gr[1]))
+                    fail_msg("%s: leaf (%d, %d) component %d: stored partials differ from a fresh evaluation", cases[c].name,
+                             i, j, d);
+            }
+        }
+        rl_scene_free(s);
+    }
+}
+
 /* The tree's contract: sampled points of each leaf lie in its box, in its
  * ancestors' boxes, and in its slab. */
 static void test_tree_encloses(void **state)
@@ -380,6 +449,7 @@ int main(void)
         cmocka_unit_test(test_sphere_poles),      cmocka_unit_test(test_torus_periodic),
         cmocka_unit_test(test_paraboloid_edges),  cmocka_unit_test(test_large_scale),
         cmocka_unit_test(test_tiny_scale),        cmocka_unit_test(test_shadow_rays),
+        cmocka_unit_test(test_shadow_rays_all), cmocka_unit_test(test_tree_partials),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

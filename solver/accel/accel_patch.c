@@ -10,7 +10,11 @@
  * past their two roundings, or span_in, outward rounded), and the
  * traversal, which drops a node only
  * when that span is empty, reaches the root's leaf with the root's t in
- * the leaf's span.  The leaves tile the domain (shared cuts, the ends
+ * the leaf's span (node_span: the slab ends by the ray's rounded 1 / V,
+ * three roundings inside an 8-ulp margin; an end that overflows or turns
+ * NaN constrains nothing).  The search starts from the root node's box,
+ * the hull of the leaves' boxes: an enclosure of p over the domain like
+ * the whole domain's, so the span it leaves holds every root.  The leaves tile the domain (shared cuts, the ends
  * exactly umin, umax, vmin, vmax), so every root of [t0, t1] x domain is
  * in the box [ta, tb] x patch of some leaf.  On that box the method runs
  * the same step as on any of its boxes, with the enclosures the tree
@@ -22,10 +26,18 @@
  * floor or when the budget runs out.  The other exclusions on a leaf are
  * enclosures too: its slab (where p is C1 over the widened patch, the mean
  * value theorem puts nrm . p of every point of the patch in s, so a root's
- * t is in the ray's span through the slab), and a second Krawczyk step on
- * K widened within the leaf's box, with the same F' (valid over any part
- * of that box) and F at its new centre: every solution of the box is in
- * K, so none in the second box means none in the first.  First-hit
+ * t is in the ray's span through the slab, and the leaf's box is tested
+ * against that narrower span by node_span as above), and up to four more
+ * Krawczyk steps, each on the last K widened within the leaf's widened
+ * box E, with the same F' (valid over any part of E) and F at the new
+ * centre: every solution of E is in each K, so none in a later box means
+ * none in E, and a K whose intersection with the leaf's box X (t >= t0)
+ * is empty leaves no solution in X (a shadow ray's own surface, behind
+ * t0, is dropped so).  Each step's K is certified by its own rounding
+ * bound (param_interval.c, krawczyk_at: the term (I - Y F')(X - c) as a
+ * magnitude, every sum grown past its rounding); Y, the approximate
+ * inverse, may be anything (the adjugate): it decides how much K
+ * contracts, never whether K holds the solutions.  First-hit
  * queries stop at the first certified solution at or after t0 that no
  * waiting node or box can start before (nodes are keyed by their span's
  * start, a lower bound of every t below them); a proven box wholly before

@@ -42,6 +42,12 @@
  * from the enclosures the tree stores (step_leaf; why it loses nothing:
  * solver/accel/accel_patch.c).  A box certified there is polished Newton
  * first (narrow_fast), the full narrowing only where that fails.
+ *
+ * Cost.  The Krawczyk operator's third term is one magnitude bound per
+ * row (krawczyk_at), Y and Newton's steps come from the adjugate
+ * (inverse3): rounding is paid once per bound, not per operation, and a
+ * leaf undecided by its first step gets up to four more on the stored F'
+ * before the bisection with fresh enclosures.
  */
 #include <math.h>
 #include <stddef.h>
