@@ -165,7 +165,9 @@ static inline double radius_of(rl_interval a, double m)
 #define U_ 1.1102230246251565e-16 /* 2^-53, the unit roundoff */
 
 /* K(X) = c - Y F(c) + (I - Y M)(X - c) for any c in X, Fc enclosing F(c):
- * see krawczyk().  The first two terms in interval arithmetic; the third
+ * see krawczyk().  c - Y mid F(c) in round to nearest, off by at most
+ * gamma_4 (|c| + sum_j |y_ij mid F_j|), and Y (F(c) - mid F(c)) within
+ * sum_j |y_ij| rad F_j; the third term
  * as [-b, b], b_i = sum_l mag(R_il) d_l, R = I - Y M, d = mag(X - c): for
  * every J in M and x in X, |((I - Y J)(x - c))_i| <= b_i.  With M = m +-
  * rad (m its middles), |R_il| <= |e_il| + sum_j |y_ij| rad_jl, e = I - Y m
@@ -173,26 +175,37 @@ static inline double radius_of(rl_interval a, double m)
  * |y_ij m_jl|) (a dot product of four terms, RN).  Every sum is of
  * nonnegative terms, so each computed one is within gamma_n (n < 20) of
  * its value: the factor 1 + 64 u and 1e-300 (underflow: 2^-1075 a
- * product) put it above.  Nine interval products instead of forty-five,
- * the same K to a few ulps of b; a bound that is not finite (inf, NaN)
- * gives no information, not an exclusion. */
+ * product) put it above; k = [a - E, a + E] rounded outward, E the sum
+ * of the three bounds.  No interval product instead of forty-five, the
+ * same K to a few ulps; a bound or centre that is not finite (an
+ * overflow, NaN) gives no information, not an exclusion. */
 static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], const double cx[3],
                        const rl_interval Fc[3], box *K)
 {
     bool inside = true;
-    double m[9], rad[9], d[3];
+    double m[9], rad[9], d[3], mf[3], rf[3];
     for (int n = 0; n < 9; n++) {
         m[n] = rl_iv_mid(M[n]);
         rad[n] = radius_of(M[n], m[n]);
     }
-    for (int l = 0; l < 3; l++)
+    for (int l = 0; l < 3; l++) {
+        if (rl_iv_is_empty(Fc[l]))
+            return K_FAIL;
         d[l] = radius_of(X->x[l], cx[l]);
+        mf[l] = rl_iv_mid(Fc[l]);
+        rf[l] = radius_of(Fc[l], mf[l]);
+    }
     const double grow = 1 + 64 * U_, tiny = 1e-300, gam = 8 * U_;
     for (int i = 0; i < 3; i++) {
-        rl_interval k = rl_iv_point(cx[i]);
         const double *y = &Y[3 * i];
-        for (int j = 0; j < 3; j++)
-            k = rl_iv_sub(k, rl_iv_mul_point(y[j], Fc[j]));
+        /* c - Y F(c): a = c - Y mid F(c) in RN, off by gamma_4 (|c| +
+         * sum |y mid F|), and Y (F(c) - mid F(c)) within sum |y| rad */
+        double a = cx[i], sa = fabs(cx[i]), ra = 0;
+        for (int j = 0; j < 3; j++) {
+            a -= y[j] * mf[j];
+            sa += fabs(y[j] * mf[j]);
+            ra += fabs(y[j]) * rf[j];
+        }
         double b = 0;
         for (int l = 0; l < 3; l++) {
             double e = i == l ? 1.0 : 0.0, sum = e, r = 0;
@@ -204,12 +217,10 @@ static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], 
             double mag_il = (fabs(e) + gam * sum + r) * grow + tiny;
             b += mag_il * d[l];
         }
-        b = b * grow + tiny;
-        if (!(b <= 1.7976931348623157e308))
-            b = INFINITY; /* NaN too: the whole line */
-        k = rl_iv_add(k, rl_iv(-b, b));
-        if (rl_iv_is_empty(k))
-            return K_FAIL;
+        b = (b * grow + gam * sa + ra) * grow + tiny;
+        rl_interval k = rl_iv(rl_iv_dn_(a - b), rl_iv_up_(a + b));
+        if (!(b <= 1.7976931348623157e308) || !isfinite(a))
+            k = rl_iv(-INFINITY, INFINITY); /* an overflow, NaN: the whole line */
         inside = inside && k.lo > X->x[i].lo && k.hi < X->x[i].hi;
         K->x[i] = rl_iv_intersect(k, X->x[i]);
         if (rl_iv_is_empty(K->x[i]))
