@@ -79,9 +79,11 @@ typedef struct ctx {
     bool fast;
 } ctx;
 
+/* q + V t; rl_iv_mul_point is rl_iv_mul(rl_iv_point(V), t) bound for
+ * bound, at half the products. */
 static rl_interval lin(double q, double V, rl_interval t)
 {
-    return rl_iv_add(rl_iv_point(q), rl_iv_mul(rl_iv_point(V), t));
+    return rl_iv_add(rl_iv_point(q), rl_iv_mul_point(V, t));
 }
 
 /* F over X; with M non-NULL also F'(X) row-major (rows: x y z). */
@@ -156,10 +158,13 @@ static bool mid_inverse(const rl_interval M[9], double Y[9])
 }
 
 /* Upper bound of max |a - m| over a = [lo, hi]: each difference is
- * within u of its value (RN), krawczyk_at's final factor covers that. */
+ * within u of its value (RN), krawczyk_at's final factor covers that; a
+ * NaN (an infinite end, m NaN) gives INFINITY, never a small radius.
+ * Comparisons, not fmax (a call, and fmax drops a NaN). */
 static inline double radius_of(rl_interval a, double m)
 {
-    return fmax(fmax(a.hi - m, m - a.lo), 0.0);
+    double r1 = a.hi - m, r2 = m - a.lo, r = r1 > r2 ? r1 : r2;
+    return r >= 0 ? r : r == r ? 0 : INFINITY;
 }
 
 #define U_ 1.1102230246251565e-16 /* 2^-53, the unit roundoff */
