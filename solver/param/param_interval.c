@@ -286,7 +286,11 @@ static void narrow_krawczyk(const ctx *c, box *X, double eps)
 
 /* Point Newton from x, kept inside X (the unique solution is there, and
  * Newton converges to it from close enough): false when a step leaves X
- * or the Jacobian is singular. */
+ * or the Jacobian is singular.  It stops at a step below 4 ulps; with ps
+ * (narrow_fast, which also gets max |p| of the last point there) already
+ * after a step below 1e-9 (|x| + X's width): the error left is about the
+ * square of that step, far inside the 8-ulp proof box, and a point not
+ * good enough only fails the proof (then the full narrowing runs). */
 static bool newton_in(const ctx *c, const box *X, double x[3], double *ps)
 {
     for (int it = 0; it < 12; it++) {
@@ -305,12 +309,13 @@ static bool newton_in(const ctx *c, const box *X, double x[3], double *ps)
         for (int k = 0; k < 3; k++)
             if (!rl_iv_contains(X->x[k], y[k]))
                 return false;
-        bool small = true;
+        bool small = true, quadratic = ps != NULL;
         for (int k = 0; k < 3; k++) {
             small = small && fabs(dx[k]) <= 4 * 2.220446049250313e-16 * (fabs(y[k]) + 1e-300);
+            quadratic = quadratic && fabs(dx[k]) <= 1e-9 * (fabs(y[k]) + rl_iv_width(X->x[k]));
             x[k] = y[k];
         }
-        if (small)
+        if (small || quadratic)
             break;
     }
     return true;
