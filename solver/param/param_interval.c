@@ -42,14 +42,20 @@
  * from the enclosures the tree stores (step_leaf; why it loses nothing:
  * solver/accel/accel_patch.c).  A box certified there is polished Newton
  * first (narrow_fast), the full narrowing only where that fails.
+ *
+ * Cost.  The Krawczyk operator's third term is one magnitude bound per
+ * row (krawczyk_at), Y and Newton's steps come from the adjugate
+ * (inverse3): rounding is paid once per bound, not per operation, and a
+ * leaf undecided by its first step gets up to four more on the stored F'
+ * before the bisection with fresh enclosures.
  */
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "param_impl.h"
 #include "rl_param_tree.h"
-#include "rl_linalg.h"
 #include "rl_status.h"
 
 #define IV_DEFAULT_BUDGET 200   /* thousands of boxes */
@@ -67,11 +73,17 @@ typedef struct ctx {
     const rl_param_fn *fn;
     rl_vec3 q, V;
     rl_param_stats *st;
+    /* node_span's per-ray constants: q, 1 / V, and whether every |V_i|
+     * is at least 1e-20 (else every node takes span_in) */
+    double qa[3], inv[3];
+    bool fast;
 } ctx;
 
+/* q + V t; rl_iv_mul_point is rl_iv_mul(rl_iv_point(V), t) bound for
+ * bound, at half the products. */
 static rl_interval lin(double q, double V, rl_interval t)
 {
-    return rl_iv_add(rl_iv_point(q), rl_iv_mul(rl_iv_point(V), t));
+    return rl_iv_add(rl_iv_point(q), rl_iv_mul_point(V, t));
 }
 
 /* F over X; with M non-NULL also F'(X) row-major (rows: x y z). */
@@ -112,40 +124,108 @@ static void scaled_widths(const box *X, const rl_interval M[9], double s[3])
 
 enum { K_NONE, K_UNIQUE, K_CONTRACT, K_FAIL };
 
+/* Y ~ a^-1 by the adjugate over the determinant, a tenth of an LU;
+ * false when a is singular by rl_solve3's limit (1-norm condition above
+ * 1 / (64 eps)).  Its uses need no more than an approximate inverse: any
+ * Y gives a valid Krawczyk step (only its contraction depends on Y), and
+ * Newton's steps correct themselves. */
+static bool inverse3(const double a[9], double Y[9])
+{
+    double c0 = a[4] * a[8] - a[5] * a[7], c1 = a[5] * a[6] - a[3] * a[8], c2 = a[3] * a[7] - a[4] * a[6];
+    double det = a[0] * c0 + a[1] * c1 + a[2] * c2;
+    if (!(fabs(det) > 0) || !isfinite(det))
+        return false;
+    double r = 1 / det;
+    Y[0] = c0 * r, Y[1] = (a[2] * a[7] - a[1] * a[8]) * r, Y[2] = (a[1] * a[5] - a[2] * a[4]) * r;
+    Y[3] = c1 * r, Y[4] = (a[0] * a[8] - a[2] * a[6]) * r, Y[5] = (a[2] * a[3] - a[0] * a[5]) * r;
+    Y[6] = c2 * r, Y[7] = (a[1] * a[6] - a[0] * a[7]) * r, Y[8] = (a[0] * a[4] - a[1] * a[3]) * r;
+    double na = 0, ny = 0;
+    for (int j = 0; j < 3; j++) {
+        na = fmax(na, fabs(a[j]) + fabs(a[3 + j]) + fabs(a[6 + j]));
+        ny = fmax(ny, fabs(Y[j]) + fabs(Y[3 + j]) + fabs(Y[6 + j]));
+    }
+    double k = na * ny;
+    return isfinite(k) && k <= 1.0 / (64 * 2.220446049250313e-16);
+}
+
 /* Y ~ (mid M)^-1; false when mid M is singular. */
 static bool mid_inverse(const rl_interval M[9], double Y[9])
 {
-    double mid[9];
+    double a[9];
     for (int i = 0; i < 9; i++)
-        mid[i] = rl_iv_mid(M[i]);
-    for (int j = 0; j < 3; j++) {
-        double e[3] = {j == 0, j == 1, j == 2}, col[3];
-        if (rl_solve3(mid, e, col, NULL) != RL_OK)
-            return false;
-        for (int i = 0; i < 3; i++)
-            Y[3 * i + j] = col[i];
-    }
-    return true;
+        a[i] = rl_iv_mid(M[i]);
+    return inverse3(a, Y);
 }
 
+/* Upper bound of max |a - m| over a = [lo, hi]: each difference is
+ * within u of its value (RN), krawczyk_at's final factor covers that; a
+ * NaN (an infinite end, m NaN) gives INFINITY, never a small radius.
+ * Comparisons, not fmax (a call, and fmax drops a NaN). */
+static inline double radius_of(rl_interval a, double m)
+{
+    double r1 = a.hi - m, r2 = m - a.lo, r = r1 > r2 ? r1 : r2;
+    return r >= 0 ? r : r == r ? 0 : INFINITY;
+}
+
+#define U_ 1.1102230246251565e-16 /* 2^-53, the unit roundoff */
+
 /* K(X) = c - Y F(c) + (I - Y M)(X - c) for any c in X, Fc enclosing F(c):
- * see krawczyk(). */
+ * see krawczyk().  c - Y mid F(c) in round to nearest, off by at most
+ * gamma_4 (|c| + sum_j |y_ij mid F_j|), and Y (F(c) - mid F(c)) within
+ * sum_j |y_ij| rad F_j; the third term
+ * as [-b, b], b_i = sum_l mag(R_il) d_l, R = I - Y M, d = mag(X - c): for
+ * every J in M and x in X, |((I - Y J)(x - c))_i| <= b_i.  With M = m +-
+ * rad (m its middles), |R_il| <= |e_il| + sum_j |y_ij| rad_jl, e = I - Y m
+ * computed in floating point, off by at most gamma_4 (delta_il + sum_j
+ * |y_ij m_jl|) (a dot product of four terms, RN).  Every sum is of
+ * nonnegative terms, so each computed one is within gamma_n (n < 20) of
+ * its value: the factor 1 + 64 u and 1e-300 (underflow: 2^-1075 a
+ * product) put it above; k = [a - E, a + E] rounded outward, E the sum
+ * of the three bounds.  No interval product instead of forty-five, the
+ * same K to a few ulps; a bound or centre that is not finite (an
+ * overflow, NaN) gives no information, not an exclusion. */
 static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], const double cx[3],
                        const rl_interval Fc[3], box *K)
 {
     bool inside = true;
-    for (int i = 0; i < 3; i++) {
-        rl_interval k = rl_iv_point(cx[i]);
-        for (int j = 0; j < 3; j++)
-            k = rl_iv_sub(k, rl_iv_mul(rl_iv_point(Y[3 * i + j]), Fc[j]));
-        for (int l = 0; l < 3; l++) {
-            rl_interval r = rl_iv_point(i == l ? 1.0 : 0.0);
-            for (int j = 0; j < 3; j++)
-                r = rl_iv_sub(r, rl_iv_mul(rl_iv_point(Y[3 * i + j]), M[3 * j + l]));
-            k = rl_iv_add(k, rl_iv_mul(r, rl_iv_sub(X->x[l], rl_iv_point(cx[l]))));
-        }
-        if (rl_iv_is_empty(k))
+    double m[9], rad[9], d[3], mf[3], rf[3];
+    for (int n = 0; n < 9; n++) {
+        m[n] = rl_iv_mid(M[n]);
+        rad[n] = radius_of(M[n], m[n]);
+    }
+    for (int l = 0; l < 3; l++) {
+        if (rl_iv_is_empty(Fc[l]))
             return K_FAIL;
+        d[l] = radius_of(X->x[l], cx[l]);
+        mf[l] = rl_iv_mid(Fc[l]);
+        rf[l] = radius_of(Fc[l], mf[l]);
+    }
+    const double grow = 1 + 64 * U_, tiny = 1e-300, gam = 8 * U_;
+    for (int i = 0; i < 3; i++) {
+        const double *y = &Y[3 * i];
+        /* c - Y F(c): a = c - Y mid F(c) in RN, off by gamma_4 (|c| +
+         * sum |y mid F|), and Y (F(c) - mid F(c)) within sum |y| rad */
+        double a = cx[i], sa = fabs(cx[i]), ra = 0;
+        for (int j = 0; j < 3; j++) {
+            a -= y[j] * mf[j];
+            sa += fabs(y[j] * mf[j]);
+            ra += fabs(y[j]) * rf[j];
+        }
+        double b = 0;
+        for (int l = 0; l < 3; l++) {
+            double e = i == l ? 1.0 : 0.0, sum = e, r = 0;
+            for (int j = 0; j < 3; j++) {
+                e -= y[j] * m[3 * j + l];
+                sum += fabs(y[j] * m[3 * j + l]);
+                r += fabs(y[j]) * rad[3 * j + l];
+            }
+            double mag_il = (fabs(e) + gam * sum + r) * grow + tiny;
+            b += mag_il * d[l];
+        }
+        b = (b * grow + gam * sa + ra) * grow + tiny;
+        rl_interval k = rl_iv(rl_iv_dn_(a - b), rl_iv_up_(a + b));
+        if (!(b <= 1.7976931348623157e308) || !isfinite(a))
+            k = rl_iv(-INFINITY, INFINITY); /* an overflow, NaN: the whole line */
         inside = inside && k.lo > X->x[i].lo && k.hi < X->x[i].hi;
         K->x[i] = rl_iv_intersect(k, X->x[i]);
         if (rl_iv_is_empty(K->x[i]))
@@ -206,27 +286,36 @@ static void narrow_krawczyk(const ctx *c, box *X, double eps)
 
 /* Point Newton from x, kept inside X (the unique solution is there, and
  * Newton converges to it from close enough): false when a step leaves X
- * or the Jacobian is singular. */
-static bool newton_in(const ctx *c, const box *X, double x[3])
+ * or the Jacobian is singular.  It stops at a step below 4 ulps; with ps
+ * (narrow_fast, which also gets max |p| of the last point there) already
+ * after a step below 1e-9 (|x| + X's width): the error left is about the
+ * square of that step, far inside the 8-ulp proof box, and a point not
+ * good enough only fails the proof (then the full narrowing runs). */
+static bool newton_in(const ctx *c, const box *X, double x[3], double *ps)
 {
     for (int it = 0; it < 12; it++) {
         rl_vec3 p, pu, pv;
         c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
         c->st->evals++;
+        if (ps)
+            *ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z)));
         double F[3] = {p.x - c->q.x - c->V.x * x[0], p.y - c->q.y - c->V.y * x[0], p.z - c->q.z - c->V.z * x[0]};
-        double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, rhs[3] = {-F[0], -F[1], -F[2]}, dx[3];
-        if (rl_solve3(J, rhs, dx, NULL) != RL_OK)
+        double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, Y[9], dx[3];
+        if (!inverse3(J, Y))
             return false;
+        for (int k = 0; k < 3; k++)
+            dx[k] = -(Y[3 * k] * F[0] + Y[3 * k + 1] * F[1] + Y[3 * k + 2] * F[2]);
         double y[3] = {x[0] + dx[0], x[1] + dx[1], x[2] + dx[2]};
         for (int k = 0; k < 3; k++)
             if (!rl_iv_contains(X->x[k], y[k]))
                 return false;
-        bool small = true;
+        bool small = true, quadratic = ps != NULL;
         for (int k = 0; k < 3; k++) {
             small = small && fabs(dx[k]) <= 4 * 2.220446049250313e-16 * (fabs(y[k]) + 1e-300);
+            quadratic = quadratic && fabs(dx[k]) <= 1e-9 * (fabs(y[k]) + rl_iv_width(X->x[k]));
             x[k] = y[k];
         }
-        if (small)
+        if (small || quadratic)
             break;
     }
     return true;
@@ -269,14 +358,15 @@ static void narrow(const ctx *c, box *X, double eps)
 {
     narrow_krawczyk(c, X, eps);
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
-    if (newton_in(c, X, x))
+    if (newton_in(c, X, x, NULL))
         prove_near(c, X, x, 8 * 2.220446049250313e-16, NULL, NULL);
 }
 
 /* The same, Newton first: from a patch-sized box Newton mostly converges
  * at once, and then the Krawczyk steps (an interval evaluation each) buy
  * nothing.  The proof box is scaled to where F's rounding puts the
- * solution: in t, eps (|p| + |q|) / |V| (not |t|: a shadow ray's own
+ * solution: in t, eps (|p| + |q|) / |V| (|p| at Newton's last point,
+ * a step of a few ulps from x: a scale, not a bound) (not |t|: a shadow ray's own
  * surface is at t ~ 0, and a box relative to t, or to a patch-sized X,
  * came out 1e4 times wider than the old narrowing's and put that root on
  * the wrong side of tmin); in u, v the domain's size.  A proof no tighter
@@ -285,11 +375,9 @@ static void narrow(const ctx *c, box *X, double eps)
 static void narrow_fast(const ctx *c, box *X, double eps, const rl_interval M[9])
 {
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
-    if (newton_in(c, X, x)) {
-        rl_vec3 p, pu, pv;
-        c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
-        c->st->evals++;
-        double ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z))), qs = fmax(fabs(c->q.x), fmax(fabs(c->q.y), fabs(c->q.z)));
+    double ps = 0;
+    if (newton_in(c, X, x, &ps)) {
+        double qs = fmax(fabs(c->q.x), fmax(fabs(c->q.y), fabs(c->q.z)));
         double vs = fmax(fabs(c->V.x), fmax(fabs(c->V.y), fabs(c->V.z)));
         double scale[3] = {(ps + qs) / vs, c->fn->umax - c->fn->umin, c->fn->vmax - c->fn->vmin};
         /* First with the F' that proved X (valid over any part of it): B
@@ -315,9 +403,12 @@ static int emit(const ctx *c, const box *X, int flags, double t0, double t1, dou
     if (x[0] < t0 - eps || x[0] > t1 + eps || !rl_param_inside(c->fn, x[1], x[2], eps))
         return n;
     rl_param_wrap(c->fn, &x[1], &x[2]);
+    rl_vec3 pu, pv;
+    double J = rl_param_residual(c->fn, c->q, c->V, x, F, &pu, &pv, c->st);
     rl_param_sol s = {
         .t = x[0], .u = x[1], .v = x[2],
-        .J = rl_param_residual(c->fn, c->q, c->V, x, F, NULL, NULL, c->st),
+        .J = J,
+        .has_partials = true, .pu = pu, .pv = pv,
         .err = 0.5 * rl_iv_width(X->x[0]) + 2.220446049250313e-16 * fabs(x[0]),
         .flags = flags,
         .start = -1,
@@ -344,6 +435,7 @@ static int emit_unresolved(const ctx *c, const box *X, double t0, double t1, dou
         if (J < sols[i].J && rl_param_inside(c->fn, x[1], x[2], eps)) {
             rl_param_wrap(c->fn, &x[1], &x[2]);
             sols[i].u = x[1], sols[i].v = x[2], sols[i].J = J;
+            sols[i].has_partials = false;
         }
         a = fmin(a, lo), b = fmax(b, hi);
         sols[i].t = 0.5 * (a + b);
@@ -392,21 +484,28 @@ static bool span_in(const ctx *c, const rl_interval P[3], rl_interval *T)
     return !rl_iv_is_empty(*T);
 }
 
-/* A binary min-heap of boxes by their lowest t. */
+/* A binary min-heap of boxes by their lowest t, in the caller's `first`
+ * (not cleared: cap boxes) until it outgrows it (most rays: a tree search
+ * keeps a few dozen boxes waiting, and a malloc and free a ray were 1% of
+ * a render). */
+#define HEAP_FIRST 64
+
 typedef struct heap {
-    box *b;
+    box *b, *first;
     size_t n, cap;
 } heap;
 
 static bool heap_push(heap *h, box x)
 {
     if (h->n == h->cap) {
-        size_t cap = h->cap ? 2 * h->cap : 256;
+        size_t cap = 2 * h->cap;
         if (cap > IV_HEAP_MAX)
             return false;
-        box *nb = realloc(h->b, cap * sizeof *nb);
+        box *nb = h->b == h->first ? malloc(cap * sizeof *nb) : realloc(h->b, cap * sizeof *nb);
         if (!nb)
             return false;
+        if (h->b == h->first)
+            memcpy(nb, h->first, h->n * sizeof *nb);
         h->b = nb;
         h->cap = cap;
     }
@@ -448,7 +547,8 @@ static bool heap_pop(heap *h, box *out)
 
 static void heap_free(heap *h)
 {
-    free(h->b);
+    if (h->b != h->first)
+        free(h->b);
 }
 
 /* One search: the ray, its options, the heap and the answer so far. */
@@ -557,32 +657,59 @@ static void step_box(search *s, box X)
     decide(s, X, M, r, &K);
 }
 
-/* Krawczyk once more, on K widened (within E): a leaf is far wider than
- * the K its solution gives, and a solution near its edge is not proven by
- * the first step, which only narrows E to K.  M (F' over E) holds over any
- * part of E, so only F at the new centre is evaluated, a point.  UNIQUE or
- * NONE decide E as a whole (a solution of E is in K); otherwise K is left
- * as the first step gave it, for decide() to cut. */
-static int again(search *s, const box *E, const rl_interval M[9], const double Y[9], box *K)
+/* Krawczyk again, on K widened (within E), up to AGAIN_MAX times while
+ * it gains: a leaf is far wider than the K its solution gives, and a
+ * solution near its edge is not proven by the first step, which only
+ * narrows E to K.  M (F' over E) holds over any part of E, so only F at
+ * each new centre is evaluated, a point.  Every solution of E is in each
+ * K (K(E2) holds every solution of E2, which holds K), so UNIQUE or NONE
+ * decide E as a whole, and the K that is left is the intersection of all
+ * of them, for decide() to cut X (the leaf's box, t >= t0) with.  The
+ * iteration is what drops a shadow ray's own surface, a hair behind its
+ * origin: the first K reaches past t0, the next ones end before it, and
+ * X n K is empty (no bisection with fresh enclosures). */
+#define AGAIN_MAX 4
+
+static int again(search *s, const box *X, const box *E, const rl_interval M[9], const double Y[9], box *K)
 {
-    box E2 = inflate(K), K2;
-    double cx[3];
-    rl_interval P[3], Fc[3];
-    for (int k = 0; k < 3; k++) {
-        E2.x[k] = rl_iv_intersect(E2.x[k], E->x[k]);
-        cx[k] = rl_iv_mid(E2.x[k]);
-    }
-    s->c.fn->eval_iv(s->c.fn->ctx, rl_iv_point(cx[1]), rl_iv_point(cx[2]), P, NULL, NULL);
-    s->c.st->iv_evals++;
     const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
-    for (int i = 0; i < 3; i++)
-        Fc[i] = rl_iv_sub(P[i], lin(q[i], V[i], rl_iv_point(cx[0])));
-    K2.lvl = -1;
-    int r = krawczyk_at(&E2, M, Y, cx, Fc, &K2);
-    if (r == K_UNIQUE)
-        *K = K2;
-    return r == K_UNIQUE || r == K_NONE ? r : K_CONTRACT;
+    for (int n = 0; n < AGAIN_MAX; n++) {
+        box E2 = inflate(K), K2;
+        double cx[3], w = 0, w2 = 0;
+        rl_interval P[3], Fc[3];
+        for (int k = 0; k < 3; k++) {
+            E2.x[k] = rl_iv_intersect(E2.x[k], E->x[k]);
+            cx[k] = rl_iv_mid(E2.x[k]);
+        }
+        s->c.fn->eval_iv(s->c.fn->ctx, rl_iv_point(cx[1]), rl_iv_point(cx[2]), P, NULL, NULL);
+        s->c.st->iv_evals++;
+        for (int i = 0; i < 3; i++)
+            Fc[i] = rl_iv_sub(P[i], lin(q[i], V[i], rl_iv_point(cx[0])));
+        K2.lvl = -1;
+        int r = krawczyk_at(&E2, M, Y, cx, Fc, &K2);
+        if (r == K_UNIQUE)
+            *K = K2;
+        if (r == K_UNIQUE || r == K_NONE)
+            return r;
+        if (r == K_FAIL)
+            break;
+        bool gone = false;
+        for (int k = 0; k < 3; k++) {
+            double sk = fmax(mag(M[k]), fmax(mag(M[3 + k]), mag(M[6 + k])));
+            w = fmax(w, rl_iv_width(K->x[k]) * sk);
+            K->x[k] = rl_iv_intersect(K->x[k], K2.x[k]);
+            w2 = fmax(w2, rl_iv_width(K->x[k]) * sk);
+            gone = gone || rl_iv_is_empty(K->x[k]) || rl_iv_is_empty(rl_iv_intersect(K->x[k], X->x[k]));
+        }
+        if (gone)
+            return K_NONE; /* no solution of E in X */
+        if (!(w2 <= 0.5 * w))
+            break;
+    }
+    return K_CONTRACT;
 }
+
+static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T);
 
 /* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
  * the enclosures the tree holds for every ray (rl_param_tree.h) in place of
@@ -593,7 +720,7 @@ static void step_leaf(search *s, const box *X)
     const rl_param_tree_box *b = &tr->box[rl_param_tree_node(X->lvl, X->i, X->j)];
     const rl_param_tree_leaf *L = &tr->leaf[X->i * tr->n + X->j];
     const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
-    rl_interval F[3], M[9], Fc[3];
+    rl_interval M[9], Fc[3];
     box E = *X, K;
     if (L->has_slab) {
         /* nrm . (q + V t) must be in s where the ray meets the patch */
@@ -609,9 +736,9 @@ static void step_leaf(search *s, const box *X)
         if (rl_iv_is_empty(E.x[0]))
             return;
     }
-    for (int i = 0; i < 3; i++)
-        F[i] = rl_iv_sub(rl_iv(b->lo[i], b->hi[i]), lin(q[i], V[i], E.x[0]));
-    if (excludes_zero(F))
+    /* the leaf's box against the span the slab left (without a slab the
+     * span is the box's own, from the push) */
+    if (L->has_slab && !node_span(&s->c, b, &E.x[0]))
         return;
     box Xt = *X;
     Xt.x[0] = E.x[0];
@@ -628,32 +755,34 @@ static void step_leaf(search *s, const box *X)
     K.lvl = -1;
     int r = mid_inverse(M, Y) ? krawczyk_at(&E, M, Y, cx, Fc, &K) : K_FAIL;
     if (r == K_CONTRACT)
-        r = again(s, &E, M, Y, &K);
+        r = again(s, &Xt, &E, M, Y, &K);
     decide(s, Xt, M, r, &K);
 }
 
 /* span_in for a node's box, the hot loop of the traversal: the slab ends
- * in round to nearest, then widened by 8 ulps and 1e-300, as accel.c's
- * slab_span: two roundings (the difference, the quotient) move an end by
- * at most 2.3e-16 of its size, and below |v| = 1e-20 or at a bound that
- * is not finite (where an underflow or overflow could pass the margin)
- * the rounded interval arithmetic of span_in is used instead. */
-static bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
+ * in round to nearest, (b - q) times the rounded 1 / V, then widened by 8
+ * ulps and 1e-300, as accel.c's slab_span: three roundings (the
+ * difference, the reciprocal, the product) move an end by at most 3.4e-16
+ * of its size, and an underflow by less than 1e-300.  An end that
+ * overflowed to an infinity stays one (-inf below, +inf above: no
+ * constraint) or becomes NaN (inf - inf), which the comparisons never
+ * take: an axis that cannot be bounded constrains nothing, it never
+ * excludes.  Below |v| = 1e-20 in any axis (c->fast false) the rounded
+ * interval arithmetic of span_in is used instead. */
+static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
 {
-    const double q[3] = {c->q.x, c->q.y, c->q.z}, V[3] = {c->V.x, c->V.y, c->V.z};
+    if (!c->fast) {
+        rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
+        return span_in(c, P, T);
+    }
     double ta = T->lo, tb = T->hi;
     for (int i = 0; i < 3; i++) {
-        double a = (b->lo[i] - q[i]) / V[i], e = (b->hi[i] - q[i]) / V[i];
-        if (!(fabs(V[i]) >= 1e-20) || !isfinite(a) || !isfinite(e)) {
-            rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
-            return span_in(c, P, T);
-        }
-        if (a > e) {
-            double w = a;
-            a = e, e = w;
-        }
-        ta = fmax(ta, a - (8 * 2.220446049250313e-16 * fabs(a) + 1e-300));
-        tb = fmin(tb, e + (8 * 2.220446049250313e-16 * fabs(e) + 1e-300));
+        double a = (b->lo[i] - c->qa[i]) * c->inv[i], e = (b->hi[i] - c->qa[i]) * c->inv[i];
+        double lo = c->inv[i] > 0 ? a : e, hi = c->inv[i] > 0 ? e : a;
+        lo -= 8 * 2.220446049250313e-16 * fabs(lo) + 1e-300;
+        hi += 8 * 2.220446049250313e-16 * fabs(hi) + 1e-300;
+        ta = lo > ta ? lo : ta;
+        tb = hi < tb ? hi : tb;
     }
     *T = rl_iv(ta, tb);
     return ta <= tb;
@@ -697,6 +826,13 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     search s = {.c = {fn, q, V, stats ? stats : &local}, .t0 = t0, .t1 = t1, .stop_t = INFINITY,
                 .sols = sols, .max = max};
     s.o = rl_param_opts_resolve(opts, IV_DEFAULT_BUDGET);
+    const double qa[3] = {q.x, q.y, q.z}, va[3] = {V.x, V.y, V.z};
+    s.c.fast = true;
+    for (int i = 0; i < 3; i++) {
+        s.c.qa[i] = qa[i];
+        s.c.inv[i] = 1 / va[i];
+        s.c.fast = s.c.fast && fabs(va[i]) >= 1e-20 && isfinite(va[i]);
+    }
     if (!(s.o.eps > 0) || !(t0 <= t1) || isnan(t0) || isnan(t1) || !fn->eval_iv)
         return -RL_EINVAL;
     s.tree = tree_of(fn, &s.o);
@@ -715,8 +851,16 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
         for (int i = 0; i < 3; i++)
             size = fmax(size, rl_iv_width(P[i]));
     }
+    /* with a tree its root's box closes the span: the hull of the
+     * leaves' boxes, another enclosure of p over the domain (and seldom
+     * wider than the whole's), so the whole's span would be a second
+     * test of the same thing */
     rl_interval T = rl_iv(t0, t1);
-    if (!span_in(&s.c, P, &T))
+    const rl_param_tree_box *b0 = s.tree ? &s.tree->box[0] : NULL;
+    rl_interval B0[3];
+    for (int i = 0; b0 && i < 3; i++)
+        B0[i] = rl_iv(b0->lo[i], b0->hi[i]);
+    if (!span_in(&s.c, b0 ? B0 : P, &T))
         return 0;
     if (!isfinite(T.lo) || !isfinite(T.hi))
         return -RL_EINVAL;
@@ -725,12 +869,12 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     s.gap = 16 * s.floor_ / fmax(rl_v3_len(V), 1e-300);
     box root = {{T, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}, -1, 0, 0};
     if (s.tree) {
-        const rl_param_tree_box *b = &s.tree->box[0];
-        rl_interval B[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
-        if (!(b->lo[0] <= b->hi[0]) || !span_in(&s.c, B, &root.x[0]))
+        if (!(b0->lo[0] <= b0->hi[0]))
             return 0;
         root.lvl = 0;
     }
+    box first[HEAP_FIRST];
+    s.h = (heap){first, first, 0, HEAP_FIRST};
     if (!heap_push(&s.h, root))
         return -RL_ENOMEM;
     box X;
