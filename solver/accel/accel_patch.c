@@ -66,17 +66,7 @@ typedef struct patch_accel {
 static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3],
                       rl_interval pv[3])
 {
-    const rl_object *o = ctx;
-    rl_interval x[2] = {u, v}, g[2];
-    for (int i = 0; i < 3; i++) {
-        rl_interval val = rl_expr_eval_iv(o->param.p[i], x, (pu || pv) ? g : NULL);
-        if (p)
-            p[i] = val;
-        if (pu)
-            pu[i] = g[0];
-        if (pv)
-            pv[i] = g[1];
-    }
+    rl_expr_eval_iv_uv(((const rl_object *)ctx)->param.p, u, v, p, pu, pv);
 }
 
 /* p_u, p_v over u x v, as p_eval_iv gives them (the same evaluation:

@@ -115,6 +115,21 @@ rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interv
     return rl_expr_eval_iv_flags(e, vars, grad, NULL);
 }
 
+void rl_expr_eval_iv_uv(rl_expr *const p[3], rl_interval u, rl_interval v, rl_interval val[3], rl_interval du[3],
+                        rl_interval dv[3])
+{
+    rl_interval x[2] = {u, v}, g[2];
+    for (int i = 0; i < 3; i++) {
+        rl_interval r = rl_expr_eval_iv(p[i], x, (du || dv) ? g : NULL);
+        if (val)
+            val[i] = r;
+        if (du)
+            du[i] = g[0];
+        if (dv)
+            dv[i] = g[1];
+    }
+}
+
 /* The value alone: a third of Example 1.7's render is these evaluations
  * (the point enclosures that prove a root).  The operators it meets most
  * are called here directly, not through rl_expr_apply_iv's switch behind a

@@ -28,6 +28,11 @@
  *   rl_expr_eval_iv(e, vars, grad)       interval value over the box `vars`;
  *                                        grad (may be NULL) gets interval
  *                                        enclosures of each partial
+ *   rl_expr_eval_iv_uv(p, u, v, val, du, dv)   the three components p[i]
+ *                                        of a surface p(u, v) over the box
+ *                                        u x v: val[i] and, when du or dv
+ *                                        is not NULL, the partials' (each
+ *                                        output may be NULL)
  *   rl_expr_eval_iv_flags(e, vars, grad, &flags)   the same, and *flags
  *                                        gets the RL_IV_* bits below: where
  *                                        any is set the enclosure is still
@@ -101,6 +106,8 @@ bool rl_expr_is_const(const rl_expr *e, double *value);
 double rl_expr_eval(const rl_expr *e, const double *vars);
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
+void rl_expr_eval_iv_uv(rl_expr *const p[3], rl_interval u, rl_interval v, rl_interval val[3], rl_interval du[3],
+                        rl_interval dv[3]);
 rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags);
 double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err);
 double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad);
