@@ -142,27 +142,8 @@ bool slab_span(const ray_ctx *c, const double *lo, const double *hi, const int *
     double ta = c->t0, tb = c->t1;
     for (int d = 0; d < dims; d++) {
         int k = axes[d];
-        double q = c->q[k], v = c->v[k];
-        if (v == 0) {
-            if (q < lo[k] || q > hi[k])
-                return false;
-            continue;
-        }
-        double e0 = (lo[k] - q) / v, e1 = (hi[k] - q) / v;
-        if (e0 > e1) {
-            double s = e0;
-            e0 = e1;
-            e1 = s;
-        }
-        /* Two roundings (the difference and the quotient) move each end by
-         * at most 2 ulps of its magnitude; 8 ulps plus an absolute floor keep
-         * the true span inside. */
-        e0 -= 8 * DBL_EPSILON * fabs(e0) + 1e-300;
-        e1 += 8 * DBL_EPSILON * fabs(e1) + 1e-300;
-        if (e0 > ta)
-            ta = e0;
-        if (e1 < tb)
-            tb = e1;
+        if (!slab_axis(c->q[k], c->v[k], lo[k], hi[k], &ta, &tb))
+            return false;
     }
     *a = ta;
     *b = tb;

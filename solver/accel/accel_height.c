@@ -372,22 +372,7 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
  * a third of a walk's setup). */
 static bool y_slab(const ray_ctx *c, double lo, double hi, double *ta, double *tb)
 {
-    double q = c->q[1], v = c->v[1];
-    if (v == 0)
-        return !(q < lo || q > hi) && *ta <= *tb;
-    double e0 = (lo - q) / v, e1 = (hi - q) / v;
-    if (e0 > e1) {
-        double s = e0;
-        e0 = e1;
-        e1 = s;
-    }
-    e0 -= 8 * DBL_EPSILON * fabs(e0) + 1e-300;
-    e1 += 8 * DBL_EPSILON * fabs(e1) + 1e-300;
-    if (e0 > *ta)
-        *ta = e0;
-    if (e1 < *tb)
-        *tb = e1;
-    return *ta <= *tb;
+    return slab_axis(c->q[1], c->v[1], lo, hi, ta, tb) && *ta <= *tb;
 }
 
 void accel_height_spans(const void *a, const ray_ctx *c, double a0, double b0, span_list *l)

@@ -36,6 +36,10 @@
 #ifndef ACCEL_IMPL_H
 #define ACCEL_IMPL_H
 
+#include <float.h>
+#include <math.h>
+#include <stdbool.h>
+
 #include "rl_accel.h"
 #include "rl_interval.h"
 
@@ -77,6 +81,30 @@ typedef struct ray_ctx {
     double q[3], v[3];
     double t0, t1;
 } ray_ctx;
+
+/* One axis of slab_span: [*ta, *tb] cut to the t where q + v t lies in
+ * [lo, hi], widened past the rounding of the two operations per end (2
+ * ulps each way: 8 ulps plus an absolute floor keep the true span inside);
+ * false when v = 0 and q is outside.  Inline: the height walk calls it
+ * per ray. */
+static inline bool slab_axis(double q, double v, double lo, double hi, double *ta, double *tb)
+{
+    if (v == 0)
+        return !(q < lo || q > hi);
+    double e0 = (lo - q) / v, e1 = (hi - q) / v;
+    if (e0 > e1) {
+        double s = e0;
+        e0 = e1;
+        e1 = s;
+    }
+    e0 -= 8 * DBL_EPSILON * fabs(e0) + 1e-300;
+    e1 += 8 * DBL_EPSILON * fabs(e1) + 1e-300;
+    if (e0 > *ta)
+        *ta = e0;
+    if (e1 < *tb)
+        *tb = e1;
+    return true;
+}
 
 void span_add(span_list *l, double a, double b);
 void span_add_flags(span_list *l, double a, double b, int flags, double slope);
