@@ -231,12 +231,14 @@ static bool shadow_pairs(const char *name, const rl_scene *s, const shadow_ray *
 int main(int argc, char **argv)
 {
     int w = argc > 2 ? atoi(argv[1]) : 160, h = argc > 2 ? atoi(argv[2]) : 120;
-    char sph[] = "/tmp/bench_skips.XXXXXX";
+    const char *dir = getenv("TMPDIR");
+    char sph[512];
+    snprintf(sph, sizeof sph, "%s/bench_skips.XXXXXX", dir && *dir ? dir : "/tmp");
     int fd = mkstemp(sph);
     if (fd < 0 || w <= 0 || h <= 0)
         return 1;
     close(fd);
-    char cmd[256];
+    char cmd[600];
     snprintf(cmd, sizeof cmd, "sh bench/spheres.sh %s 1000", sph);
     if (system(cmd) != 0) {
         unlink(sph);
