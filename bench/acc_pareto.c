@@ -197,7 +197,8 @@ static void sweep_pov(const char *kind, const char *scene, double acc, const ray
     if (ok)
         add_point(kind, "povray", setting, 1e9 * fmax(median_of(t, reps) - median_of(t1, reps), 0) / n, e, h, n);
     else
-        printf("  %-10s povray   %s: POV-Ray failed or is not installed\n", kind, setting);
+        printf("  %-10s povray   %s: POV-Ray failed, took over %d s (POV_TIMEOUT) or is not installed\n", kind,
+               setting, POV_TIMEOUT);
     free(h);
 }
 
