@@ -159,20 +159,6 @@ typedef struct veg {
     double d[RL_EXPR_MAXVARS];
 } veg;
 
-/* expr_eval.c's powi_d: the coefficient of POWI's partials. */
-static double powi_v(double a, int n)
-{
-    switch (n) {
-    case 0: return 1;
-    case 1: return a;
-    case 2: return a * a;
-    case 3: return a * a * a;
-    case -1: return 1 / a;
-    case -2: return 1 / (a * a);
-    default: return pow(a, n);
-    }
-}
-
 static inline void chain2_g(veg *a, int nv, double ca, const veg *b, double cb)
 {
     for (int k = 0; k < nv; k++) {
@@ -240,7 +226,7 @@ double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double 
             sp[-1].a = unary(in->op, in->arg, sp[-1].a);
             chain1_g(&sp[-1], nv,
                      in->op == RL_OP_NEG    ? -1
-                     : in->op == RL_OP_POWI ? (in->arg == 0 ? 0 : in->arg * powi_v(x, in->arg - 1))
+                     : in->op == RL_OP_POWI ? (in->arg == 0 ? 0 : in->arg * rl_expr_powi_d(x, in->arg - 1))
                                             : sp[-1].a.v);
             break;
         default:

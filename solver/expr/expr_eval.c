@@ -12,19 +12,6 @@
 
 #include <math.h>
 
-static double powi_d(double a, int n)
-{
-    switch (n) {
-    case 0: return 1;
-    case 1: return a;
-    case 2: return a * a;
-    case 3: return a * a * a;
-    case -1: return 1 / a;
-    case -2: return 1 / (a * a);
-    default: return pow(a, n);
-    }
-}
-
 double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
 {
     switch (op) {
@@ -34,7 +21,7 @@ double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
     case RL_OP_SUB: return a - b;
     case RL_OP_MUL: return a * b;
     case RL_OP_DIV: return a / b;
-    case RL_OP_POWI: return powi_d(a, arg);
+    case RL_OP_POWI: return rl_expr_powi_d(a, arg);
     case RL_OP_POW: return pow(a, b);
     case RL_OP_SQRT: return sqrt(a);
     case RL_OP_EXP: return exp(a);
@@ -75,7 +62,7 @@ double rl_expr_eval(const rl_expr *e, const double *vars)
         case RL_OP_MUL: sp--; sp[-1] *= sp[0]; break;
         case RL_OP_DIV: sp--; sp[-1] /= sp[0]; break;
         case RL_OP_NEG: sp[-1] = -sp[-1]; break;
-        case RL_OP_POWI: sp[-1] = in->arg == 2 ? sp[-1] * sp[-1] : powi_d(sp[-1], in->arg); break;
+        case RL_OP_POWI: sp[-1] = in->arg == 2 ? sp[-1] * sp[-1] : rl_expr_powi_d(sp[-1], in->arg); break;
         case RL_OP_EXP: sp[-1] = exp(sp[-1]); break;
         case RL_OP_COS: sp[-1] = cos(sp[-1]); break;
         case RL_OP_SIN: sp[-1] = sin(sp[-1]); break;
@@ -118,7 +105,7 @@ static void apply_dual(rl_expr_op op, int arg, dual *a, const dual *b, int nv)
     case RL_OP_SUB: chain(&r, nv, 1, a, -1, b); break;
     case RL_OP_MUL: chain(&r, nv, y, a, x, b); break;
     case RL_OP_DIV: chain(&r, nv, 1 / y, a, -v / y, b); break;
-    case RL_OP_POWI: chain(&r, nv, arg == 0 ? 0 : arg * powi_d(x, arg - 1), a, 0, NULL); break;
+    case RL_OP_POWI: chain(&r, nv, arg == 0 ? 0 : arg * rl_expr_powi_d(x, arg - 1), a, 0, NULL); break;
     case RL_OP_POW: chain(&r, nv, y * pow(x, y - 1), a, v * log(x), b); break;
     case RL_OP_SQRT: chain(&r, nv, 0.5 / v, a, 0, NULL); break;
     case RL_OP_EXP: chain(&r, nv, v, a, 0, NULL); break;
@@ -178,7 +165,7 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
             x = vars[in->arg];
             for (int k = 0; k < nv; k++)
                 sp->d[k] = 0;
-            sp->d[in->arg] = 2 * powi_d(x, 1);
+            sp->d[in->arg] = 2 * rl_expr_powi_d(x, 1);
             sp->v = x * x;
             sp++;
             break;
@@ -228,8 +215,8 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
             sp[-1].v = -sp[-1].v;
             break;
         case RL_OP_POWI:
-            x = sp[-1].v, v = powi_d(x, in->arg);
-            chain1(&sp[-1], nv, in->arg == 0 ? 0 : in->arg * powi_d(x, in->arg - 1));
+            x = sp[-1].v, v = rl_expr_powi_d(x, in->arg);
+            chain1(&sp[-1], nv, in->arg == 0 ? 0 : in->arg * rl_expr_powi_d(x, in->arg - 1));
             sp[-1].v = v;
             break;
         case RL_OP_EXP:

@@ -11,6 +11,8 @@
 #ifndef RL_EXPR_IMPL_H
 #define RL_EXPR_IMPL_H
 
+#include <math.h>
+
 #include "rl_expr.h"
 
 #define RL_EXPR_MAXDEPTH 64    /* nesting of parentheses, calls, signs, ^ */
@@ -89,6 +91,22 @@ rl_interval rl_expr_apply_iv(rl_expr_op op, int arg, rl_interval a, rl_interval 
 /* The RL_IV_* flags (rl_expr.h) one operator raises: r = op(a, b) over
  * the input enclosures a, b (b unused by unary operators). */
 int rl_expr_iv_check(rl_expr_op op, rl_interval a, rl_interval b, rl_interval r);
+
+/* a^n in doubles as every point evaluator computes it (the small powers
+ * multiplied out, so the value, its partials and its error bound all see
+ * the same bits).  Inline: the evaluators' hot loops call it. */
+static inline double rl_expr_powi_d(double a, int n)
+{
+    switch (n) {
+    case 0: return 1;
+    case 1: return a;
+    case 2: return a * a;
+    case 3: return a * a * a;
+    case -1: return 1 / a;
+    case -2: return 1 / (a * a);
+    default: return pow(a, n);
+    }
+}
 
 /* Tree -> code; RL_ELIMIT when the stack would exceed RL_EXPR_STACK. */
 rl_status rl_expr_compile(rl_expr *e);
