@@ -41,6 +41,7 @@
 #include <stdbool.h>
 
 #include "rl_accel.h"
+#include "rl_geom.h"
 #include "rl_interval.h"
 
 typedef enum { ACCEL_NONE, ACCEL_HEIGHT, ACCEL_OCTREE, ACCEL_PATCH } accel_type;
@@ -89,14 +90,11 @@ typedef struct ray_ctx {
  * per ray. */
 static inline bool slab_axis(double q, double v, double lo, double hi, double *ta, double *tb)
 {
+    double e0 = -INFINITY, e1 = INFINITY;
+    if (!rl_bounds_slab_(q, v, lo, hi, &e0, &e1))
+        return false;
     if (v == 0)
-        return !(q < lo || q > hi);
-    double e0 = (lo - q) / v, e1 = (hi - q) / v;
-    if (e0 > e1) {
-        double s = e0;
-        e0 = e1;
-        e1 = s;
-    }
+        return true;
     e0 -= 8 * DBL_EPSILON * fabs(e0) + 1e-300;
     e1 += 8 * DBL_EPSILON * fabs(e1) + 1e-300;
     if (e0 > *ta)
