@@ -46,34 +46,38 @@ static int sign_of(rl_interval h)
     return h.lo > 0 ? 1 : h.hi < 0 ? -1 : 0;
 }
 
-/* A point enclosure of h(t): the value with its error bound when the
- * callbacks give one, else the interval evaluation at the point. */
-static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
+/* [v - e, v + e], outward rounded: a value in doubles with its certified
+ * error bound. */
+static rl_interval around(double v, double e)
+{
+    rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
+    return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
+}
+
+/* A point enclosure of h(t): the value with its error bound from herr
+ * when the callbacks give one, else the interval evaluation at the point. */
+static rl_interval enclose_at(const rl_root_fn *fn, double (*herr)(void *, double, double *), double t,
+                              rl_root_stats *st)
 {
     st->iv_evals++;
-    if (fn->h_err) {
-        double e, v = fn->h_err(fn->ctx, t, &e);
-        if (e < INFINITY) {
-            rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
-            return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
-        }
+    if (herr) {
+        double e, v = herr(fn->ctx, t, &e);
+        if (e < INFINITY)
+            return around(v, e);
     }
     return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
+}
+
+static rl_interval at(const rl_root_fn *fn, double t, rl_root_stats *st)
+{
+    return enclose_at(fn, fn->h_err, t, st);
 }
 
 /* at(), where the caller reports the root if the enclosure proves it:
  * the callbacks may keep what the hit needs there (rl_root_fn.h_err_keep). */
 static rl_interval at_keep(const rl_root_fn *fn, double t, rl_root_stats *st)
 {
-    if (!fn->h_err_keep)
-        return at(fn, t, st);
-    st->iv_evals++;
-    double e, v = fn->h_err_keep(fn->ctx, t, &e);
-    if (e < INFINITY) {
-        rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
-        return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
-    }
-    return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
+    return enclose_at(fn, fn->h_err_keep ? fn->h_err_keep : fn->h_err, t, st);
 }
 
 /* at() or at_keep() (keep), from the structure's static bound b of the
@@ -85,8 +89,7 @@ static rl_interval at_b(const rl_root_fn *fn, double t, const double *b, bool ke
         double e, v = fn->h_bound(fn->ctx, t, b, keep, &e);
         if (e < INFINITY) {
             st->iv_evals++;
-            rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
-            return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
+            return around(v, e);
         }
     }
     return keep ? at_keep(fn, t, st) : at(fn, t, st);
@@ -187,16 +190,6 @@ static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, in
     return rl_iv_add(g, up).lo > 0 && rl_iv_sub(g, dn).hi < 0;
 }
 
-/* A span the structure proved monotone (sd: the sign of h'), sa the sign
- * of h at a when known (0: not yet).  h moving away from 0 from a certain
- * sign keeps it to b: no root, and b's sign is known without an
- * evaluation.  Moving towards 0, there is a root iff h(b) has the other
- * sign: the values in doubles guess which; a root is then found and proven
- * (strictly opposite signs at t -+ eps/2, from the slope or from two point
- * enclosures; unique by the monotony), no root is proven by the point
- * enclosure at b.
- * 1: one certified root in *r; 0: none; -1: undecided here.  *sb: the
- * certified sign at b (0: not known). */
 /* Regula falsi's bracket [*l, *u] in [a, b] with values *fl, *fu (of h's
  * sign sa at a and of the other, when the values say there is a root) from
  * as few values as it can: the structure's estimate est of the root (a
@@ -235,6 +228,16 @@ static void bracket(const rl_root_fn *fn, double a, double b, int sa, int sd, do
     }
 }
 
+/* A span the structure proved monotone (sd: the sign of h'), sa the sign
+ * of h at a when known (0: not yet).  h moving away from 0 from a certain
+ * sign keeps it to b: no root, and b's sign is known without an
+ * evaluation.  Moving towards 0, there is a root iff h(b) has the other
+ * sign: the values in doubles guess which; a root is then found and proven
+ * (strictly opposite signs at t -+ eps/2, from the slope or from two point
+ * enclosures; unique by the monotony), no root is proven by the point
+ * enclosure at b.
+ * 1: one certified root in *r; 0: none; -1: undecided here.  *sb: the
+ * certified sign at b (0: not known). */
 static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int sd, double slope, double est,
                          const double *bound,
                          double eps, rl_root *r, rl_root_stats *st, int *sb)

@@ -101,23 +101,38 @@ static double coord_err(double q, double v, double t, double *err)
     return q + p;
 }
 
+/* The ray's point at t in doubles, each coordinate with its rounding
+ * bound: v, e get (x, z) for an explicit surface, (x, y, z) for an
+ * implicit one; the return is y. */
+static double ray_point(const rl_expr_ray *c, double t, double *v, double *e, double *ey)
+{
+    rl_vec3 q = c->r.q, V = c->r.v;
+    v[0] = coord_err(q.x, V.x, t, &e[0]);
+    double y = coord_err(q.y, V.y, t, ey);
+    int kz = c->is_explicit ? 1 : 2;
+    v[kz] = coord_err(q.z, V.z, t, &e[kz]);
+    if (!c->is_explicit)
+        v[1] = y, e[1] = *ey;
+    return y;
+}
+
+/* h = y - f's error: the two errors (s, their sum; INFINITY: none) and the
+ * subtraction's rounding. */
+static double minus_err(double s, double h)
+{
+    return s < INFINITY ? (1 + 0x1p-40) * s + DBL_EPSILON * fabs(h) : INFINITY;
+}
+
 static double h_err(void *ctx, double t, double *err)
 {
     const rl_expr_ray *c = ctx;
-    rl_vec3 q = c->r.q, V = c->r.v;
     double v[3], e[3], ey, ef;
-    v[0] = coord_err(q.x, V.x, t, &e[0]);
-    double y = coord_err(q.y, V.y, t, &ey);
-    if (c->is_explicit) {
-        v[1] = coord_err(q.z, V.z, t, &e[1]);
-        double f = rl_expr_eval_err(c->f, v, e, &ef);
-        double h = y - f;
-        *err = ef < INFINITY ? (1 + 0x1p-40) * (ey + ef) + DBL_EPSILON * fabs(h) : INFINITY;
-        return h;
-    }
-    v[1] = y, e[1] = ey;
-    v[2] = coord_err(q.z, V.z, t, &e[2]);
-    return rl_expr_eval_err(c->f, v, e, err);
+    double y = ray_point(c, t, v, e, &ey);
+    if (!c->is_explicit)
+        return rl_expr_eval_err(c->f, v, e, err);
+    double h = y - rl_expr_eval_err(c->f, v, e, &ef);
+    *err = minus_err(ey + ef, h);
+    return h;
 }
 
 /* h_err, with f and its gradient at the point kept (explicit surfaces:
@@ -127,14 +142,11 @@ static double h_err_keep(void *ctx, double t, double *err)
     const rl_expr_ray *c = ctx;
     if (!c->kept || !c->is_explicit)
         return h_err(ctx, t, err);
-    rl_vec3 q = c->r.q, V = c->r.v;
-    double v[2], e[2], ey, ef, g[2];
-    v[0] = coord_err(q.x, V.x, t, &e[0]);
-    double y = coord_err(q.y, V.y, t, &ey);
-    v[1] = coord_err(q.z, V.z, t, &e[1]);
+    double v[3], e[3], ey, ef, g[2];
+    double y = ray_point(c, t, v, e, &ey);
     double f = rl_expr_eval_err_grad(c->f, v, e, &ef, g);
     double h = y - f;
-    *err = ef < INFINITY ? (1 + 0x1p-40) * (ey + ef) + DBL_EPSILON * fabs(h) : INFINITY;
+    *err = minus_err(ey + ef, h);
     /* past a failed bound the value may not be rl_expr_eval_grad's */
     *c->kept = (rl_expr_kept){ef < INFINITY, t, f, {g[0], g[1]}};
     return h;
@@ -150,15 +162,11 @@ static double h_bound(void *ctx, double t, const double *b, bool keep, double *e
     const rl_expr_ray *c = ctx;
     if (!c->is_explicit)
         return keep ? h_err_keep(ctx, t, err) : h_err(ctx, t, err);
-    rl_vec3 q = c->r.q, V = c->r.v;
-    double v[2], e[2], ey, g[2];
-    v[0] = coord_err(q.x, V.x, t, &e[0]);
-    double y = coord_err(q.y, V.y, t, &ey);
-    v[1] = coord_err(q.z, V.z, t, &e[1]);
+    double v[3], e[3], ey, g[2];
+    double y = ray_point(c, t, v, e, &ey);
     bool kept = keep && c->kept;
     double f = kept ? rl_expr_eval_grad(c->f, v, g) : rl_expr_eval(c->f, v), h = y - f;
-    double s = ey + b[0] + b[1] * e[0] + b[2] * e[1];
-    *err = s < INFINITY ? (1 + 0x1p-40) * s + DBL_EPSILON * fabs(h) : INFINITY;
+    *err = minus_err(ey + b[0] + b[1] * e[0] + b[2] * e[1], h);
     if (kept)
         *c->kept = (rl_expr_kept){isfinite(f), t, f, {g[0], g[1]}};
     return h;
