@@ -199,11 +199,6 @@ static inline rl_interval coord_iv(const ray_at *a, const ray_at *b, int k)
     return xa <= xb ? rl_iv(xa - a->e[k], xb + b->e[k]) : rl_iv(xb - b->e[k], xa + a->e[k]);
 }
 
-static int sign_of(rl_interval h)
-{
-    return h.lo > 0 ? 1 : h.hi < 0 ? -1 : 0;
-}
-
 /* Sums of products of the tiles' finite enclosures, in doubles and then
  * widened: each product and each sum rounds by at most u = 2^-53 of a
  * magnitude below S, the sum of the terms' magnitudes, so 8 u S covers
@@ -269,12 +264,12 @@ static int tile_test(const height *g, int i, int j, const ray_ctx *c, const ray_
     if (!t->ok)
         return 1;
     rl_interval d = slope_iv(c->v, t);
-    int sd = sign_of(d);
+    int sd = rl_iv_sign(d);
     if (sd != 0 && sd == sa) {
         *sign = sa;
         return 0;
     }
-    int s = sign_of(mean_value_iv(t, X, Z, Y, g->xc[i], g->zc[j]));
+    int s = rl_iv_sign(mean_value_iv(t, X, Z, Y, g->xc[i], g->zc[j]));
     if (s != 0) {
         *sign = s;
         return 0;

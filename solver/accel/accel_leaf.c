@@ -41,11 +41,6 @@
 #include <math.h>
 #include <stdbool.h>
 
-static int sign_of(rl_interval h)
-{
-    return h.lo > 0 ? 1 : h.hi < 0 ? -1 : 0;
-}
-
 /* [v - e, v + e], outward rounded: a value in doubles with its certified
  * error bound. */
 static rl_interval around(double v, double e)
@@ -156,7 +151,7 @@ static double illinois(const rl_root_fn *fn, double a, double b, double ha, doub
 static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, rl_root *r, rl_root_stats *st)
 {
     rl_interval ha = at(fn, a, st), hb = at(fn, b, st);
-    int sa = sign_of(ha), sb = sign_of(hb);
+    int sa = rl_iv_sign(ha), sb = rl_iv_sign(hb);
     if (sa != 0 && sa == sb)
         return 0;
     if (sa == 0 || sb == 0)
@@ -164,7 +159,7 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
     bool guess;
     double t = illinois(fn, a, b, rl_iv_mid(ha), rl_iv_mid(hb), eps, 0, &guess, st);
     double lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
-    if (sign_of(at(fn, lo, st)) != sa || sign_of(at(fn, hi, st)) != -sa)
+    if (rl_iv_sign(at(fn, lo, st)) != sa || rl_iv_sign(at(fn, hi, st)) != -sa)
         return -1;
     double m = 0.5 * lo + 0.5 * hi;
     r->t = m, r->err = fmax(m - lo, hi - m), r->flags = RL_ROOT_CERTIFIED;
@@ -245,7 +240,7 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
     *sb = 0;
     rl_interval ha = rl_iv_empty();
     if (sa == 0)
-        sa = sign_of(ha = at_b(fn, a, bound, false, st));
+        sa = rl_iv_sign(ha = at_b(fn, a, bound, false, st));
     if (sa == 0)
         return -1;
     if (sa == sd) {
@@ -265,7 +260,7 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
             lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
         }
         proven = proven || slope_proof(fn, t, lo, hi, sd, slope, bound, st);
-        if (!proven && (sign_of(at_b(fn, lo, bound, false, st)) != sa || sign_of(at_b(fn, hi, bound, false, st)) != -sa))
+        if (!proven && (rl_iv_sign(at_b(fn, lo, bound, false, st)) != sa || rl_iv_sign(at_b(fn, hi, bound, false, st)) != -sa))
             return -1;
         /* proven by the enclosure at t: reported at t, where the callbacks
          * kept the normal's gradient; [t - err, t + err] holds [lo, hi] */
@@ -274,7 +269,7 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
         *sb = -sa;  /* past its one root h keeps the sign it has at hi */
         return 1;
     }
-    int s = sign_of(at_b(fn, b, bound, false, st));
+    int s = rl_iv_sign(at_b(fn, b, bound, false, st));
     if (s == sa)
         *sb = s;
     return s == sa ? 0 : -1;  /* the doubles missed a root, or h(b) ~ 0: the careful way */

@@ -29,6 +29,9 @@ static inline bool rl_iv_is_empty(rl_interval a) { return !(a.lo <= a.hi); }
 static inline bool rl_iv_contains(rl_interval a, double x) { return a.lo <= x && x <= a.hi; }
 static inline double rl_iv_mid(rl_interval a) { return 0.5 * a.lo + 0.5 * a.hi; }
 static inline double rl_iv_width(rl_interval a) { return a.hi - a.lo; }
+/* the largest |x| over a (for bounds); the sign every point of a has (1, -1; 0 when a holds 0; not for an empty a) */
+static inline double rl_iv_mag(rl_interval a) { return fmax(fabs(a.lo), fabs(a.hi)); }
+static inline int rl_iv_sign(rl_interval a) { return a.lo > 0 ? 1 : a.hi < 0 ? -1 : 0; }
 
 /* Euclidean length of the widths of a 3-vector enclosure: how far apart two
  * points of the box can be (start-grid rules of param.c, curved_starts.c). */

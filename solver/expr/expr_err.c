@@ -239,11 +239,6 @@ typedef struct vb {
     double e;
 } vb;
 
-static double mag_iv(rl_interval v)
-{
-    return fmax(fabs(v.lo), fabs(v.hi));
-}
-
 /* The bound of one operator of rl_expr_eval's (expr_eval.c) arithmetic
  * over the box, from the operands' (the same reasoning as unary() and
  * binary(), each |a| of a point replaced by the largest over the box, A =
@@ -251,20 +246,20 @@ static double mag_iv(rl_interval v)
  * operators it does not reach. */
 static double op_bound(rl_expr_op op, int arg, vb a, vb b, rl_interval r)
 {
-    double A = mag_iv(a.V) + a.e, B = mag_iv(b.V) + b.e;
+    double A = rl_iv_mag(a.V) + a.e, B = rl_iv_mag(b.V) + b.e;
     switch (op) {
     case RL_OP_NEG: case RL_OP_ABS: return a.e;
     case RL_OP_ADD: case RL_OP_SUB:  /* |(a~ +- b~) - (a +- b)| <= ea + eb, rounding u |a~ +- b~| */
-        return K * (a.e + b.e + 2 * U * (mag_iv(r) + a.e + b.e)) + TINY;
+        return K * (a.e + b.e + 2 * U * (rl_iv_mag(r) + a.e + b.e)) + TINY;
     case RL_OP_MUL:  /* |a~ b~ - a b| <= |a| eb + |b| ea + ea eb, rounding u |a~ b~| */
-        return K * (mag_iv(a.V) * b.e + mag_iv(b.V) * a.e + a.e * b.e + 2 * U * A * B) + TINY;
+        return K * (rl_iv_mag(a.V) * b.e + rl_iv_mag(b.V) * a.e + a.e * b.e + 2 * U * A * B) + TINY;
     case RL_OP_POWI:
         if (arg == 0)
             return 0;
         if (arg == 1)
             return a.e;
         if (arg == 2)  /* |a~^2 - a^2| <= ea (2 |a| + ea), one rounding */
-            return K * (a.e * (2 * mag_iv(a.V) + a.e) + 2 * U * A * A) + TINY;
+            return K * (a.e * (2 * rl_iv_mag(a.V) + a.e) + 2 * U * A * A) + TINY;
         if (arg == 3)  /* 3 A^2 ea, two roundings */
             return K * (3 * A * A * a.e + 4 * U * A * A * A) + TINY;
         return INFINITY;

@@ -111,13 +111,12 @@ static bool excludes_zero(const rl_interval F[3])
     return false;
 }
 
-static double mag(rl_interval a) { return fmax(fabs(a.lo), fabs(a.hi)); }
 
 /* Widths in units of F: how far each side can move F. */
 static void scaled_widths(const box *X, const rl_interval M[9], double s[3])
 {
     for (int k = 0; k < 3; k++) {
-        double m = fmax(mag(M[k]), fmax(mag(M[3 + k]), mag(M[6 + k])));
+        double m = fmax(rl_iv_mag(M[k]), fmax(rl_iv_mag(M[3 + k]), rl_iv_mag(M[6 + k])));
         s[k] = rl_iv_width(X->x[k]) * (m > 0 ? m : 1);
     }
 }
@@ -695,7 +694,7 @@ static int again(search *s, const box *X, const box *E, const rl_interval M[9], 
             break;
         bool gone = false;
         for (int k = 0; k < 3; k++) {
-            double sk = fmax(mag(M[k]), fmax(mag(M[3 + k]), mag(M[6 + k])));
+            double sk = fmax(rl_iv_mag(M[k]), fmax(rl_iv_mag(M[3 + k]), rl_iv_mag(M[6 + k])));
             w = fmax(w, rl_iv_width(K->x[k]) * sk);
             K->x[k] = rl_iv_intersect(K->x[k], K2.x[k]);
             w2 = fmax(w2, rl_iv_width(K->x[k]) * sk);

@@ -121,7 +121,6 @@ static void contract(search *s, rl_interval x)
     emit(s, x, RL_ROOT_CERTIFIED);
 }
 
-static int sign_of(rl_interval v) { return v.lo > 0 ? 1 : v.hi < 0 ? -1 : 0; }
 
 /* Move the end *e of a precision-limited zone outward (dir -1 or +1), in
  * doubling steps from w, until h has a certified sign there or the span
@@ -131,8 +130,8 @@ static int widen(search *s, double *e, int dir, double w, double lim_lo, double 
 {
     for (int k = 0; k < 64; k++, w *= 2) {
         rl_interval h = hiv(s, rl_iv_point(*e), d, flags);
-        if (*flags || sign_of(h) != 0 || *e == (dir < 0 ? lim_lo : lim_hi))
-            return *flags ? 0 : sign_of(h);
+        if (*flags || rl_iv_sign(h) != 0 || *e == (dir < 0 ? lim_lo : lim_hi))
+            return *flags ? 0 : rl_iv_sign(h);
         double n = *e + dir * w;
         *e = dir < 0 ? fmax(n, lim_lo) : fmin(n, lim_hi);
     }
@@ -153,7 +152,7 @@ static rl_interval extremum(search *s, rl_interval x, int sda)
         rl_interval d;
         int fl;
         hiv(s, rl_iv_point(m), &d, &fl);
-        int sm = sign_of(d);
+        int sm = rl_iv_sign(d);
         if (fl || sm == 0)
             return rl_iv_point(m);
         if (sm == sda)
@@ -196,7 +195,7 @@ static int decide(search *s, rl_interval *x, bool clean, double t0, double t1, r
     if (sa * sb < 0)
         return 0;  /* continuous, opposite signs: a root inside */
     bool grown = x->lo != x0.lo || x->hi != x0.hi;
-    if (sa != 0 && sa == sb && sign_of(da) * sign_of(db) >= 0 && !grown) {
+    if (sa != 0 && sa == sb && rl_iv_sign(da) * rl_iv_sign(db) >= 0 && !grown) {
         /* Both ends clear of 0, h' not turning at the ends: H(x) holds 0
          * only by overestimation (g^2 beside a root of g), which halving
          * removes; x is no zone of precision yet. */
@@ -207,9 +206,9 @@ static int decide(search *s, rl_interval *x, bool clean, double t0, double t1, r
         sides[1] = rl_iv(m, x0.hi);
         return DECIDE_SPLIT;
     }
-    if (sa == 0 || sa != sb || sign_of(da) * sign_of(db) >= 0 || rl_iv_is_empty(hz))
+    if (sa == 0 || sa != sb || rl_iv_sign(da) * rl_iv_sign(db) >= 0 || rl_iv_is_empty(hz))
         return RL_ROOT_UNRESOLVED;
-    rl_interval e = extremum(s, *x, sign_of(da));
+    rl_interval e = extremum(s, *x, rl_iv_sign(da));
     hz = hiv(s, e, NULL, &fz);
     if (!fz && !rl_iv_contains(hz, 0)) {
         /* Not a root there; but with no h'' nothing says this extremum is
@@ -227,7 +226,7 @@ static int decide(search *s, rl_interval *x, bool clean, double t0, double t1, r
     double tight = 0x1p-38 * (s->o.span > 0 ? s->o.span : t1 - t0);
     /* h' must still turn inside z: where the evaluation's uncertainty is
      * patchy, e may lie beside the true extremum and z miss it. */
-    if (fa || fb || za != sa || zb != sa || rl_iv_width(z) > tight || sign_of(da) * sign_of(db) >= 0)
+    if (fa || fb || za != sa || zb != sa || rl_iv_width(z) > tight || rl_iv_sign(da) * rl_iv_sign(db) >= 0)
         return RL_ROOT_UNRESOLVED;
     *x = z;
     return RL_ROOT_MULTIPLE;
@@ -254,11 +253,11 @@ static bool newton_box(search *s, rl_interval *x, rl_interval d, rl_interval *st
         /* Monotone on a tiny box: the signs at its ends decide. */
         int fa, fb;
         rl_interval ha = hiv(s, rl_iv_point(x->lo), NULL, &fa), hb = hiv(s, rl_iv_point(x->hi), NULL, &fb);
-        if (!fa && !fb && sign_of(ha) * sign_of(hb) < 0) {
+        if (!fa && !fb && rl_iv_sign(ha) * rl_iv_sign(hb) < 0) {
             emit(s, *x, RL_ROOT_CERTIFIED);
             return true;
         }
-        if (!fa && !fb && sign_of(ha) != 0 && sign_of(ha) == sign_of(hb))
+        if (!fa && !fb && rl_iv_sign(ha) != 0 && rl_iv_sign(ha) == rl_iv_sign(hb))
             return true;
     }
     return false;

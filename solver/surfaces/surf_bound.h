@@ -18,11 +18,6 @@
 
 #define RL_GRAD_SPLIT 16
 
-static inline double rl_iv_mag(rl_interval a)
-{
-    return fmax(fabs(a.lo), fabs(a.hi));
-}
-
 typedef double rl_grad_box_fn(const void *ctx, const rl_interval *box);
 
 bool rl_grad_bound_grid(rl_grad_box_fn *box_fn, const void *ctx, int nv, const double *lo, const double *hi, int n,
