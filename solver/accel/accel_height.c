@@ -166,28 +166,18 @@ void *accel_height_build(const rl_object *o, rl_accel_info *info)
     return g;
 }
 
-/* The ray's x, y, z at one t in doubles with a bound on their rounding:
- * each q + v t rounds twice, by at most 2.01 u (|q| + |v t|) together (u =
- * 2^-53), and 4 u (|q| + |v t|) (itself and the subtraction or addition
- * that applies it rounded) still moves an end out past that; 1e-300
- * covers an underflow.  A walk computes it once at each tile boundary, for
- * the span that ends there and the one that begins there. */
+/* The ray's x, y, z at one t in doubles with a bound on their rounding
+ * (rl_coord_err, rl_vec.h).  A walk computes it once at each tile
+ * boundary, for the span that ends there and the one that begins there. */
 typedef struct ray_at {
     double p[3], e[3];
 } ray_at;
 
-static inline double coord_at(const ray_ctx *c, int k, double t, double *e)
-{
-    double q = c->q[k], pt = c->v[k] * t;
-    *e = 2 * DBL_EPSILON * (fabs(q) + fabs(pt)) + 1e-300;
-    return q + pt;
-}
-
 static inline void ray_at_t(const ray_ctx *c, double t, ray_at *r)
 {
-    r->p[0] = coord_at(c, 0, t, &r->e[0]);
-    r->p[1] = coord_at(c, 1, t, &r->e[1]);
-    r->p[2] = coord_at(c, 2, t, &r->e[2]);
+    r->p[0] = rl_coord_err(c->q[0], c->v[0], t, &r->e[0]);
+    r->p[1] = rl_coord_err(c->q[1], c->v[1], t, &r->e[1]);
+    r->p[2] = rl_coord_err(c->q[2], c->v[2], t, &r->e[2]);
 }
 
 /* q + v [a, b] enclosed from the ends' coordinates (ray_at_t): the hull of
@@ -362,9 +352,8 @@ static void walk(const height *g, const ray_ctx *c, double t, double tb, int sig
     }
 }
 
-/* slab_span (accel.c) of the y slab [lo, hi] over [*ta, *tb], its
- * arithmetic for one axis written out (a call and a copy of the ray were
- * a third of a walk's setup). */
+/* slab_span (accel.c) of the y slab [lo, hi] over [*ta, *tb], one axis's
+ * slab_axis (a call and a copy of the ray were a third of a walk's setup). */
 static bool y_slab(const ray_ctx *c, double lo, double hi, double *ta, double *tb)
 {
     return slab_axis(c->q[1], c->v[1], lo, hi, ta, tb) && *ta <= *tb;

@@ -7,10 +7,13 @@
  *       direction (norm_safe gives 0, len_safe inf)
  *   rl_ray {q, v}: p(t) = q + V t
  *   rl_v3_madd(a, b, s) = a + b s      rl_v3_at(q, V, t) = q + V t
+ *   rl_coord_err(q, v, t, &err)   one coordinate q + v t as rl_v3_at
+ *       computes it, and in err a bound on its rounding (below)
  */
 #ifndef RL_VEC_H
 #define RL_VEC_H
 
+#include <float.h>
 #include <math.h>
 #include <stdbool.h>
 
@@ -27,6 +30,18 @@ static inline rl_vec3 rl_v3_sub(rl_vec3 a, rl_vec3 b) { return rl_v3(a.x - b.x, 
 static inline rl_vec3 rl_v3_scale(rl_vec3 a, double s) { return rl_v3(a.x * s, a.y * s, a.z * s); }
 static inline rl_vec3 rl_v3_madd(rl_vec3 a, rl_vec3 b, double s) { return rl_v3(a.x + b.x * s, a.y + b.y * s, a.z + b.z * s); }
 static inline rl_vec3 rl_v3_at(rl_vec3 q, rl_vec3 v, double t) { return rl_v3_madd(q, v, t); }
+
+/* Two roundings, at most 2.01 u (|q| + |v t|) together (u = 2^-53); the
+ * bound 4 u (|q| + |v t|) still covers it after it is itself rounded and
+ * applied by one more rounded addition or subtraction; 1e-300 covers an
+ * underflow.  The certified point values of solver/roots and solver/accel
+ * rest on it. */
+static inline double rl_coord_err(double q, double v, double t, double *err)
+{
+    double p = v * t;
+    *err = 2 * DBL_EPSILON * (fabs(q) + fabs(p)) + 1e-300;
+    return q + p;
+}
 static inline double rl_v3_dot(rl_vec3 a, rl_vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 static inline rl_vec3 rl_v3_cross(rl_vec3 a, rl_vec3 b)
 {

@@ -92,25 +92,16 @@ rl_interval rl_expr_ray_iv(const rl_expr_ray *c, rl_interval t, int *flags)
     return h_iv_impl(c, t, NULL, flags);
 }
 
-/* q + v t in doubles and a bound on its rounding: two roundings, at most
- * 2.01 u (|q| + |v t|) together (u = 2^-53). */
-static double coord_err(double q, double v, double t, double *err)
-{
-    double p = v * t;
-    *err = 2 * DBL_EPSILON * (fabs(q) + fabs(p)) + 1e-300;
-    return q + p;
-}
-
 /* The ray's point at t in doubles, each coordinate with its rounding
  * bound: v, e get (x, z) for an explicit surface, (x, y, z) for an
  * implicit one; the return is y. */
 static double ray_point(const rl_expr_ray *c, double t, double *v, double *e, double *ey)
 {
     rl_vec3 q = c->r.q, V = c->r.v;
-    v[0] = coord_err(q.x, V.x, t, &e[0]);
-    double y = coord_err(q.y, V.y, t, ey);
+    v[0] = rl_coord_err(q.x, V.x, t, &e[0]);
+    double y = rl_coord_err(q.y, V.y, t, ey);
     int kz = c->is_explicit ? 1 : 2;
-    v[kz] = coord_err(q.z, V.z, t, &e[kz]);
+    v[kz] = rl_coord_err(q.z, V.z, t, &e[kz]);
     if (!c->is_explicit)
         v[1] = y, e[1] = *ey;
     return y;
