@@ -41,8 +41,10 @@ static void *build(const rl_object *o)
     const char *env = getenv("RAYLAB_ACCEL_STATS");
     if (env && *env == '1')
         fprintf(stderr, "accel: %s %s: %s depth %d, %ld cells, %zu bytes, built in %.3g s\n",
-                o->kind == RL_SURF_EXPLICIT ? "explicit" : o->kind == RL_SURF_IMPLICIT ? "implicit" : "parametric", o->name, h->info.type, h->info.depth, h->info.cells,
-                h->info.bytes, h->info.build_s);
+                o->kind == RL_SURF_EXPLICIT   ? "explicit"
+                : o->kind == RL_SURF_IMPLICIT ? "implicit"
+                                              : "parametric",
+                o->name, h->info.type, h->info.depth, h->info.cells, h->info.bytes, h->info.build_s);
     return a;
 }
 

@@ -260,7 +260,8 @@ static int monotone_span(const rl_root_fn *fn, double a, double b, int sa, int s
             lo = fmax(a, t - 0.5 * eps), hi = fmin(b, t + 0.5 * eps);
         }
         proven = proven || slope_proof(fn, t, lo, hi, sd, slope, bound, st);
-        if (!proven && (rl_iv_sign(at_b(fn, lo, bound, false, st)) != sa || rl_iv_sign(at_b(fn, hi, bound, false, st)) != -sa))
+        if (!proven && (rl_iv_sign(at_b(fn, lo, bound, false, st)) != sa ||
+                        rl_iv_sign(at_b(fn, hi, bound, false, st)) != -sa))
             return -1;
         /* proven by the enclosure at t: reported at t, where the callbacks
          * kept the normal's gradient; [t - err, t + err] holds [lo, hi] */
