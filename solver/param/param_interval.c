@@ -49,6 +49,7 @@
  * leaf undecided by its first step gets up to four more on the stored F'
  * before the bisection with fresh enclosures.
  */
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -144,7 +145,7 @@ static bool inverse3(const double a[9], double Y[9])
         ny = fmax(ny, fabs(Y[j]) + fabs(Y[3 + j]) + fabs(Y[6 + j]));
     }
     double k = na * ny;
-    return isfinite(k) && k <= 1.0 / (64 * 2.220446049250313e-16);
+    return isfinite(k) && k <= 1.0 / (64 * DBL_EPSILON);
 }
 
 /* Y ~ (mid M)^-1; false when mid M is singular. */
@@ -310,7 +311,7 @@ static bool newton_in(const ctx *c, const box *X, double x[3], double *ps)
                 return false;
         bool small = true, quadratic = ps != NULL;
         for (int k = 0; k < 3; k++) {
-            small = small && fabs(dx[k]) <= 4 * 2.220446049250313e-16 * (fabs(y[k]) + 1e-300);
+            small = small && fabs(dx[k]) <= 4 * DBL_EPSILON * (fabs(y[k]) + 1e-300);
             quadratic = quadratic && fabs(dx[k]) <= 1e-9 * (fabs(y[k]) + rl_iv_width(X->x[k]));
             x[k] = y[k];
         }
@@ -358,7 +359,7 @@ static void narrow(const ctx *c, box *X, double eps)
     narrow_krawczyk(c, X, eps);
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
     if (newton_in(c, X, x, NULL))
-        prove_near(c, X, x, 8 * 2.220446049250313e-16, NULL, NULL);
+        prove_near(c, X, x, 8 * DBL_EPSILON, NULL, NULL);
 }
 
 /* The same, Newton first: from a patch-sized box Newton mostly converges
@@ -385,8 +386,8 @@ static void narrow_fast(const ctx *c, box *X, double eps, const rl_interval M[9]
          * evaluation over B; then with F' over B itself. */
         for (int fresh = 0; fresh < 2; fresh++) {
             box B = *X;
-            if (prove_near(c, &B, x, 8 * 2.220446049250313e-16, scale, fresh ? NULL : M) &&
-                0.5 * rl_iv_width(B.x[0]) <= 4096 * 2.220446049250313e-16 * (fabs(x[0]) + scale[0])) {
+            if (prove_near(c, &B, x, 8 * DBL_EPSILON, scale, fresh ? NULL : M) &&
+                0.5 * rl_iv_width(B.x[0]) <= 4096 * DBL_EPSILON * (fabs(x[0]) + scale[0])) {
                 *X = B;
                 return;
             }
@@ -408,7 +409,7 @@ static int emit(const ctx *c, const box *X, int flags, double t0, double t1, dou
         .t = x[0], .u = x[1], .v = x[2],
         .J = J,
         .has_partials = true, .pu = pu, .pv = pv,
-        .err = 0.5 * rl_iv_width(X->x[0]) + 2.220446049250313e-16 * fabs(x[0]),
+        .err = 0.5 * rl_iv_width(X->x[0]) + DBL_EPSILON * fabs(x[0]),
         .flags = flags,
         .start = -1,
     };
@@ -778,8 +779,8 @@ static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interv
     for (int i = 0; i < 3; i++) {
         double a = (b->lo[i] - c->qa[i]) * c->inv[i], e = (b->hi[i] - c->qa[i]) * c->inv[i];
         double lo = c->inv[i] > 0 ? a : e, hi = c->inv[i] > 0 ? e : a;
-        lo -= 8 * 2.220446049250313e-16 * fabs(lo) + 1e-300;
-        hi += 8 * 2.220446049250313e-16 * fabs(hi) + 1e-300;
+        lo -= 8 * DBL_EPSILON * fabs(lo) + 1e-300;
+        hi += 8 * DBL_EPSILON * fabs(hi) + 1e-300;
         ta = lo > ta ? lo : ta;
         tb = hi < tb ? hi : tb;
     }
