@@ -37,7 +37,7 @@ static double max_e(double a, double b) { return isnan(a) || isnan(b) ? NAN : fm
 /* n >= 2 or n < 0: |x^n - v^n| over |x - v| <= e. */
 static ve powi_err(ve a, int n)
 {
-    double r = rl_expr_powi_d(a.v, n);
+    double r = n == 2 ? a.v * a.v : n == 3 ? a.v * a.v * a.v : n == -1 ? 1 / a.v : n == -2 ? 1 / (a.v * a.v) : pow(a.v, n);
     double m = fabs(a.v) - a.e, M = fabs(a.v) + a.e, d;
     if (n > 0) {
         d = n == 2 ? 2 * M : n == 3 ? 3 * M * M : n * pow(M, n - 1);
@@ -109,12 +109,6 @@ static inline double max_num(double a, double b)
     return isnan(b) ? a : a > b ? a : b;
 }
 
-/* A folded constant's double against the enclosure of its exact value. */
-static inline double num_err(const rl_expr_ins *in)
-{
-    return K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num);
-}
-
 /* One switch on the operator, the common ones spelled out with the same
  * arithmetic as unary() and binary() (bit for bit: tests/test_expr.c). */
 double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err)
@@ -125,7 +119,7 @@ double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
         switch (in->op) {
         case RL_OP_NUM:
-            *sp++ = (ve){in->num, num_err(in)};
+            *sp++ = (ve){in->num, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)};
             break;
         case RL_OP_VAR:
             *sp++ = (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
@@ -165,6 +159,22 @@ typedef struct veg {
     double d[RL_EXPR_MAXVARS];
 } veg;
 
+static inline void chain2_g(veg *a, int nv, double ca, const veg *b, double cb)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b->d[k] != 0)
+            d += cb * b->d[k];
+        a->d[k] = d;
+    }
+}
+
+static inline void chain1_g(veg *a, int nv, double ca)
+{
+    for (int k = 0; k < nv; k++)
+        a->d[k] = a->d[k] != 0 ? ca * a->d[k] : 0;
+}
+
 /* Value and bound with rl_expr_eval_err's arithmetic (its hot loop, or
  * unary() itself), the partials with rl_expr_eval_grad's chain rule: the
  * bits of both evaluations for the price of one pass (the hit's proof and
@@ -181,7 +191,7 @@ double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double 
         switch (in->op) {
         case RL_OP_NUM:
         case RL_OP_VAR:
-            sp->a = in->op == RL_OP_NUM ? (ve){in->num, num_err(in)}
+            sp->a = in->op == RL_OP_NUM ? (ve){in->num, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)}
                                         : (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
             for (int k = 0; k < nv; k++)
                 sp->d[k] = 0;
@@ -194,27 +204,27 @@ double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double 
             sp--, x = sp[-1].a.v, y = sp->a.v;
             r = in->op == RL_OP_ADD ? x + y : x - y;
             sp[-1].a = (ve){r, K * (sp[-1].a.e + sp->a.e) + 2 * U * fabs(r)};
-            rl_expr_chain2(sp[-1].d, nv, 1, sp->d, in->op == RL_OP_ADD ? 1 : -1);
+            chain2_g(&sp[-1], nv, 1, sp, in->op == RL_OP_ADD ? 1 : -1);
             break;
         case RL_OP_MUL:
             sp--, x = sp[-1].a.v, y = sp->a.v, r = x * y;
             sp[-1].a = (ve){r, K * (fabs(x) * sp->a.e + fabs(y) * sp[-1].a.e + sp[-1].a.e * sp->a.e) + 2 * U * fabs(r) +
                                    TINY};
-            rl_expr_chain2(sp[-1].d, nv, y, sp->d, x);
+            chain2_g(&sp[-1], nv, y, sp, x);
             break;
         case RL_OP_SIN:
         case RL_OP_COS:
             x = sp[-1].a.v;
             r = in->op == RL_OP_SIN ? sin(x) : cos(x);
             sp[-1].a = (ve){r, K * sp[-1].a.e + 8 * U * fabs(r) + TINY};
-            rl_expr_chain1(sp[-1].d, nv, in->op == RL_OP_SIN ? cos(x) : -sin(x));
+            chain1_g(&sp[-1], nv, in->op == RL_OP_SIN ? cos(x) : -sin(x));
             break;
         case RL_OP_NEG:
         case RL_OP_POWI:
         case RL_OP_EXP:
             x = sp[-1].a.v;
             sp[-1].a = unary(in->op, in->arg, sp[-1].a);
-            rl_expr_chain1(sp[-1].d, nv,
+            chain1_g(&sp[-1], nv,
                      in->op == RL_OP_NEG    ? -1
                      : in->op == RL_OP_POWI ? (in->arg == 0 ? 0 : in->arg * rl_expr_powi_d(x, in->arg - 1))
                                             : sp[-1].a.v);
@@ -280,7 +290,7 @@ double rl_expr_round_bound(const rl_expr *e, const rl_interval *box)
     vb *sp = st;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
         if (in->arity == 0) {
-            *sp++ = in->op == RL_OP_NUM ? (vb){in->num_iv, num_err(in)}
+            *sp++ = in->op == RL_OP_NUM ? (vb){in->num_iv, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)}
                                         : (vb){box[in->arg], 0};
             continue;
         }

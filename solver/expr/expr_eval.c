@@ -134,6 +134,22 @@ static void apply_dual(rl_expr_op op, int arg, dual *a, const dual *b, int nv)
  * keeps that loop as the reference): the generic step costs a call, a
  * second switch and a copy of the slot per operator, two thirds of a
  * normal's evaluation. */
+static inline void chain1(dual *a, int nv, double ca)
+{
+    for (int k = 0; k < nv; k++)
+        a->d[k] = a->d[k] != 0 ? ca * a->d[k] : 0;
+}
+
+static inline void chain2(dual *a, int nv, double ca, const dual *b, double cb)
+{
+    for (int k = 0; k < nv; k++) {
+        double d = a->d[k] != 0 ? ca * a->d[k] : 0;
+        if (b->d[k] != 0)
+            d += cb * b->d[k];
+        a->d[k] = d;
+    }
+}
+
 double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
 {
     dual st[RL_EXPR_STACK];
@@ -161,12 +177,12 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
             sp++;
             break;
         case RL_FUSE_MULC:
-            rl_expr_chain1(sp[-1].d, nv, in->num);
+            chain1(&sp[-1], nv, in->num);
             sp[-1].v = sp[-1].v * in->num;
             break;
         case RL_FUSE_MULV:
             x = sp[-1].v, y = vars[in->arg];
-            rl_expr_chain1(sp[-1].d, nv, y);
+            chain1(&sp[-1], nv, y);
             sp[-1].d[in->arg] += x;
             sp[-1].v = x * y;
             break;
@@ -181,41 +197,41 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
             break;
         case RL_OP_ADD:
             sp--, x = sp[-1].v, y = sp->v;
-            rl_expr_chain2(sp[-1].d, nv, 1, sp->d, 1);
+            chain2(&sp[-1], nv, 1, sp, 1);
             sp[-1].v = x + y;
             break;
         case RL_OP_SUB:
             sp--, x = sp[-1].v, y = sp->v;
-            rl_expr_chain2(sp[-1].d, nv, 1, sp->d, -1);
+            chain2(&sp[-1], nv, 1, sp, -1);
             sp[-1].v = x - y;
             break;
         case RL_OP_MUL:
             sp--, x = sp[-1].v, y = sp->v;
-            rl_expr_chain2(sp[-1].d, nv, y, sp->d, x);
+            chain2(&sp[-1], nv, y, sp, x);
             sp[-1].v = x * y;
             break;
         case RL_OP_NEG:
-            rl_expr_chain1(sp[-1].d, nv, -1);
+            chain1(&sp[-1], nv, -1);
             sp[-1].v = -sp[-1].v;
             break;
         case RL_OP_POWI:
             x = sp[-1].v, v = rl_expr_powi_d(x, in->arg);
-            rl_expr_chain1(sp[-1].d, nv, in->arg == 0 ? 0 : in->arg * rl_expr_powi_d(x, in->arg - 1));
+            chain1(&sp[-1], nv, in->arg == 0 ? 0 : in->arg * rl_expr_powi_d(x, in->arg - 1));
             sp[-1].v = v;
             break;
         case RL_OP_EXP:
             v = exp(sp[-1].v);
-            rl_expr_chain1(sp[-1].d, nv, v);
+            chain1(&sp[-1], nv, v);
             sp[-1].v = v;
             break;
         case RL_OP_SIN:
             x = sp[-1].v;
-            rl_expr_chain1(sp[-1].d, nv, cos(x));
+            chain1(&sp[-1], nv, cos(x));
             sp[-1].v = sin(x);
             break;
         case RL_OP_COS:
             x = sp[-1].v;
-            rl_expr_chain1(sp[-1].d, nv, -sin(x));
+            chain1(&sp[-1], nv, -sin(x));
             sp[-1].v = cos(x);
             break;
         default:

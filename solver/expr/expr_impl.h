@@ -108,27 +108,6 @@ static inline double rl_expr_powi_d(double a, int n)
     }
 }
 
-/* The chain rule of the gradient loops (expr_eval.c, expr_err.c) on a
- * slot's partials d: d = ca d (one operand), d = ca d + cb e (two),
- * skipping zero partials so that an infinite coefficient does not turn a
- * zero partial into NaN; the order of operations is apply_dual's, so the
- * loops give its bits. */
-static inline void rl_expr_chain1(double *d, int nv, double ca)
-{
-    for (int k = 0; k < nv; k++)
-        d[k] = d[k] != 0 ? ca * d[k] : 0;
-}
-
-static inline void rl_expr_chain2(double *d, int nv, double ca, const double *e, double cb)
-{
-    for (int k = 0; k < nv; k++) {
-        double x = d[k] != 0 ? ca * d[k] : 0;
-        if (e[k] != 0)
-            x += cb * e[k];
-        d[k] = x;
-    }
-}
-
 /* Tree -> code; RL_ELIMIT when the stack would exceed RL_EXPR_STACK. */
 rl_status rl_expr_compile(rl_expr *e);
 
