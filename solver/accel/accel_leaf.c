@@ -41,14 +41,6 @@
 #include <math.h>
 #include <stdbool.h>
 
-/* [v - e, v + e], outward rounded: a value in doubles with its certified
- * error bound. */
-static rl_interval around(double v, double e)
-{
-    rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
-    return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
-}
-
 /* A point enclosure of h(t): the value with its error bound from herr
  * when the callbacks give one, else the interval evaluation at the point. */
 static rl_interval enclose_at(const rl_root_fn *fn, double (*herr)(void *, double, double *), double t,
@@ -58,7 +50,7 @@ static rl_interval enclose_at(const rl_root_fn *fn, double (*herr)(void *, doubl
     if (herr) {
         double e, v = herr(fn->ctx, t, &e);
         if (e < INFINITY)
-            return around(v, e);
+            return rl_iv_around(v, e);
     }
     return fn->hiv(fn->ctx, rl_iv_point(t), NULL);
 }
@@ -84,7 +76,7 @@ static rl_interval at_b(const rl_root_fn *fn, double t, const double *b, bool ke
         double e, v = fn->h_bound(fn->ctx, t, b, keep, &e);
         if (e < INFINITY) {
             st->iv_evals++;
-            return around(v, e);
+            return rl_iv_around(v, e);
         }
     }
     return keep ? at_keep(fn, t, st) : at(fn, t, st);

@@ -105,6 +105,15 @@ static inline rl_interval rl_iv_neg(rl_interval a)
 
 static inline rl_interval rl_iv_sub(rl_interval a, rl_interval b) { return rl_iv_add(a, rl_iv_neg(b)); }
 
+/* [v - e, v + e] rounded outward: a value v within e of the exact one
+ * (rl_expr_eval_err) as an enclosure; the same bounds as
+ * rl_iv_sub(point v, point e) and rl_iv_add(point v, point e). */
+static inline rl_interval rl_iv_around(double v, double e)
+{
+    rl_interval p = rl_iv_point(v), d = rl_iv_point(e);
+    return rl_iv(rl_iv_sub(p, d).lo, rl_iv_add(p, d).hi);
+}
+
 static inline double rl_iv_mul0_(double a, double b)
 {
     double p = a * b;
