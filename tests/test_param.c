@@ -430,9 +430,9 @@ static void test_grid_rule_follows_bending(void **state)
     double k1 = 1, k4 = 4;
     rl_param_opts o = {.eps = 1e-6};
     int nu0, nv0, nu1, nv1, nu4, nv4;
-    rl_param_fn flat = {bend_eval, bend_eval_iv, &k1, 0, 0.01, 0, 1, 0, 0, NULL}; /* a sliver: nearly flat */
-    rl_param_fn f1 = {bend_eval, bend_eval_iv, &k1, 0, PI, 0, 1, 0, 0, NULL};
-    rl_param_fn f4 = {bend_eval, bend_eval_iv, &k4, 0, PI, 0, 1, 0, 0, NULL};
+    rl_param_fn flat = {bend_eval, bend_eval_iv, &k1, 0, 0.01, 0, 1, 0, 0, NULL, NULL}; /* a sliver: nearly flat */
+    rl_param_fn f1 = {bend_eval, bend_eval_iv, &k1, 0, PI, 0, 1, 0, 0, NULL, NULL};
+    rl_param_fn f4 = {bend_eval, bend_eval_iv, &k4, 0, PI, 0, 1, 0, 0, NULL, NULL};
     rl_param_grid(&flat, &o, &nu0, &nv0);
     rl_param_grid(&f1, &o, &nu1, &nv1);
     rl_param_grid(&f4, &o, &nu4, &nv4);

@@ -91,7 +91,7 @@ void *accel_patch_build(const rl_object *o, rl_accel_info *info)
     if (o->kind != RL_SURF_PARAMETRIC)
         return NULL;
     const rl_param_geom *g = &o->param;
-    rl_param_fn fn = {NULL, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod, NULL};
+    rl_param_fn fn = {NULL, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod, NULL, NULL};
     size_t head = (sizeof(patch_accel) + 15) & ~(size_t)15, bytes = head + rl_param_tree_bytes(DEPTH);
     patch_accel *a = malloc(bytes);
     if (!a)

@@ -80,11 +80,27 @@ typedef struct ctx {
     bool fast;
 } ctx;
 
-/* q + V t; rl_iv_mul_point is rl_iv_mul(rl_iv_point(V), t) bound for
- * bound, at half the products. */
+/* q + V t over t, outward.  An end a = V t_end, l = q + a in round to
+ * nearest is within u (|a| + |l|) / (1 - u) of its value (u = 2^-53),
+ * and l - B, rounded to nearest, stays below l - B + u |l - B|: so B =
+ * 2 u (|a| + |l|) = eps (|a| + |l|), grown by 2^-40 for its own two
+ * roundings, plus 1e-300 for an underflow, puts the end outside.  An
+ * infinite or NaN end (V, q or t not finite) takes the rounded interval
+ * arithmetic.  Why: the hot loops call this per box and per centre,
+ * where the six directed roundings of rl_iv_add and rl_iv_mul_point
+ * were 3 % of a render. */
 static rl_interval lin(double q, double V, rl_interval t)
 {
-    return rl_iv_add(rl_iv_point(q), rl_iv_mul_point(V, t));
+    double a = V * t.lo, b = V * t.hi;
+    if (!(isfinite(a) && isfinite(b) && isfinite(q)) || rl_iv_is_empty(t))
+        return rl_iv_add(rl_iv_point(q), rl_iv_mul_point(V, t));
+    if (a > b) {
+        double w = a;
+        a = b, b = w;
+    }
+    const double g = DBL_EPSILON * (1 + 0x1p-40);
+    double lo = q + a, hi = q + b;
+    return rl_iv(lo - (g * (fabs(a) + fabs(lo)) + 1e-300), hi + (g * (fabs(b) + fabs(hi)) + 1e-300));
 }
 
 /* F over X; with M non-NULL also F'(X) row-major (rows: x y z). */
@@ -102,6 +118,24 @@ static void enclose(const ctx *c, const box *X, rl_interval F[3], rl_interval M[
             M[3 * i + 2] = PW[i];
         }
     }
+}
+
+/* F at the point x, enclosed: from fn->eval_err where it gives a bound
+ * (a few times a value's cost), else fn->eval_iv at the point. */
+static void enclose_point(const ctx *c, const double x[3], rl_interval F[3])
+{
+    const rl_param_fn *fn = c->fn;
+    rl_interval P[3];
+    double p[3], e[3];
+    c->st->iv_evals++;
+    if (fn->eval_err && fn->eval_err(fn->ctx, x[1], x[2], p, e, NULL, NULL))
+        for (int i = 0; i < 3; i++)
+            P[i] = rl_iv_around(p[i], e[i]);
+    else
+        fn->eval_iv(fn->ctx, rl_iv_point(x[1]), rl_iv_point(x[2]), P, NULL, NULL);
+    const double q[3] = {c->q.x, c->q.y, c->q.z}, V[3] = {c->V.x, c->V.y, c->V.z};
+    for (int i = 0; i < 3; i++)
+        F[i] = rl_iv_sub(P[i], lin(q[i], V[i], rl_iv_point(x[0])));
 }
 
 static bool excludes_zero(const rl_interval F[3])
@@ -242,13 +276,10 @@ static int krawczyk(const ctx *c, const box *X, const rl_interval M[9], box *K)
     double Y[9], cx[3];
     if (!mid_inverse(M, Y))
         return K_FAIL;
-    box C;
-    for (int k = 0; k < 3; k++) {
+    for (int k = 0; k < 3; k++)
         cx[k] = rl_iv_mid(X->x[k]);
-        C.x[k] = rl_iv_point(cx[k]);
-    }
     rl_interval Fc[3];
-    enclose(c, &C, Fc, NULL);
+    enclose_point(c, cx, Fc);
     K->lvl = -1;
     return krawczyk_at(X, M, Y, cx, Fc, K);
 }
@@ -672,19 +703,15 @@ static void step_box(search *s, box X)
 
 static int again(search *s, const box *X, const box *E, const rl_interval M[9], const double Y[9], box *K)
 {
-    const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
     for (int n = 0; n < AGAIN_MAX; n++) {
         box E2 = inflate(K), K2;
         double cx[3], w = 0, w2 = 0;
-        rl_interval P[3], Fc[3];
+        rl_interval Fc[3];
         for (int k = 0; k < 3; k++) {
             E2.x[k] = rl_iv_intersect(E2.x[k], E->x[k]);
             cx[k] = rl_iv_mid(E2.x[k]);
         }
-        s->c.fn->eval_iv(s->c.fn->ctx, rl_iv_point(cx[1]), rl_iv_point(cx[2]), P, NULL, NULL);
-        s->c.st->iv_evals++;
-        for (int i = 0; i < 3; i++)
-            Fc[i] = rl_iv_sub(P[i], lin(q[i], V[i], rl_iv_point(cx[0])));
+        enclose_point(&s->c, cx, Fc);
         K2.lvl = -1;
         int r = krawczyk_at(&E2, M, Y, cx, Fc, &K2);
         if (r == K_UNIQUE)
@@ -775,15 +802,18 @@ static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interv
         rl_interval P[3] = {rl_iv(b->lo[0], b->hi[0]), rl_iv(b->lo[1], b->hi[1]), rl_iv(b->lo[2], b->hi[2])};
         return span_in(c, P, T);
     }
-    double ta = T->lo, tb = T->hi;
+    double lo = -INFINITY, hi = INFINITY;
     for (int i = 0; i < 3; i++) {
         double a = (b->lo[i] - c->qa[i]) * c->inv[i], e = (b->hi[i] - c->qa[i]) * c->inv[i];
-        double lo = c->inv[i] > 0 ? a : e, hi = c->inv[i] > 0 ? e : a;
-        lo -= 8 * DBL_EPSILON * fabs(lo) + 1e-300;
-        hi += 8 * DBL_EPSILON * fabs(hi) + 1e-300;
-        ta = lo > ta ? lo : ta;
-        tb = hi < tb ? hi : tb;
+        double l = c->inv[i] > 0 ? a : e, h = c->inv[i] > 0 ? e : a;
+        lo = l > lo ? l : lo;
+        hi = h < hi ? h : hi;
     }
+    /* widened once: x - 8 eps |x| - 1e-300 rises with x, so widening the
+     * largest lower end is widening each and taking the largest */
+    lo -= 8 * DBL_EPSILON * fabs(lo) + 1e-300;
+    hi += 8 * DBL_EPSILON * fabs(hi) + 1e-300;
+    double ta = lo > T->lo ? lo : T->lo, tb = hi < T->hi ? hi : T->hi;
     *T = rl_iv(ta, tb);
     return ta <= tb;
 }

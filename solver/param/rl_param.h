@@ -63,6 +63,13 @@ typedef struct rl_param_fn {
      * needs (solver/effects/curved_cert.c). */
     void (*normal_iv)(void *ctx, rl_interval u, rl_interval v, rl_interval G[3], rl_interval Gu[3],
                       rl_interval Gv[3]);
+    /* Optional (NULL: none): p at the point (u, v) of doubles, p[i] within
+     * err[i] of the exact value (certified), with pu, pv (may be NULL) as
+     * eval's; false where it has no bound (the caller asks eval_iv then).
+     * Why: a point enclosure of a few times a value's cost, where eval_iv
+     * at a point costs five or six (param_interval.c's Krawczyk centres
+     * and its final proof). */
+    bool (*eval_err)(void *ctx, double u, double v, double p[3], double err[3], rl_vec3 *pu, rl_vec3 *pv);
 } rl_param_fn;
 
 typedef struct rl_param_opts {

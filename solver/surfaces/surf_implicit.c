@@ -241,7 +241,7 @@ static void explicit_normal_iv(void *ctx, rl_interval x, rl_interval z, rl_inter
 static bool explicit_params(const rl_object *o, rl_param_fn *fn)
 {
     rl_param_fn f = {explicit_eval, explicit_eval_iv, (void *)o, o->bounds.lo.x, o->bounds.hi.x,
-                     o->bounds.lo.z, o->bounds.hi.z, 0, 0, explicit_normal_iv};
+                     o->bounds.lo.z, o->bounds.hi.z, 0, 0, explicit_normal_iv, NULL};
     *fn = f;
     return true;
 }

@@ -258,7 +258,7 @@ static bool quadric_params(const rl_object *o, rl_param_fn *fn)
     if (!ellipsoid_frame(&o->quadric, &c, M))
         return false;
     rl_param_fn f = {ellipsoid_eval, ellipsoid_eval_iv, (void *)o, 0, RL_PI, 0, 2 * RL_PI, 0, 2 * RL_PI,
-                     ellipsoid_normal_iv};
+                     ellipsoid_normal_iv, NULL};
     *fn = f;
     return true;
 }
