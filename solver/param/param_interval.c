@@ -427,24 +427,121 @@ static void narrow_fast(const ctx *c, box *X, double eps, const rl_interval M[9]
     narrow(c, X, eps);
 }
 
+/* Newton's point and what was evaluated there, for emit_at. */
+typedef struct newton_pt {
+    double x[3], F[3], err;
+    rl_vec3 pu, pv;
+} newton_pt;
+
+/* narrow_fast without its two extra evaluations, where fn->eval_err
+ * gives certified point values: Newton from X's middle on those values,
+ * and at the iterate x whose step is down to the rounding scale of
+ * narrow_fast (in t (|p| + |q|) / |V|, in u, v the domain's size) the
+ * same evaluation proves the solution: with Fc the enclosure of F(x), M
+ * (F' over a box holding X, so over any part of X) and Y the inverse of
+ * mid M, K(B) of a box B about x, inside B, holds the one solution of X
+ * (Krawczyk, krawczyk_at).  B's half-sides: twice Newton's step and the
+ * spread its inverse puts on Fc, and 8 ulps of the scale, so K(B), about
+ * x + step, fits when (I - Y M) contracts.  The point reported is
+ * K's middle, as everywhere (err half its width in t), with the partials
+ * and the residual F of that evaluation at x, a few ulps away.  false (X
+ * as it was) when no bound is known, Newton leaves X, the proof fails or
+ * is no tighter than narrow_fast's: narrow_fast then. */
+static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], newton_pt *pt)
+{
+    const rl_param_fn *fn = c->fn;
+    if (!fn->eval_err)
+        return false;
+    const double q[3] = {c->q.x, c->q.y, c->q.z}, V[3] = {c->V.x, c->V.y, c->V.z};
+    double qs = fmax(fabs(q[0]), fmax(fabs(q[1]), fabs(q[2])));
+    double vs = fmax(fabs(V[0]), fmax(fabs(V[1]), fabs(V[2])));
+    double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
+    for (int it = 0; it < 12; it++) {
+        double p[3], e[3], F[3], Y[9], dx[3];
+        rl_vec3 pu, pv;
+        if (!fn->eval_err(fn->ctx, x[1], x[2], p, e, &pu, &pv))
+            return false;
+        c->st->evals++;
+        for (int i = 0; i < 3; i++)
+            F[i] = p[i] - q[i] - V[i] * x[0];
+        double J[9] = {-V[0], pu.x, pv.x, -V[1], pu.y, pv.y, -V[2], pu.z, pv.z};
+        if (!inverse3(J, Y))
+            return false;
+        double ps = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
+        double scale[3] = {(ps + qs) / vs, fn->umax - fn->umin, fn->vmax - fn->vmin};
+        bool tiny = true;
+        for (int k = 0; k < 3; k++) {
+            dx[k] = -(Y[3 * k] * F[0] + Y[3 * k + 1] * F[1] + Y[3 * k + 2] * F[2]);
+            tiny = tiny && fabs(dx[k]) <= 8 * DBL_EPSILON * (fabs(x[k]) + scale[k]);
+        }
+        if (tiny) {
+            rl_interval Fc[3];
+            double rf[3];
+            for (int i = 0; i < 3; i++) {
+                Fc[i] = rl_iv_sub(rl_iv_around(p[i], e[i]), lin(q[i], V[i], rl_iv_point(x[0])));
+                rf[i] = 0.5 * rl_iv_width(Fc[i]);
+            }
+            /* mid M's inverse, not the point Jacobian's: J(x) may sit
+             * at a corner of M, and I - Y M is then up to twice as wide */
+            double Ym[9];
+            if (!mid_inverse(M, Ym))
+                return false;
+            box B, K;
+            B.lvl = K.lvl = -1;
+            for (int k = 0; k < 3; k++) {
+                double yr = fabs(Y[3 * k]) * rf[0] + fabs(Y[3 * k + 1]) * rf[1] + fabs(Y[3 * k + 2]) * rf[2];
+                double d = 2 * fabs(dx[k]) + 2 * yr + 8 * DBL_EPSILON * (fabs(x[k]) + scale[k]);
+                B.x[k] = rl_iv_intersect(rl_iv(x[k] - d, x[k] + d), X->x[k]);
+            }
+            if (krawczyk_at(&B, M, Ym, x, Fc, &K) != K_UNIQUE ||
+                !(0.5 * rl_iv_width(K.x[0]) <= 4096 * DBL_EPSILON * (fabs(x[0]) + scale[0])))
+                return false;
+            *X = K;
+            *pt = (newton_pt){{rl_iv_mid(K.x[0]), rl_iv_mid(K.x[1]), rl_iv_mid(K.x[2])}, {F[0], F[1], F[2]},
+                              0.5 * rl_iv_width(K.x[0]) + DBL_EPSILON * fabs(rl_iv_mid(K.x[0])), pu, pv};
+            return true;
+        }
+        for (int k = 0; k < 3; k++) {
+            x[k] += dx[k];
+            if (!rl_iv_contains(X->x[k], x[k]))
+                return false;
+        }
+    }
+    return false;
+}
+
+/* A solution reported at the point x, t within err of the solution's,
+ * F = p - q - V t and the partials evaluated there. */
+static int emit_at(const ctx *c, const double xin[3], double err, const double F[3], rl_vec3 pu, rl_vec3 pv,
+                   int flags, double t0, double t1, double eps, const rl_param_opts *o, rl_param_sol *sols, int n,
+                   int max)
+{
+    double x[3] = {xin[0], xin[1], xin[2]};
+    if (x[0] < t0 - eps || x[0] > t1 + eps || !rl_param_inside(c->fn, x[1], x[2], eps))
+        return n;
+    rl_param_wrap(c->fn, &x[1], &x[2]);
+    rl_param_sol s = {
+        .t = x[0], .u = x[1], .v = x[2],
+        .J = F[0] * F[0] + F[1] * F[1] + F[2] * F[2],
+        .has_partials = true, .pu = pu, .pv = pv,
+        .err = err,
+        .flags = flags,
+        .start = -1,
+    };
+    return rl_param_insert(sols, n, max, &s, o->merge_tol, c->st);
+}
+
+/* The same at X's middle, evaluated there. */
 static int emit(const ctx *c, const box *X, int flags, double t0, double t1, double eps,
                 const rl_param_opts *o, rl_param_sol *sols, int n, int max)
 {
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])}, F[3];
     if (x[0] < t0 - eps || x[0] > t1 + eps || !rl_param_inside(c->fn, x[1], x[2], eps))
         return n;
-    rl_param_wrap(c->fn, &x[1], &x[2]);
     rl_vec3 pu, pv;
-    double J = rl_param_residual(c->fn, c->q, c->V, x, F, &pu, &pv, c->st);
-    rl_param_sol s = {
-        .t = x[0], .u = x[1], .v = x[2],
-        .J = J,
-        .has_partials = true, .pu = pu, .pv = pv,
-        .err = 0.5 * rl_iv_width(X->x[0]) + DBL_EPSILON * fabs(x[0]),
-        .flags = flags,
-        .start = -1,
-    };
-    return rl_param_insert(sols, n, max, &s, o->merge_tol, c->st);
+    rl_param_residual(c->fn, c->q, c->V, x, F, &pu, &pv, c->st);
+    double err = 0.5 * rl_iv_width(X->x[0]) + DBL_EPSILON * fabs(x[0]);
+    return emit_at(c, x, err, F, pu, pv, flags, t0, t1, eps, o, sols, n, max);
 }
 
 /* An unresolved box joins an unresolved solution it touches in t (within
@@ -632,12 +729,18 @@ static void decide(search *s, box X, const rl_interval M[9], int r, box *K)
         return;
     }
     if (r == K_UNIQUE) {
-        if (s->tree)
-            narrow_fast(&s->c, K, s->o.eps, M);
-        else
-            narrow(&s->c, K, s->o.eps);
         int before = s->n;
-        s->n = emit(&s->c, K, RL_PSOL_CERTIFIED, s->t0, s->t1, s->o.eps, &s->o, s->sols, s->n, s->max);
+        newton_pt pt;
+        if (s->tree && newton_proof(&s->c, K, M, &pt)) {
+            s->n = emit_at(&s->c, pt.x, pt.err, pt.F, pt.pu, pt.pv, RL_PSOL_CERTIFIED, s->t0, s->t1, s->o.eps, &s->o,
+                           s->sols, s->n, s->max);
+        } else {
+            if (s->tree)
+                narrow_fast(&s->c, K, s->o.eps, M);
+            else
+                narrow(&s->c, K, s->o.eps);
+            s->n = emit(&s->c, K, RL_PSOL_CERTIFIED, s->t0, s->t1, s->o.eps, &s->o, s->sols, s->n, s->max);
+        }
         /* Only a solution the caller keeps ends a first-hit query: one
          * emitted from [t0 - eps, t0) is flagged behind tmin there, and a
          * shadow ray's own surface, a hair behind its origin, stopped the
