@@ -282,14 +282,6 @@ rl_interval rl_iv_hull(rl_interval a, rl_interval b)
     return rl_iv(fmin_d(a.lo, b.lo), fmax_d(a.hi, b.hi));
 }
 
-rl_interval rl_iv_intersect(rl_interval a, rl_interval b)
-{
-    if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
-        return rl_iv_empty();
-    rl_interval r = rl_iv(fmax_d(a.lo, b.lo), fmin_d(a.hi, b.hi));
-    return rl_iv_is_empty(r) ? rl_iv_empty() : r;
-}
-
 double rl_iv_width3(const rl_interval c[3])
 {
     double w = 0;

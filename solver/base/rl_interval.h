@@ -56,7 +56,6 @@ rl_interval rl_iv_abs(rl_interval a);
 rl_interval rl_iv_min(rl_interval a, rl_interval b);
 rl_interval rl_iv_max(rl_interval a, rl_interval b);
 rl_interval rl_iv_hull(rl_interval a, rl_interval b);
-rl_interval rl_iv_intersect(rl_interval a, rl_interval b);
 
 /* + - * and negation are defined here, inline: they are most of every
  * interval evaluation (a third of Example 1.7's render was the calls to
@@ -83,6 +82,16 @@ static inline double rl_iv_dn_(double x) { return x == INFINITY || isnan(x) ? x 
 static inline double rl_iv_up_(double x) { return x == -INFINITY || isnan(x) ? x : rl_iv_step_up_(x); }
 
 static inline rl_interval rl_iv_empty_(void) { return rl_iv(INFINITY, -INFINITY); }
+
+/* Inline: the Krawczyk steps of the parametric method intersect a dozen
+ * intervals a box, and the call was 6 % of Example 1.8's render. */
+static inline rl_interval rl_iv_intersect(rl_interval a, rl_interval b)
+{
+    if (rl_iv_is_empty(a) || rl_iv_is_empty(b))
+        return rl_iv_empty_();
+    rl_interval r = rl_iv(a.lo > b.lo ? a.lo : b.lo, a.hi < b.hi ? a.hi : b.hi);
+    return rl_iv_is_empty(r) ? rl_iv_empty_() : r;
+}
 
 static inline rl_interval rl_iv_add(rl_interval a, rl_interval b)
 {
