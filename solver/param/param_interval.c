@@ -692,9 +692,25 @@ typedef struct search {
     int n, max;
 } search;
 
+/* A node of the tree is pushed with its span only (the traversal reads
+ * no more); its patch, the union of its leaves', is filled in here when
+ * it is needed: at a leaf, or to report the node unresolved. */
+static box with_patch(const search *s, const box *X)
+{
+    box B = *X;
+    if (X->lvl < 0 || !s->tree)
+        return B;
+    const rl_param_tree *tr = s->tree;
+    int sh = tr->depth - X->lvl;
+    B.x[1] = rl_iv(tr->eu[X->i << sh], tr->eu[(X->i + 1) << sh]);
+    B.x[2] = rl_iv(tr->ev[X->j << sh], tr->ev[(X->j + 1) << sh]);
+    return B;
+}
+
 static void unresolved(search *s, const box *X)
 {
-    s->n = emit_unresolved(&s->c, X, s->t0, s->t1, s->o.eps, s->gap, &s->o, s->sols, s->n, s->max);
+    box B = with_patch(s, X);
+    s->n = emit_unresolved(&s->c, &B, s->t0, s->t1, s->o.eps, s->gap, &s->o, s->sols, s->n, s->max);
 }
 
 static void push(search *s, box X)
@@ -844,9 +860,10 @@ static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interv
 /* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
  * the enclosures the tree holds for every ray (rl_param_tree.h) in place of
  * fresh ones; the centre of the widened box is (mid t, cu, cv). */
-static void step_leaf(search *s, const box *X)
+static void step_leaf(search *s, const box *Xn)
 {
     const rl_param_tree *tr = s->tree;
+    const box X0 = with_patch(s, Xn), *X = &X0;
     const rl_param_tree_box *b = &tr->box[rl_param_tree_node(X->lvl, X->i, X->j)];
     const rl_param_tree_leaf *L = &tr->leaf[X->i * tr->n + X->j];
     const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
@@ -931,14 +948,13 @@ static void step_node(search *s, const box *X)
         step_leaf(s, X);
         return;
     }
-    int l = X->lvl + 1, sh = tr->depth - l;
+    int l = X->lvl + 1;
     for (int m = 0; m < 4; m++) {
         int i = 2 * X->i + (m >> 1), j = 2 * X->j + (m & 1);
         const rl_param_tree_box *b = &tr->box[rl_param_tree_node(l, i, j)];
         if (!(b->lo[0] <= b->hi[0]))
             continue;
-        box C = {{X->x[0], rl_iv(tr->eu[i << sh], tr->eu[(i + 1) << sh]), rl_iv(tr->ev[j << sh], tr->ev[(j + 1) << sh])},
-                 l, i, j};
+        box C = {{X->x[0], X->x[1], X->x[2]}, l, i, j}; /* the patch: with_patch */
         if (node_span(&s->c, b, &C.x[0]))
             push(s, C);
     }
