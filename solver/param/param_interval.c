@@ -218,15 +218,37 @@ static inline double radius_of(rl_interval a, double m)
  * of the three bounds.  No interval product instead of forty-five, the
  * same K to a few ulps; a bound or centre that is not finite (an
  * overflow, NaN) gives no information, not an exclusion. */
-static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], const double cx[3],
-                       const rl_interval Fc[3], box *K)
+/* The bound of |I - Y M| that krawczyk_at's third term takes, R[3 i +
+ * l] = mag_il (see above): it depends on M and Y only, so the repeated
+ * steps on one F' (again, newton_proof) compute it once. */
+static void krawczyk_mag(const rl_interval M[9], const double Y[9], double R[9])
 {
-    bool inside = true;
-    double m[9], rad[9], d[3], mf[3], rf[3];
+    double m[9], rad[9];
     for (int n = 0; n < 9; n++) {
         m[n] = rl_iv_mid(M[n]);
         rad[n] = radius_of(M[n], m[n]);
     }
+    const double grow = 1 + 64 * U_, tiny = 1e-300, gam = 8 * U_;
+    for (int i = 0; i < 3; i++) {
+        const double *y = &Y[3 * i];
+        for (int l = 0; l < 3; l++) {
+            double e = i == l ? 1.0 : 0.0, sum = e, r = 0;
+            for (int j = 0; j < 3; j++) {
+                e -= y[j] * m[3 * j + l];
+                sum += fabs(y[j] * m[3 * j + l]);
+                r += fabs(y[j]) * rad[3 * j + l];
+            }
+            R[3 * i + l] = (fabs(e) + gam * sum + r) * grow + tiny;
+        }
+    }
+}
+
+/* krawczyk_at with the bound R of krawczyk_mag(M, Y). */
+static int krawczyk_r(const box *X, const double R[9], const double Y[9], const double cx[3],
+                      const rl_interval Fc[3], box *K)
+{
+    bool inside = true;
+    double d[3], mf[3], rf[3];
     for (int l = 0; l < 3; l++) {
         if (rl_iv_is_empty(Fc[l]))
             return K_FAIL;
@@ -245,17 +267,7 @@ static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], 
             sa += fabs(y[j] * mf[j]);
             ra += fabs(y[j]) * rf[j];
         }
-        double b = 0;
-        for (int l = 0; l < 3; l++) {
-            double e = i == l ? 1.0 : 0.0, sum = e, r = 0;
-            for (int j = 0; j < 3; j++) {
-                e -= y[j] * m[3 * j + l];
-                sum += fabs(y[j] * m[3 * j + l]);
-                r += fabs(y[j]) * rad[3 * j + l];
-            }
-            double mag_il = (fabs(e) + gam * sum + r) * grow + tiny;
-            b += mag_il * d[l];
-        }
+        double b = R[3 * i] * d[0] + R[3 * i + 1] * d[1] + R[3 * i + 2] * d[2];
         b = (b * grow + gam * sa + ra) * grow + tiny;
         rl_interval k = rl_iv(rl_iv_dn_(a - b), rl_iv_up_(a + b));
         if (!(b <= 1.7976931348623157e308) || !isfinite(a))
@@ -266,6 +278,14 @@ static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], 
             return K_NONE;
     }
     return inside ? K_UNIQUE : K_CONTRACT;
+}
+
+static int krawczyk_at(const box *X, const rl_interval M[9], const double Y[9], const double cx[3],
+                       const rl_interval Fc[3], box *K)
+{
+    double R[9];
+    krawczyk_mag(M, Y, R);
+    return krawczyk_r(X, R, Y, cx, Fc, K);
 }
 
 /* One Krawczyk step on X: *K gets X n K(X).  Returns K_NONE (no solution
@@ -446,8 +466,11 @@ typedef struct newton_pt {
  * K's middle, as everywhere (err half its width in t), with the partials
  * and the residual F of that evaluation at x, a few ulps away.  false (X
  * as it was) when no bound is known, Newton leaves X, the proof fails or
- * is no tighter than narrow_fast's: narrow_fast then. */
-static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], newton_pt *pt)
+ * is no tighter than narrow_fast's: narrow_fast then.  Y0, R0: mid M's
+ * inverse and its krawczyk_mag bound where the caller has them (NULL:
+ * computed here). */
+static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], const double *Y0, const double *R0,
+                         newton_pt *pt)
 {
     const rl_param_fn *fn = c->fn;
     if (!fn->eval_err)
@@ -483,9 +506,15 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], newton_pt
             }
             /* mid M's inverse, not the point Jacobian's: J(x) may sit
              * at a corner of M, and I - Y M is then up to twice as wide */
-            double Ym[9];
-            if (!mid_inverse(M, Ym))
+            double Ym[9], Rm[9];
+            if (Y0 && R0) {
+                memcpy(Ym, Y0, sizeof Ym);
+                memcpy(Rm, R0, sizeof Rm);
+            } else if (mid_inverse(M, Ym)) {
+                krawczyk_mag(M, Ym, Rm);
+            } else {
                 return false;
+            }
             box B, K;
             B.lvl = K.lvl = -1;
             for (int k = 0; k < 3; k++) {
@@ -493,7 +522,7 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], newton_pt
                 double d = 2 * fabs(dx[k]) + 2 * yr + 8 * DBL_EPSILON * (fabs(x[k]) + scale[k]);
                 B.x[k] = rl_iv_intersect(rl_iv(x[k] - d, x[k] + d), X->x[k]);
             }
-            if (krawczyk_at(&B, M, Ym, x, Fc, &K) != K_UNIQUE ||
+            if (krawczyk_r(&B, Rm, Ym, x, Fc, &K) != K_UNIQUE ||
                 !(0.5 * rl_iv_width(K.x[0]) <= 4096 * DBL_EPSILON * (fabs(x[0]) + scale[0])))
                 return false;
             *X = K;
@@ -731,8 +760,10 @@ static bool proven_before(const search *s, const box *K)
 }
 
 /* What one Krawczyk step r on the widened X (with F'(X) in M and X n K(X)
- * in K) decides: a certified solution, none, or X (cut to K) bisected. */
-static void decide(search *s, box X, const rl_interval M[9], int r, box *K)
+ * in K) decides: a certified solution, none, or X (cut to K) bisected.
+ * Y, R (may be NULL): the step's inverse of mid M and krawczyk_mag bound,
+ * for newton_proof to reuse. */
+static void decide(search *s, box X, const rl_interval M[9], const double *Y, const double *R, int r, box *K)
 {
     if (r == K_UNIQUE && s->tree && s->o.first_only && K->x[0].hi < s->t0)
         return; /* its one root is behind t0: no first hit, not worth a polish
@@ -747,7 +778,7 @@ static void decide(search *s, box X, const rl_interval M[9], int r, box *K)
     if (r == K_UNIQUE) {
         int before = s->n;
         newton_pt pt;
-        if (s->tree && newton_proof(&s->c, K, M, &pt)) {
+        if (s->tree && newton_proof(&s->c, K, M, Y, R, &pt)) {
             s->n = emit_at(&s->c, pt.x, pt.err, pt.F, pt.pu, pt.pv, RL_PSOL_CERTIFIED, s->t0, s->t1, s->o.eps, &s->o,
                            s->sols, s->n, s->max);
         } else {
@@ -804,7 +835,7 @@ static void step_box(search *s, box X)
     box E = inflate(&X), K;
     enclose(&s->c, &E, F, M);
     int r = krawczyk(&s->c, &E, M, &K);
-    decide(s, X, M, r, &K);
+    decide(s, X, M, NULL, NULL, r, &K);
 }
 
 /* Krawczyk again, on K widened (within E), up to AGAIN_MAX times while
@@ -820,7 +851,8 @@ static void step_box(search *s, box X)
  * X n K is empty (no bisection with fresh enclosures). */
 #define AGAIN_MAX 4
 
-static int again(search *s, const box *X, const box *E, const rl_interval M[9], const double Y[9], box *K)
+static int again(search *s, const box *X, const box *E, const rl_interval M[9], const double Y[9], const double R[9],
+                 box *K)
 {
     for (int n = 0; n < AGAIN_MAX; n++) {
         box E2 = inflate(K), K2;
@@ -832,7 +864,7 @@ static int again(search *s, const box *X, const box *E, const rl_interval M[9], 
         }
         enclose_point(&s->c, cx, Fc);
         K2.lvl = -1;
-        int r = krawczyk_at(&E2, M, Y, cx, Fc, &K2);
+        int r = krawczyk_r(&E2, R, Y, cx, Fc, &K2);
         if (r == K_UNIQUE)
             *K = K2;
         if (r == K_UNIQUE || r == K_NONE)
@@ -900,10 +932,14 @@ static void step_leaf(search *s, const box *Xn)
         Fc[i] = rl_iv_sub(L->pc[i], lin(q[i], V[i], rl_iv_point(cx[0])));
     }
     K.lvl = -1;
-    int r = mid_inverse(M, Y) ? krawczyk_at(&E, M, Y, cx, Fc, &K) : K_FAIL;
+    double R[9];
+    bool yr = mid_inverse(M, Y);
+    if (yr)
+        krawczyk_mag(M, Y, R);
+    int r = yr ? krawczyk_r(&E, R, Y, cx, Fc, &K) : K_FAIL;
     if (r == K_CONTRACT)
-        r = again(s, &Xt, &E, M, Y, &K);
-    decide(s, Xt, M, r, &K);
+        r = again(s, &Xt, &E, M, Y, R, &K);
+    decide(s, Xt, M, yr ? Y : NULL, yr ? R : NULL, r, &K);
 }
 
 /* span_in for a node's box, the hot loop of the traversal: the slab ends
