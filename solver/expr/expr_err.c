@@ -74,8 +74,8 @@ static ve unary(rl_expr_op op, int arg, ve a)
             return fail();
         r = log(a.v);  /* |log x - log v| <= e / (v - e) */
         return (ve){r, K * a.e / (a.v - a.e) + 8 * U * fabs(r) + TINY};
-    case RL_OP_SIN: r = sin(a.v); break;
-    case RL_OP_COS: r = cos(a.v); break;
+    case RL_OP_SIN: r = rl_expr_sin(a.v); break;
+    case RL_OP_COS: r = rl_expr_cos(a.v); break;
     case RL_OP_ATAN: r = atan(a.v); break;
     default: return fail();
     }
@@ -136,7 +136,7 @@ double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_
                                  2 * U * fabs(r) + TINY};
             break;
         case RL_OP_COS:
-            r = cos(sp[-1].v);
+            r = rl_expr_cos(sp[-1].v);
             sp[-1] = (ve){r, K * sp[-1].e + 8 * U * fabs(r) + TINY};
             break;
         default:
@@ -214,10 +214,10 @@ double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double 
             break;
         case RL_OP_SIN:
         case RL_OP_COS:
-            x = sp[-1].a.v;
-            r = in->op == RL_OP_SIN ? sin(x) : cos(x);
+            rl_expr_sincos(sp[-1].a.v, &x, &y);
+            r = in->op == RL_OP_SIN ? x : y;
             sp[-1].a = (ve){r, K * sp[-1].a.e + 8 * U * fabs(r) + TINY};
-            chain1_g(&sp[-1], nv, in->op == RL_OP_SIN ? cos(x) : -sin(x));
+            chain1_g(&sp[-1], nv, in->op == RL_OP_SIN ? y : -x);
             break;
         case RL_OP_NEG:
         case RL_OP_POWI:

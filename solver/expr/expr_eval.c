@@ -10,6 +10,8 @@
 #include <assert.h>
 #include "expr_impl.h"
 
+_Thread_local rl_expr_sc rl_expr_sc_cache = {{0, 0}, {0, 0}, {1, 1}, 0};
+
 #include <math.h>
 
 double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
@@ -26,8 +28,8 @@ double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
     case RL_OP_SQRT: return sqrt(a);
     case RL_OP_EXP: return exp(a);
     case RL_OP_LOG: return log(a);
-    case RL_OP_SIN: return sin(a);
-    case RL_OP_COS: return cos(a);
+    case RL_OP_SIN: return rl_expr_sin(a);
+    case RL_OP_COS: return rl_expr_cos(a);
     case RL_OP_TAN: return tan(a);
     case RL_OP_ASIN: return asin(a);
     case RL_OP_ACOS: return acos(a);
@@ -64,8 +66,8 @@ double rl_expr_eval(const rl_expr *e, const double *vars)
         case RL_OP_NEG: sp[-1] = -sp[-1]; break;
         case RL_OP_POWI: sp[-1] = in->arg == 2 ? sp[-1] * sp[-1] : rl_expr_powi_d(sp[-1], in->arg); break;
         case RL_OP_EXP: sp[-1] = exp(sp[-1]); break;
-        case RL_OP_COS: sp[-1] = cos(sp[-1]); break;
-        case RL_OP_SIN: sp[-1] = sin(sp[-1]); break;
+        case RL_OP_COS: sp[-1] = rl_expr_cos(sp[-1]); break;
+        case RL_OP_SIN: sp[-1] = rl_expr_sin(sp[-1]); break;
         case RL_OP_SQRT: sp[-1] = sqrt(sp[-1]); break;
         default:
             if (in->arity == 1) {
@@ -110,8 +112,8 @@ static void apply_dual(rl_expr_op op, int arg, dual *a, const dual *b, int nv)
     case RL_OP_SQRT: chain(&r, nv, 0.5 / v, a, 0, NULL); break;
     case RL_OP_EXP: chain(&r, nv, v, a, 0, NULL); break;
     case RL_OP_LOG: chain(&r, nv, 1 / x, a, 0, NULL); break;
-    case RL_OP_SIN: chain(&r, nv, cos(x), a, 0, NULL); break;
-    case RL_OP_COS: chain(&r, nv, -sin(x), a, 0, NULL); break;
+    case RL_OP_SIN: chain(&r, nv, rl_expr_cos(x), a, 0, NULL); break;
+    case RL_OP_COS: chain(&r, nv, -rl_expr_sin(x), a, 0, NULL); break;
     case RL_OP_TAN: chain(&r, nv, 1 + v * v, a, 0, NULL); break;
     case RL_OP_ASIN: chain(&r, nv, 1 / sqrt(1 - x * x), a, 0, NULL); break;
     case RL_OP_ACOS: chain(&r, nv, -1 / sqrt(1 - x * x), a, 0, NULL); break;
@@ -225,14 +227,14 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
             sp[-1].v = v;
             break;
         case RL_OP_SIN:
-            x = sp[-1].v;
-            chain1(&sp[-1], nv, cos(x));
-            sp[-1].v = sin(x);
+            rl_expr_sincos(sp[-1].v, &x, &v);
+            chain1(&sp[-1], nv, v);
+            sp[-1].v = x;
             break;
         case RL_OP_COS:
-            x = sp[-1].v;
-            chain1(&sp[-1], nv, -sin(x));
-            sp[-1].v = cos(x);
+            rl_expr_sincos(sp[-1].v, &x, &v);
+            chain1(&sp[-1], nv, -x);
+            sp[-1].v = v;
             break;
         default:
             if (in->arity == 1) {

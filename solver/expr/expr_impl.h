@@ -12,6 +12,8 @@
 #define RL_EXPR_IMPL_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "rl_expr.h"
 
@@ -110,5 +112,49 @@ static inline double rl_expr_powi_d(double a, int n)
 
 /* Tree -> code; RL_ELIMIT when the stack would exceed RL_EXPR_STACK. */
 rl_status rl_expr_compile(rl_expr *e);
+
+/* sin x and cos x, remembered per thread for the last two arguments
+ * (by their bits: the same double, the same answer, for glibc's sincos
+ * gives sin's and cos's bits).  Why: the three components of a
+ * parametric p(u, v) take sin and cos of the same u and v, Example 1.8
+ * five libm calls for two arguments, a tenth of its render.  The cache
+ * starts holding +0 (sin 0, cos 1): every entry is always right. */
+typedef struct rl_expr_sc {
+    uint64_t bits[2];
+    double s[2], c[2];
+    int next;
+} rl_expr_sc;
+extern _Thread_local rl_expr_sc rl_expr_sc_cache;
+
+static inline void rl_expr_sincos(double x, double *s, double *c)
+{
+    uint64_t b;
+    memcpy(&b, &x, sizeof b);
+    rl_expr_sc *k = &rl_expr_sc_cache;
+    for (int i = 0; i < 2; i++)
+        if (k->bits[i] == b) {
+            *s = k->s[i], *c = k->c[i];
+            return;
+        }
+    int i = k->next;
+    k->next = 1 - i;
+    k->bits[i] = b;
+    k->s[i] = *s = sin(x);
+    k->c[i] = *c = cos(x);
+}
+
+static inline double rl_expr_sin(double x)
+{
+    double s, c;
+    rl_expr_sincos(x, &s, &c);
+    return s;
+}
+
+static inline double rl_expr_cos(double x)
+{
+    double s, c;
+    rl_expr_sincos(x, &s, &c);
+    return c;
+}
 
 #endif
