@@ -69,21 +69,28 @@ static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3],
     rl_expr_eval_iv_uv(((const rl_object *)ctx)->param.p, u, v, p, pu, pv);
 }
 
-/* p_u, p_v over u x v, as p_eval_iv gives them (the same evaluation:
+/* p, p_u, p_v over u x v, as p_eval_iv gives them (the same evaluation:
  * the flags do not change the bounds); true when no RL_IV_* flag is
  * raised in any component: p is C1 there. */
-static bool p_derivs(void *ctx, rl_interval u, rl_interval v, rl_interval pu[3], rl_interval pv[3])
+static bool p_derivs(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3], rl_interval pv[3])
 {
     const rl_object *o = ctx;
     rl_interval x[2] = {u, v}, g[2];
     bool smooth = true;
     for (int i = 0; i < 3; i++) {
         int flags = 0;
-        rl_interval val = rl_expr_eval_iv_flags(o->param.p[i], x, g, &flags);
+        p[i] = rl_expr_eval_iv_flags(o->param.p[i], x, g, &flags);
         pu[i] = g[0], pv[i] = g[1];
-        smooth = smooth && !flags && !rl_iv_is_empty(val);
+        smooth = smooth && !flags && !rl_iv_is_empty(p[i]);
     }
     return smooth;
+}
+
+/* The tree's middles, values only: asked for partials it says it has no
+ * bound, and the caller takes eval_iv (rl_param_fn.eval_err). */
+static bool p_eval_err(void *ctx, double u, double v, double p[3], double err[3], rl_vec3 *pu, rl_vec3 *pv)
+{
+    return !pu && !pv && rl_expr_eval_err_uv(((const rl_object *)ctx)->param.p, u, v, p, err, NULL, NULL);
 }
 
 void *accel_patch_build(const rl_object *o, rl_accel_info *info)
@@ -91,7 +98,8 @@ void *accel_patch_build(const rl_object *o, rl_accel_info *info)
     if (o->kind != RL_SURF_PARAMETRIC)
         return NULL;
     const rl_param_geom *g = &o->param;
-    rl_param_fn fn = {NULL, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod, NULL, NULL};
+    rl_param_fn fn = {NULL, p_eval_iv, (void *)o, g->umin, g->umax, g->vmin, g->vmax, g->uperiod, g->vperiod, NULL,
+                      p_eval_err};
     size_t head = (sizeof(patch_accel) + 15) & ~(size_t)15, bytes = head + rl_param_tree_bytes(DEPTH);
     patch_accel *a = malloc(bytes);
     if (!a)

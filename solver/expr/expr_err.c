@@ -304,3 +304,20 @@ double rl_expr_round_bound(const rl_expr *e, const rl_interval *box)
     }
     return st[0].e < INFINITY ? st[0].e : INFINITY;
 }
+
+bool rl_expr_eval_err_uv(rl_expr *const p[3], double u, double v, double val[3], double err[3], double du[3],
+                         double dv[3])
+{
+    double x[2] = {u, v}, g[2];
+    bool ok = true;
+    for (int i = 0; i < 3; i++) {
+        if (du && dv) {
+            val[i] = rl_expr_eval_err_grad(p[i], x, NULL, &err[i], g);
+            du[i] = g[0], dv[i] = g[1];
+        } else {
+            val[i] = rl_expr_eval_err(p[i], x, NULL, &err[i]);
+        }
+        ok = ok && err[i] < INFINITY;
+    }
+    return ok;
+}

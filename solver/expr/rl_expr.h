@@ -33,6 +33,12 @@
  *                                        u x v: val[i] and, when du or dv
  *                                        is not NULL, the partials' (each
  *                                        output may be NULL)
+ *   rl_expr_eval_err_uv(p, u, v, val, err, du, dv)   the same at the point
+ *                                        (u, v) with rl_expr_eval_err's
+ *                                        bounds err[i] (inputs exact) and,
+ *                                        when du, dv are not NULL, the
+ *                                        partials; false where a bound is
+ *                                        infinite
  *   rl_expr_eval_iv_flags(e, vars, grad, &flags)   the same, and *flags
  *                                        gets the RL_IV_* bits below: where
  *                                        any is set the enclosure is still
@@ -108,6 +114,8 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad);
 rl_interval rl_expr_eval_iv(const rl_expr *e, const rl_interval *vars, rl_interval *grad);
 void rl_expr_eval_iv_uv(rl_expr *const p[3], rl_interval u, rl_interval v, rl_interval val[3], rl_interval du[3],
                         rl_interval dv[3]);
+bool rl_expr_eval_err_uv(rl_expr *const p[3], double u, double v, double val[3], double err[3], double du[3],
+                         double dv[3]);
 rl_interval rl_expr_eval_iv_flags(const rl_expr *e, const rl_interval *vars, rl_interval *grad, int *flags);
 double rl_expr_eval_err(const rl_expr *e, const double *vars, const double *var_err, double *err);
 double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad);

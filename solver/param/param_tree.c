@@ -66,12 +66,19 @@ static void build_slab(rl_param_tree_leaf *L, rl_interval U, rl_interval V)
     L->has_slab = !rl_iv_is_empty(s) && isfinite(s.lo) && isfinite(s.hi);
 }
 
+/* The mean value form of p over U x V about the leaf's middle, cut by P
+ * (an enclosure over the widened patch): valid where p is C1 there. */
+static void mean_value_box(const rl_param_tree_leaf *L, rl_interval U, rl_interval V, const rl_interval P[3],
+                           rl_interval B[3])
+{
+    rl_interval du = rl_iv_sub(U, rl_iv_point(L->cu)), dv = rl_iv_sub(V, rl_iv_point(L->cv));
+    for (int k = 0; k < 3; k++)
+        B[k] = rl_iv_intersect(P[k], rl_iv_add(L->pc[k], rl_iv_add(rl_iv_mul(L->pu[k], du), rl_iv_mul(L->pv[k], dv))));
+}
+
 static void build_leaf(rl_param_tree *t, const rl_param_fn *fn, rl_param_tree_derivs derivs, int i, int j)
 {
-    rl_interval U = rl_iv(t->eu[i], t->eu[i + 1]), V = rl_iv(t->ev[j], t->ev[j + 1]), P[3];
-    fn->eval_iv(fn->ctx, U, V, P, NULL, NULL);
-    set_box(&t->box[rl_param_tree_node(t->depth, i, j)], P);
-    t->live += !rl_iv_is_empty(P[0]) && !rl_iv_is_empty(P[1]) && !rl_iv_is_empty(P[2]);
+    rl_interval U = rl_iv(t->eu[i], t->eu[i + 1]), V = rl_iv(t->ev[j], t->ev[j + 1]), P[3], Pw[3];
     rl_param_tree_leaf *L = &t->leaf[i * t->n + j];
     L->u = rl_param_inflate(U);
     L->v = rl_param_inflate(V);
@@ -80,10 +87,22 @@ static void build_leaf(rl_param_tree *t, const rl_param_fn *fn, rl_param_tree_de
     /* one evaluation gives the partials and says whether p is C1 there */
     bool smooth = false;
     if (derivs)
-        smooth = derivs(fn->ctx, L->u, L->v, L->pu, L->pv);
+        smooth = derivs(fn->ctx, L->u, L->v, Pw, L->pu, L->pv);
     else
-        fn->eval_iv(fn->ctx, L->u, L->v, P, L->pu, L->pv);
-    fn->eval_iv(fn->ctx, rl_iv_point(L->cu), rl_iv_point(L->cv), L->pc, NULL, NULL);
+        fn->eval_iv(fn->ctx, L->u, L->v, Pw, L->pu, L->pv);
+    double pc[3], e[3];
+    if (fn->eval_err && fn->eval_err(fn->ctx, L->cu, L->cv, pc, e, NULL, NULL))
+        for (int k = 0; k < 3; k++)
+            L->pc[k] = rl_iv_around(pc[k], e[k]);
+    else
+        fn->eval_iv(fn->ctx, rl_iv_point(L->cu), rl_iv_point(L->cv), L->pc, NULL, NULL);
+    /* where p is C1, the partials bound p too: no evaluation over U x V */
+    if (smooth)
+        mean_value_box(L, U, V, Pw, P);
+    else
+        fn->eval_iv(fn->ctx, U, V, P, NULL, NULL);
+    set_box(&t->box[rl_param_tree_node(t->depth, i, j)], P);
+    t->live += !rl_iv_is_empty(P[0]) && !rl_iv_is_empty(P[1]) && !rl_iv_is_empty(P[2]);
     if (smooth)
         build_slab(L, U, V);
 }

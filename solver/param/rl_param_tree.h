@@ -10,8 +10,8 @@
  *       mem (that many bytes, aligned as malloc aligns) and returns it, or
  *       NULL when the domain is not finite or fn has no eval_iv.  Nothing
  *       points outside mem: the block is freed as one.  derivs(ctx, u, v,
- *       pu, pv) (may be NULL: fn->eval_iv, never smooth) puts in pu, pv
- *       what fn->eval_iv would over the box u x v, and says whether p is
+ *       p, pu, pv) (may be NULL: fn->eval_iv, never smooth) puts in p, pu,
+ *       pv what fn->eval_iv would over the box u x v, and says whether p is
  *       defined and continuously differentiable there (no pole, domain edge
  *       or jump), where the mean value theorem bounds p by its partials:
  *       one evaluation for both, a third of the build.
@@ -20,12 +20,16 @@
  *   shared by neighbours, so the leaves tile the domain with no gap.
  *   Level l holds 4^l nodes, node (i, j) at box[rl_param_tree_node(l, i, j)];
  *   its patch is the union of the leaves (i << (depth - l) ...).
- *   box: encloses p over the patch, certified: a leaf's is fn->eval_iv over
- *       it (outward rounded), an inner node's the hull of its children's;
- *       lo > hi when p is nowhere defined there (eval_iv empty).
+ *   box: encloses p over the patch, certified: a leaf's, where derivs says
+ *       p is C1 over the widened patch, the mean value form pc + pu (u -
+ *       cu) + pv (v - cv) over the patch cut by derivs' p over the widened
+ *       one, else fn->eval_iv over the patch (outward rounded); an inner
+ *       node's the hull of its children's; lo > hi when p is nowhere
+ *       defined there (eval_iv empty).
  *   leaf[i * n + j]: over the leaf's patch widened by rl_param_inflate
  *       (u x v), the enclosures of p_u and p_v, and of p at the middle
- *       (cu, cv) of that widened patch: all that a Krawczyk test of a box
+ *       (cu, cv) of that widened patch (fn->eval_err where it gives a
+ *       bound, else fn->eval_iv): all that a Krawczyk test of a box
  *       [ta, tb] x u x v needs, for every ray, without evaluating p.
  *       Where derivs says p is C1 over the widened patch, also a slab: a unit
  *       vector nrm (the normal at the middle, rounded: any vector would do)
@@ -79,7 +83,8 @@ static inline int rl_param_tree_node(int l, int i, int j)
 }
 
 size_t rl_param_tree_bytes(int depth);
-typedef bool (*rl_param_tree_derivs)(void *ctx, rl_interval u, rl_interval v, rl_interval pu[3], rl_interval pv[3]);
+typedef bool (*rl_param_tree_derivs)(void *ctx, rl_interval u, rl_interval v, rl_interval p[3], rl_interval pu[3],
+                                     rl_interval pv[3]);
 
 rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn, rl_param_tree_derivs derivs, int depth);
 

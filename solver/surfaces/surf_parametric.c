@@ -32,21 +32,16 @@ static void p_eval_iv(void *ctx, rl_interval u, rl_interval v, rl_interval p[3],
     rl_expr_eval_iv_uv(((const rl_object *)ctx)->param.p, u, v, p, pu, pv);
 }
 
-/* p at a point with its certified error (rl_expr_eval_err), the partials
- * from the same pass when asked for. */
+/* p at a point with its certified error, the partials from the same
+ * pass when asked for. */
 static bool p_eval_err(void *ctx, double u, double v, double p[3], double err[3], rl_vec3 *pu, rl_vec3 *pv)
 {
-    const rl_object *o = ctx;
-    double x[2] = {u, v}, g[3][2];
-    bool ok = true;
-    for (int i = 0; i < 3; i++) {
-        p[i] = pu || pv ? rl_expr_eval_err_grad(o->param.p[i], x, NULL, &err[i], g[i])
-                        : rl_expr_eval_err(o->param.p[i], x, NULL, &err[i]);
-        ok = ok && err[i] < INFINITY;
-    }
-    if (pu || pv) {
-        rl_v3_put(pu, rl_v3(g[0][0], g[1][0], g[2][0]));
-        rl_v3_put(pv, rl_v3(g[0][1], g[1][1], g[2][1]));
+    double du[3], dv[3];
+    bool d = pu || pv;
+    bool ok = rl_expr_eval_err_uv(((const rl_object *)ctx)->param.p, u, v, p, err, d ? du : NULL, d ? dv : NULL);
+    if (d) {
+        rl_v3_put(pu, rl_v3(du[0], du[1], du[2]));
+        rl_v3_put(pv, rl_v3(dv[0], dv[1], dv[2]));
     }
     return ok;
 }
