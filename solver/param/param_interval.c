@@ -974,6 +974,34 @@ static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interv
     return ta <= tb;
 }
 
+/* node_span for the four children of an inner node at once, from the
+ * tree's quad (the same doubles as their boxes): the same arithmetic and
+ * widening, child by child in lanes, so the same spans; an empty box
+ * (lo > hi) is never met.  ok[m] says whether child m's span T[m] (cut
+ * from T) is not empty. */
+static inline void quad_span(const ctx *c, const rl_param_tree_quad *q, rl_interval T, double ta[4], double tb[4],
+                             int ok[4])
+{
+    double lo[4], hi[4];
+    for (int m = 0; m < 4; m++)
+        lo[m] = -INFINITY, hi[m] = INFINITY;
+    for (int i = 0; i < 3; i++) {
+        const double *n = c->inv[i] > 0 ? q->lo[i] : q->hi[i], *f = c->inv[i] > 0 ? q->hi[i] : q->lo[i];
+        for (int m = 0; m < 4; m++) {
+            double l = (n[m] - c->qa[i]) * c->inv[i], h = (f[m] - c->qa[i]) * c->inv[i];
+            lo[m] = l > lo[m] ? l : lo[m];
+            hi[m] = h < hi[m] ? h : hi[m];
+        }
+    }
+    for (int m = 0; m < 4; m++) {
+        double l = lo[m] - (8 * DBL_EPSILON * fabs(lo[m]) + 1e-300);
+        double h = hi[m] + (8 * DBL_EPSILON * fabs(hi[m]) + 1e-300);
+        ta[m] = l > T.lo ? l : T.lo;
+        tb[m] = h < T.hi ? h : T.hi;
+        ok[m] = ta[m] <= tb[m] && q->lo[0][m] <= q->hi[0][m];
+    }
+}
+
 /* The tree's node X (lvl, i, j) at the ray's span X.x[0]: its children
  * whose boxes the ray meets there, or, for a leaf, step_leaf. */
 static void step_node(search *s, const box *X)
@@ -985,15 +1013,22 @@ static void step_node(search *s, const box *X)
         return;
     }
     int l = X->lvl + 1;
-    for (int m = 0; m < 4; m++) {
-        int i = 2 * X->i + (m >> 1), j = 2 * X->j + (m & 1);
-        const rl_param_tree_box *b = &tr->box[rl_param_tree_node(l, i, j)];
-        if (!(b->lo[0] <= b->hi[0]))
-            continue;
-        box C = {{X->x[0], X->x[1], X->x[2]}, l, i, j}; /* the patch: with_patch */
-        if (node_span(&s->c, b, &C.x[0]))
-            push(s, C);
+    if (!s->c.fast) {
+        for (int m = 0; m < 4; m++) {
+            int i = 2 * X->i + (m >> 1), j = 2 * X->j + (m & 1);
+            const rl_param_tree_box *b = &tr->box[rl_param_tree_node(l, i, j)];
+            box C = {{X->x[0], X->x[1], X->x[2]}, l, i, j}; /* the patch: with_patch */
+            if (b->lo[0] <= b->hi[0] && node_span(&s->c, b, &C.x[0]))
+                push(s, C);
+        }
+        return;
     }
+    double ta[4], tb[4];
+    int ok[4];
+    quad_span(&s->c, &tr->quad[rl_param_tree_node(X->lvl, X->i, X->j)], X->x[0], ta, tb, ok);
+    for (int m = 0; m < 4; m++)
+        if (ok[m])
+            push(s, (box){{rl_iv(ta[m], tb[m]), X->x[1], X->x[2]}, l, 2 * X->i + (m >> 1), 2 * X->j + (m & 1)});
 }
 
 /* The tree when it was built from this fn's domain. */

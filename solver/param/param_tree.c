@@ -28,7 +28,8 @@ size_t rl_param_tree_bytes(int depth)
         return 0;
     size_t n = (size_t)1 << depth;
     return align16(sizeof(rl_param_tree)) + align16(2 * (n + 1) * sizeof(double)) +
-           align16(nodes_of(depth) * sizeof(rl_param_tree_box)) + n * n * sizeof(rl_param_tree_leaf);
+           align16(nodes_of(depth) * sizeof(rl_param_tree_box)) +
+           align16(nodes_of(depth - 1) * sizeof(rl_param_tree_quad)) + n * n * sizeof(rl_param_tree_leaf);
 }
 
 static void set_box(rl_param_tree_box *b, const rl_interval P[3])
@@ -107,6 +108,21 @@ static void build_leaf(rl_param_tree *t, const rl_param_fn *fn, rl_param_tree_de
         build_slab(L, U, V);
 }
 
+/* Each inner node's children's boxes, axis by axis (rl_param_tree.h). */
+static void build_quads(rl_param_tree *t)
+{
+    for (int l = 0; l < t->depth; l++)
+        for (int i = 0; i < (1 << l); i++)
+            for (int j = 0; j < (1 << l); j++) {
+                rl_param_tree_quad *q = &t->quad[rl_param_tree_node(l, i, j)];
+                for (int m = 0; m < 4; m++) {
+                    const rl_param_tree_box *c = &t->box[rl_param_tree_node(l + 1, 2 * i + (m >> 1), 2 * j + (m & 1))];
+                    for (int k = 0; k < 3; k++)
+                        q->lo[k][m] = c->lo[k], q->hi[k][m] = c->hi[k];
+                }
+            }
+}
+
 /* Inner nodes bottom up: each the hull of its four children. */
 static void build_inner(rl_param_tree *t)
 {
@@ -150,6 +166,8 @@ rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn, rl_param_tre
     m += align16(2 * (size_t)(n + 1) * sizeof(double));
     t->box = (rl_param_tree_box *)m;
     m += align16(nodes_of(depth) * sizeof(rl_param_tree_box));
+    t->quad = (rl_param_tree_quad *)m;
+    m += align16(nodes_of(depth - 1) * sizeof(rl_param_tree_quad));
     t->leaf = (rl_param_tree_leaf *)m;
     cuts(t->eu, n, fn->umin, fn->umax);
     cuts(t->ev, n, fn->vmin, fn->vmax);
@@ -157,6 +175,7 @@ rl_param_tree *rl_param_tree_init(void *mem, const rl_param_fn *fn, rl_param_tre
         for (int j = 0; j < n; j++)
             build_leaf(t, fn, derivs, i, j);
     build_inner(t);
+    build_quads(t);
     fn->eval_iv(fn->ctx, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax), t->whole, NULL, NULL);
     for (int k = 0; k < 3; k++)
         t->size = fmax(t->size, rl_iv_width(t->whole[k]));

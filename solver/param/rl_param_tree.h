@@ -39,6 +39,10 @@
  *       tangent plane that a ray must cross to meet the patch.
  *   whole: fn->eval_iv over the whole domain (what the method would compute
  *       per ray to close its span), size its largest width.
+ *   quad[rl_param_tree_node(l, i, j)], l < depth: the boxes of node (l, i,
+ *       j)'s four children (child m: (2 i + (m >> 1), 2 j + (m & 1))), the
+ *       same doubles as box, laid out axis by axis for the traversal's
+ *       four-at-once test.
  * A tree is never written after init: threads read it without locks.  It
  * describes the fn it was built from only: domain recorded, checked by the
  * reader.
@@ -56,6 +60,10 @@ typedef struct rl_param_tree_box {
     double lo[3], hi[3];
 } rl_param_tree_box;
 
+typedef struct rl_param_tree_quad {
+    double lo[3][4], hi[3][4];
+} rl_param_tree_quad;
+
 typedef struct rl_param_tree_leaf {
     rl_interval u, v;          /* the patch, widened */
     double cu, cv;             /* their middles */
@@ -72,6 +80,7 @@ typedef struct rl_param_tree {
     double *eu, *ev;           /* n + 1 cuts each */
     rl_param_tree_box *box;    /* all levels, the root first */
     rl_param_tree_leaf *leaf;  /* n * n, row i: u */
+    rl_param_tree_quad *quad;  /* inner nodes' children, by the node's index */
     rl_interval whole[3];
     double size;
     long live;                 /* leaves with a box */
