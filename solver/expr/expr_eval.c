@@ -10,7 +10,7 @@
 #include <assert.h>
 #include "expr_impl.h"
 
-_Thread_local rl_expr_sc rl_expr_sc_cache = {{0, 0}, {0, 0}, {1, 1}, 0};
+_Thread_local rl_expr_sc rl_expr_sc_cache;
 
 #include <math.h>
 

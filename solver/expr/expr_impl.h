@@ -115,46 +115,51 @@ rl_status rl_expr_compile(rl_expr *e);
 
 /* sin x and cos x, remembered per thread for the last two arguments
  * (by their bits: the same double, the same answer, for glibc's sincos
- * gives sin's and cos's bits).  Why: the three components of a
- * parametric p(u, v) take sin and cos of the same u and v, Example 1.8
- * five libm calls for two arguments, a tenth of its render.  The cache
- * starts holding +0 (sin 0, cos 1): every entry is always right. */
+ * gives sin's and cos's bits), each computed when first asked for.  Why:
+ * the three components of a parametric p(u, v) take sin and cos of the
+ * same u and v, Example 1.8 five libm calls for two arguments, a tenth of
+ * its render; a surface that asks for one of them once (Example 1.7's
+ * cos) pays one compare.  The cache starts empty (have 0). */
 typedef struct rl_expr_sc {
     uint64_t bits[2];
     double s[2], c[2];
+    int have[2]; /* bit 0: s holds sin, bit 1: c holds cos */
     int next;
 } rl_expr_sc;
 extern _Thread_local rl_expr_sc rl_expr_sc_cache;
 
-static inline void rl_expr_sincos(double x, double *s, double *c)
+/* The entry of x, made when missing; want: the bits of have it needs. */
+static inline int rl_expr_sc_entry(double x, int want)
 {
     uint64_t b;
     memcpy(&b, &x, sizeof b);
     rl_expr_sc *k = &rl_expr_sc_cache;
-    for (int i = 0; i < 2; i++)
-        if (k->bits[i] == b) {
-            *s = k->s[i], *c = k->c[i];
-            return;
-        }
-    int i = k->next;
-    k->next = 1 - i;
-    k->bits[i] = b;
-    k->s[i] = *s = sin(x);
-    k->c[i] = *c = cos(x);
+    int i = k->have[0] && k->bits[0] == b ? 0 : k->have[1] && k->bits[1] == b ? 1 : -1;
+    if (i < 0) {
+        i = k->next;
+        k->next = 1 - i;
+        k->bits[i] = b;
+        k->have[i] = 0;
+    }
+    int miss = want & ~k->have[i];
+    if (miss == 3) {
+        k->s[i] = sin(x); /* one sincos call: GCC pairs them */
+        k->c[i] = cos(x);
+    } else if (miss == 1)
+        k->s[i] = sin(x);
+    else if (miss == 2)
+        k->c[i] = cos(x);
+    k->have[i] |= want;
+    return i;
 }
 
-static inline double rl_expr_sin(double x)
+static inline void rl_expr_sincos(double x, double *s, double *c)
 {
-    double s, c;
-    rl_expr_sincos(x, &s, &c);
-    return s;
+    int i = rl_expr_sc_entry(x, 3);
+    *s = rl_expr_sc_cache.s[i], *c = rl_expr_sc_cache.c[i];
 }
 
-static inline double rl_expr_cos(double x)
-{
-    double s, c;
-    rl_expr_sincos(x, &s, &c);
-    return c;
-}
+static inline double rl_expr_sin(double x) { return rl_expr_sc_cache.s[rl_expr_sc_entry(x, 1)]; }
+static inline double rl_expr_cos(double x) { return rl_expr_sc_cache.c[rl_expr_sc_entry(x, 2)]; }
 
 #endif
