@@ -158,6 +158,7 @@ typedef struct veg {
     ve a;
     double d[RL_EXPR_MAXVARS];
 } veg;
+_Static_assert(RL_EXPR_MAXVARS == 4, "rl_expr_eval_err_grad clears a slot's four partials by hand");
 
 static inline void chain2_g(veg *a, int nv, double ca, const veg *b, double cb)
 {
@@ -193,8 +194,9 @@ double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double 
         case RL_OP_VAR:
             sp->a = in->op == RL_OP_NUM ? (ve){in->num, K * max_num(in->num - in->num_iv.lo, in->num_iv.hi - in->num)}
                                         : (ve){vars[in->arg], var_err ? var_err[in->arg] : 0};
-            for (int k = 0; k < nv; k++)
-                sp->d[k] = 0;
+            /* all RL_EXPR_MAXVARS, not nv: four stores, where the loop
+             * over nv was a call to memset per operand */
+            sp->d[0] = sp->d[1] = sp->d[2] = sp->d[3] = 0;
             if (in->op == RL_OP_VAR)
                 sp->d[in->arg] = 1;
             sp++;
