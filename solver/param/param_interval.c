@@ -889,6 +889,51 @@ static int again(search *s, const box *X, const box *E, const rl_interval M[9], 
 
 static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T);
 
+/* x - w, rounded to nearest, is below x - e for every e <= u (|r| + |x|)
+ * (u = 2^-53) when w = 2 u (|r| + |x|) (1 + 2^-40) + 1e-300: an end x
+ * computed from r by one more rounding, each within u of its result,
+ * moved outside (the argument of lin's bound).  lower/upper: which way. */
+static inline double out_lo(double r, double x)
+{
+    return x - (DBL_EPSILON * (1 + 0x1p-40) * (fabs(r) + fabs(x)) + 1e-300);
+}
+
+static inline double out_hi(double r, double x)
+{
+    return x + (DBL_EPSILON * (1 + 0x1p-40) * (fabs(r) + fabs(x)) + 1e-300);
+}
+
+/* T cut to where nrm . (q + V t) can be in the leaf's slab s (false: it
+ * cannot be, in T).  nq = nrm . q and nv = nrm . V in round to nearest
+ * are within gamma_3 of the sums of their terms' magnitudes, 4 u of the
+ * computed sums with their own rounding; then (s - nq) / nv with each end
+ * moved outside its roundings (out_lo, out_hi: one subtraction and one
+ * more for the bound; each quotient one).  Where nv may be 0, or anything
+ * is not finite, the rounded interval arithmetic decides, on nq + nv T
+ * (a ray nearly parallel to the slab still crosses it far away). */
+static bool leaf_slab(const rl_param_tree_leaf *L, const double q[3], const double V[3], rl_interval *T)
+{
+    double nq = 0, nv = 0, aq = 0, av = 0;
+    for (int i = 0; i < 3; i++) {
+        double a = L->nrm[i] * q[i], b = L->nrm[i] * V[i];
+        nq += a, nv += b, aq += fabs(a), av += fabs(b);
+    }
+    double eq = 4 * U_ * aq + 1e-300, ev = 4 * U_ * av + 1e-300;
+    double r1 = L->s.lo - nq, r2 = L->s.hi - nq, n_lo = out_lo(r1, r1 - eq), n_hi = out_hi(r2, r2 + eq);
+    double d_lo = out_lo(0, nv - ev), d_hi = out_hi(0, nv + ev);
+    if (!(isfinite(n_lo) && isfinite(n_hi) && isfinite(d_lo) && isfinite(d_hi)) || (d_lo <= 0 && d_hi >= 0)) {
+        rl_interval D = rl_iv(d_lo, d_hi), N = rl_iv(n_lo, n_hi);
+        if (!(isfinite(d_lo) && isfinite(d_hi) && isfinite(n_lo) && isfinite(n_hi)))
+            return true; /* no bound: no constraint */
+        return rl_iv_contains(rl_iv_sub(N, rl_iv_mul(D, *T)), 0.0);
+    }
+    double a = n_lo / d_lo, b = n_lo / d_hi, c = n_hi / d_lo, d = n_hi / d_hi;
+    double ab = a < b ? a : b, cd = c < d ? c : d, AB = a > b ? a : b, CD = c > d ? c : d;
+    double lo = ab < cd ? ab : cd, hi = AB > CD ? AB : CD;
+    *T = rl_iv_intersect(*T, rl_iv(out_lo(0, lo), out_hi(0, hi)));
+    return !rl_iv_is_empty(*T);
+}
+
 /* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
  * the enclosures the tree holds for every ray (rl_param_tree.h) in place of
  * fresh ones; the centre of the widened box is (mid t, cu, cv). */
@@ -901,20 +946,8 @@ static void step_leaf(search *s, const box *Xn)
     const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
     rl_interval M[9], Fc[3];
     box E = *X, K;
-    if (L->has_slab) {
-        /* nrm . (q + V t) must be in s where the ray meets the patch */
-        rl_interval nq = rl_iv_point(0), nv = rl_iv_point(0);
-        for (int i = 0; i < 3; i++) {
-            nq = rl_iv_add(nq, rl_iv_mul_point(L->nrm[i], rl_iv_point(q[i])));
-            nv = rl_iv_add(nv, rl_iv_mul_point(L->nrm[i], rl_iv_point(V[i])));
-        }
-        if (!rl_iv_contains(nv, 0.0))
-            E.x[0] = rl_iv_intersect(E.x[0], rl_iv_div(rl_iv_sub(L->s, nq), nv));
-        else if (!rl_iv_contains(rl_iv_sub(L->s, nq), 0.0))
-            return;
-        if (rl_iv_is_empty(E.x[0]))
-            return;
-    }
+    if (L->has_slab && !leaf_slab(L, q, V, &E.x[0]))
+        return;
     /* the leaf's box against the span the slab left (without a slab the
      * span is the box's own, from the push) */
     if (L->has_slab && !node_span(&s->c, b, &E.x[0]))
