@@ -80,15 +80,26 @@ typedef struct ctx {
     bool fast;
 } ctx;
 
-/* q + V t over t, outward.  An end a = V t_end, l = q + a in round to
- * nearest is within u (|a| + |l|) / (1 - u) of its value (u = 2^-53),
- * and l - B, rounded to nearest, stays below l - B + u |l - B|: so B =
- * 2 u (|a| + |l|) = eps (|a| + |l|), grown by 2^-40 for its own two
- * roundings, plus 1e-300 for an underflow, puts the end outside.  An
+/* x - w, rounded to nearest, is below x - e for every e <= u (|r| + |x|)
+ * (u = 2^-53) when w = 2 u (|r| + |x|) (1 + 2^-40) + 1e-300: an end x
+ * computed from r by one more rounding, each within u of its result,
+ * moved outside: x - w + u |x - w| <= x - e.  lower/upper: which way. */
+static inline double out_lo(double r, double x)
+{
+    return x - (DBL_EPSILON * (1 + 0x1p-40) * (fabs(r) + fabs(x)) + 1e-300);
+}
+
+static inline double out_hi(double r, double x)
+{
+    return x + (DBL_EPSILON * (1 + 0x1p-40) * (fabs(r) + fabs(x)) + 1e-300);
+}
+
+/* q + V t over t, outward: each end a = V t_end, l = q + a in round to
+ * nearest, l within u (|a| + |l|) of its value (out_lo, out_hi); an
  * infinite or NaN end (V, q or t not finite) takes the rounded interval
- * arithmetic.  Why: the hot loops call this per box and per centre,
- * where the six directed roundings of rl_iv_add and rl_iv_mul_point
- * were 3 % of a render. */
+ * arithmetic.  Why: the hot loops call this per box and per centre, where
+ * the six directed roundings of rl_iv_add and rl_iv_mul_point were 3 % of
+ * a render. */
 static rl_interval lin(double q, double V, rl_interval t)
 {
     double a = V * t.lo, b = V * t.hi;
@@ -98,9 +109,7 @@ static rl_interval lin(double q, double V, rl_interval t)
         double w = a;
         a = b, b = w;
     }
-    const double g = DBL_EPSILON * (1 + 0x1p-40);
-    double lo = q + a, hi = q + b;
-    return rl_iv(lo - (g * (fabs(a) + fabs(lo)) + 1e-300), hi + (g * (fabs(b) + fabs(hi)) + 1e-300));
+    return rl_iv(out_lo(a, q + a), out_hi(b, q + b));
 }
 
 /* F over X; with M non-NULL also F'(X) row-major (rows: x y z). */
@@ -888,20 +897,6 @@ static int again(search *s, const box *X, const box *E, const rl_interval M[9], 
 }
 
 static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T);
-
-/* x - w, rounded to nearest, is below x - e for every e <= u (|r| + |x|)
- * (u = 2^-53) when w = 2 u (|r| + |x|) (1 + 2^-40) + 1e-300: an end x
- * computed from r by one more rounding, each within u of its result,
- * moved outside (the argument of lin's bound).  lower/upper: which way. */
-static inline double out_lo(double r, double x)
-{
-    return x - (DBL_EPSILON * (1 + 0x1p-40) * (fabs(r) + fabs(x)) + 1e-300);
-}
-
-static inline double out_hi(double r, double x)
-{
-    return x + (DBL_EPSILON * (1 + 0x1p-40) * (fabs(r) + fabs(x)) + 1e-300);
-}
 
 /* T cut to where nrm . (q + V t) can be in the leaf's slab s (false: it
  * cannot be, in T).  nq = nrm . q and nv = nrm . V in round to nearest
