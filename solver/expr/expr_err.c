@@ -182,11 +182,12 @@ static inline void chain1_g(veg *a, int nv, double ca)
  * its normal at the same point).  An operator whose value unary() and
  * binary() might compute otherwise than expr_eval.c (the rest) sends the
  * whole evaluation to the two of them. */
-double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad)
+static inline __attribute__((always_inline)) double err_grad_n(const rl_expr *e, const double *vars,
+                                                               const double *var_err, double *err, double *grad,
+                                                               int nv)
 {
     veg st[RL_EXPR_STACK];
     veg *sp = st;
-    int nv = e->nvars;
     for (const rl_expr_ins *in = e->code, *end = e->code + e->ncode; in < end; in++) {
         double x, y, r;
         switch (in->op) {
@@ -240,6 +241,16 @@ double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double 
         grad[k] = st[0].d[k];
     *err = isfinite(st[0].a.v) && st[0].a.e < INFINITY ? st[0].a.e : INFINITY;
     return st[0].a.v;
+}
+
+/* Two variables (every surface p(u, v), every y = f(x, z)) get their own
+ * copy, the loops over the partials unrolled: the same operations on
+ * the same numbers, a tenth fewer instructions (Example 1.8). */
+double rl_expr_eval_err_grad(const rl_expr *e, const double *vars, const double *var_err, double *err, double *grad)
+{
+    if (e->nvars == 2)
+        return err_grad_n(e, vars, var_err, err, grad, 2);
+    return err_grad_n(e, vars, var_err, err, grad, e->nvars);
 }
 
 /* ---- a static bound on the rounding of rl_expr_eval over a box ---- */
