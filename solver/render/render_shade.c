@@ -195,7 +195,7 @@ static bool inside_body(const path *pa, int obj)
 static rl_vec3 children(rctx *c, rl_ray r, const rl_hit *h, rl_vec3 n, const rl_look *lk, const path *pa, int node,
                         bool *spawned)
 {
-    rl_vec3 col = rl_v3(0, 0, 0), M = rl_reflect(r.v, n);
+    rl_vec3 col = rl_v3(0, 0, 0);
     bool tir = false;
     if (lk->body) {
         rl_vec3 fil = rl_v3_scale(lk->C, lk->T);
@@ -210,14 +210,14 @@ static rl_vec3 children(rctx *c, rl_ray r, const rl_hit *h, rl_vec3 n, const rl_
             } else {
                 tir = true;
                 ch = child(pa, node, RL_RAY_REFLECTED, rl_render_max3(fil), rl_v3(1, 1, 1));
-                col = trace(c, rl_hit_spawn(h, rl_v3_norm(M)), &ch);
+                col = trace(c, rl_hit_spawn(h, rl_v3_norm(rl_reflect(r.v, n))), &ch);
             }
             *spawned = true;
         }
     }
     if (lk->R > 0 && !tir) {
         path ch = child(pa, node, RL_RAY_REFLECTED, lk->R, rl_v3(lk->R, lk->R, lk->R));
-        col = rl_v3_madd(col, trace(c, rl_hit_spawn(h, rl_v3_norm(M)), &ch), lk->R);
+        col = rl_v3_madd(col, trace(c, rl_hit_spawn(h, rl_v3_norm(rl_reflect(r.v, n))), &ch), lk->R);
         *spawned = true;
     }
     return col;
