@@ -1105,10 +1105,7 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
      * test of the same thing */
     rl_interval T = rl_iv(t0, t1);
     const rl_param_tree_box *b0 = s.tree ? &s.tree->box[0] : NULL;
-    rl_interval B0[3];
-    for (int i = 0; b0 && i < 3; i++)
-        B0[i] = rl_iv(b0->lo[i], b0->hi[i]);
-    if (!span_in(&s.c, b0 ? B0 : P, &T))
+    if (b0 ? !(b0->lo[0] <= b0->hi[0]) || !node_span(&s.c, b0, &T) : !span_in(&s.c, P, &T))
         return 0;
     if (!isfinite(T.lo) || !isfinite(T.hi))
         return -RL_EINVAL;
@@ -1116,11 +1113,8 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     s.floor_ = fmax(s.o.eps, 1e-10 * (isfinite(size) && size > 0 ? size : 1));
     s.gap = 16 * s.floor_ / fmax(rl_v3_len(V), 1e-300);
     box root = {{T, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}, -1, 0, 0};
-    if (s.tree) {
-        if (!(b0->lo[0] <= b0->hi[0]))
-            return 0;
+    if (s.tree)
         root.lvl = 0;
-    }
     box first[HEAP_FIRST];
     s.h = (heap){first, first, 0, HEAP_FIRST};
     if (!heap_push(&s.h, root))
