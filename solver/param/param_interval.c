@@ -160,7 +160,7 @@ static bool excludes_zero(const rl_interval F[3])
 static void scaled_widths(const box *X, const rl_interval M[9], double s[3])
 {
     for (int k = 0; k < 3; k++) {
-        double m = fmax(rl_iv_mag(M[k]), fmax(rl_iv_mag(M[3 + k]), rl_iv_mag(M[6 + k])));
+        double m = rl_fmax(rl_iv_mag(M[k]), rl_fmax(rl_iv_mag(M[3 + k]), rl_iv_mag(M[6 + k])));
         s[k] = rl_iv_width(X->x[k]) * (m > 0 ? m : 1);
     }
 }
@@ -184,8 +184,8 @@ static bool inverse3(const double a[9], double Y[9])
     Y[6] = c2 * r, Y[7] = (a[1] * a[6] - a[0] * a[7]) * r, Y[8] = (a[0] * a[4] - a[1] * a[3]) * r;
     double na = 0, ny = 0;
     for (int j = 0; j < 3; j++) {
-        na = fmax(na, fabs(a[j]) + fabs(a[3 + j]) + fabs(a[6 + j]));
-        ny = fmax(ny, fabs(Y[j]) + fabs(Y[3 + j]) + fabs(Y[6 + j]));
+        na = rl_fmax(na, fabs(a[j]) + fabs(a[3 + j]) + fabs(a[6 + j]));
+        ny = rl_fmax(ny, fabs(Y[j]) + fabs(Y[3 + j]) + fabs(Y[6 + j]));
     }
     double k = na * ny;
     return isfinite(k) && k <= 1.0 / (64 * DBL_EPSILON);
@@ -321,7 +321,7 @@ static box inflate(const box *X)
     return E;
 }
 
-static double max3(const double s[3]) { return fmax(s[0], fmax(s[1], s[2])); }
+static double max3(const double s[3]) { return rl_fmax(s[0], rl_fmax(s[1], s[2])); }
 
 /* Krawczyk steps on a box proven to hold exactly one solution, while they
  * gain. */
@@ -358,7 +358,7 @@ static bool newton_in(const ctx *c, const box *X, double x[3], double *ps)
         c->fn->eval(c->fn->ctx, x[1], x[2], &p, &pu, &pv);
         c->st->evals++;
         if (ps)
-            *ps = fmax(fabs(p.x), fmax(fabs(p.y), fabs(p.z)));
+            *ps = rl_fmax(fabs(p.x), rl_fmax(fabs(p.y), fabs(p.z)));
         double F[3] = {p.x - c->q.x - c->V.x * x[0], p.y - c->q.y - c->V.y * x[0], p.z - c->q.z - c->V.z * x[0]};
         double J[9] = {-c->V.x, pu.x, pv.x, -c->V.y, pu.y, pv.y, -c->V.z, pu.z, pv.z}, Y[9], dx[3];
         if (!inverse3(J, Y))
@@ -437,8 +437,8 @@ static void narrow_fast(const ctx *c, box *X, double eps, const rl_interval M[9]
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
     double ps = 0;
     if (newton_in(c, X, x, &ps)) {
-        double qs = fmax(fabs(c->q.x), fmax(fabs(c->q.y), fabs(c->q.z)));
-        double vs = fmax(fabs(c->V.x), fmax(fabs(c->V.y), fabs(c->V.z)));
+        double qs = rl_fmax(fabs(c->q.x), rl_fmax(fabs(c->q.y), fabs(c->q.z)));
+        double vs = rl_fmax(fabs(c->V.x), rl_fmax(fabs(c->V.y), fabs(c->V.z)));
         double scale[3] = {(ps + qs) / vs, c->fn->umax - c->fn->umin, c->fn->vmax - c->fn->vmin};
         /* First with the F' that proved X (valid over any part of it): B
          * is so small that its looseness adds ~0.1 of B's width to K(B),
@@ -485,8 +485,8 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], const dou
     if (!fn->eval_err)
         return false;
     const double q[3] = {c->q.x, c->q.y, c->q.z}, V[3] = {c->V.x, c->V.y, c->V.z};
-    double qs = fmax(fabs(q[0]), fmax(fabs(q[1]), fabs(q[2])));
-    double vs = fmax(fabs(V[0]), fmax(fabs(V[1]), fabs(V[2])));
+    double qs = rl_fmax(fabs(q[0]), rl_fmax(fabs(q[1]), fabs(q[2])));
+    double vs = rl_fmax(fabs(V[0]), rl_fmax(fabs(V[1]), fabs(V[2])));
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
     for (int it = 0; it < 12; it++) {
         double p[3], e[3], F[3], Y[9], dx[3];
@@ -499,7 +499,7 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], const dou
         double J[9] = {-V[0], pu.x, pv.x, -V[1], pu.y, pv.y, -V[2], pu.z, pv.z};
         if (!inverse3(J, Y))
             return false;
-        double ps = fmax(fabs(p[0]), fmax(fabs(p[1]), fabs(p[2])));
+        double ps = rl_fmax(fabs(p[0]), rl_fmax(fabs(p[1]), fabs(p[2])));
         double scale[3] = {(ps + qs) / vs, fn->umax - fn->umin, fn->vmax - fn->vmin};
         bool tiny = true;
         for (int k = 0; k < 3; k++) {
@@ -603,7 +603,7 @@ static int emit_unresolved(const ctx *c, const box *X, double t0, double t1, dou
             sols[i].u = x[1], sols[i].v = x[2], sols[i].J = J;
             sols[i].has_partials = false;
         }
-        a = fmin(a, lo), b = fmax(b, hi);
+        a = rl_fmin(a, lo), b = rl_fmax(b, hi);
         sols[i].t = 0.5 * (a + b);
         sols[i].err = 0.5 * (b - a);
         if (c->st)
@@ -802,7 +802,7 @@ static void decide(search *s, box X, const rl_interval M[9], const double *Y, co
          * shadow ray's own surface, a hair behind its origin, stopped the
          * search before the surface that shadowed it. */
         if (s->o.first_only && s->n > before && rl_iv_mid(K->x[0]) >= s->t0)
-            s->stop_t = fmin(s->stop_t, K->x[0].hi);
+            s->stop_t = rl_fmin(s->stop_t, K->x[0].hi);
         return;
     }
     if (r == K_NONE)
@@ -882,10 +882,10 @@ static int again(search *s, const box *X, const box *E, const rl_interval M[9], 
             break;
         bool gone = false;
         for (int k = 0; k < 3; k++) {
-            double sk = fmax(rl_iv_mag(M[k]), fmax(rl_iv_mag(M[3 + k]), rl_iv_mag(M[6 + k])));
-            w = fmax(w, rl_iv_width(K->x[k]) * sk);
+            double sk = rl_fmax(rl_iv_mag(M[k]), rl_fmax(rl_iv_mag(M[3 + k]), rl_iv_mag(M[6 + k])));
+            w = rl_fmax(w, rl_iv_width(K->x[k]) * sk);
             K->x[k] = rl_iv_intersect(K->x[k], K2.x[k]);
-            w2 = fmax(w2, rl_iv_width(K->x[k]) * sk);
+            w2 = rl_fmax(w2, rl_iv_width(K->x[k]) * sk);
             gone = gone || rl_iv_is_empty(K->x[k]) || rl_iv_is_empty(rl_iv_intersect(K->x[k], X->x[k]));
         }
         if (gone)
@@ -1097,7 +1097,7 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
         fn->eval_iv(fn->ctx, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax), P, NULL, NULL);
         s.c.st->iv_evals++;
         for (int i = 0; i < 3; i++)
-            size = fmax(size, rl_iv_width(P[i]));
+            size = rl_fmax(size, rl_iv_width(P[i]));
     }
     /* with a tree its root's box closes the span: the hull of the
      * leaves' boxes, another enclosure of p over the domain (and seldom
@@ -1110,8 +1110,8 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     if (!isfinite(T.lo) || !isfinite(T.hi))
         return -RL_EINVAL;
     s.budget = 1000L * s.o.max_iter;
-    s.floor_ = fmax(s.o.eps, 1e-10 * (isfinite(size) && size > 0 ? size : 1));
-    s.gap = 16 * s.floor_ / fmax(rl_v3_len(V), 1e-300);
+    s.floor_ = rl_fmax(s.o.eps, 1e-10 * (isfinite(size) && size > 0 ? size : 1));
+    s.gap = 16 * s.floor_ / rl_fmax(rl_v3_len(V), 1e-300);
     box root = {{T, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}, -1, 0, 0};
     if (s.tree)
         root.lvl = 0;
