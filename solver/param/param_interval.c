@@ -75,7 +75,8 @@ typedef struct ctx {
     rl_vec3 q, V;
     rl_param_stats *st;
     /* node_span's per-ray constants: q, 1 / V, and whether every |V_i|
-     * is at least 1e-20 (else every node takes span_in) */
+     * is at least 1e-20 and every |q_i| below 1e270 (else every node
+     * takes span_in) */
     double qa[3], inv[3];
     bool fast;
 } ctx;
@@ -661,7 +662,7 @@ typedef struct heap {
     size_t n, cap;
 } heap;
 
-static bool heap_push(heap *h, box x)
+static bool heap_push(heap *h, const box *x)
 {
     if (h->n == h->cap) {
         size_t cap = 2 * h->cap;
@@ -678,12 +679,12 @@ static bool heap_push(heap *h, box x)
     size_t i = h->n++;
     while (i > 0) {
         size_t p = (i - 1) / 2;
-        if (h->b[p].x[0].lo <= x.x[0].lo)
+        if (h->b[p].x[0].lo <= x->x[0].lo)
             break;
         h->b[i] = h->b[p];
         i = p;
     }
-    h->b[i] = x;
+    h->b[i] = *x;
     return true;
 }
 
@@ -751,12 +752,12 @@ static void unresolved(search *s, const box *X)
     s->n = emit_unresolved(&s->c, &B, s->t0, s->t1, s->o.eps, s->gap, &s->o, s->sols, s->n, s->max);
 }
 
-static void push(search *s, box X)
+static void push(search *s, const box *X)
 {
     if (!heap_push(&s->h, X)) {
         /* out of memory: what cannot be searched is reported, not lost */
         s->c.st->truncated = true;
-        unresolved(s, &X);
+        unresolved(s, X);
     }
 }
 
@@ -828,7 +829,7 @@ static void decide(search *s, box X, const rl_interval M[9], const double *Y, co
     box lo = X, hi = X;
     lo.x[k].hi = m;
     hi.x[k].lo = m;
-    if (!heap_push(&s->h, lo) || !heap_push(&s->h, hi)) {
+    if (!heap_push(&s->h, &lo) || !heap_push(&s->h, &hi)) {
         s->c.st->truncated = true;
         unresolved(s, &X);
     }
@@ -978,8 +979,8 @@ static void step_leaf(search *s, const box *Xn)
  * overflowed to an infinity stays one (-inf below, +inf above: no
  * constraint) or becomes NaN (inf - inf), which the comparisons never
  * take: an axis that cannot be bounded constrains nothing, it never
- * excludes.  Below |v| = 1e-20 in any axis (c->fast false) the rounded
- * interval arithmetic of span_in is used instead. */
+ * excludes.  Below |v| = 1e-20 in any axis, or from |q| >= 1e270 (c->fast
+ * false), the rounded interval arithmetic of span_in is used instead. */
 static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
 {
     if (!c->fast) {
@@ -1005,8 +1006,9 @@ static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interv
 /* node_span for the four children of an inner node at once, from the
  * tree's quad (the same doubles as their boxes): the same arithmetic and
  * widening, child by child in lanes, so the same spans; an empty box
- * (lo > hi) is never met.  ok[m] says whether child m's span T[m] (cut
- * from T) is not empty. */
+ * (RL_PARAM_TREE_NONE, lo > hi on every axis) gives ta > tb on every ray
+ * of this path.  ok[m] says whether child m's span (cut from T) is not
+ * empty. */
 static inline void quad_span(const ctx *c, const rl_param_tree_quad *q, rl_interval T, double ta[4], double tb[4],
                              int ok[4])
 {
@@ -1026,7 +1028,7 @@ static inline void quad_span(const ctx *c, const rl_param_tree_quad *q, rl_inter
         double h = hi[m] + (8 * DBL_EPSILON * fabs(hi[m]) + 1e-300);
         ta[m] = l > T.lo ? l : T.lo;
         tb[m] = h < T.hi ? h : T.hi;
-        ok[m] = ta[m] <= tb[m] && q->lo[0][m] <= q->hi[0][m];
+        ok[m] = ta[m] <= tb[m];
     }
 }
 
@@ -1047,7 +1049,7 @@ static void step_node(search *s, const box *X)
             const rl_param_tree_box *b = &tr->box[rl_param_tree_node(l, i, j)];
             box C = {{X->x[0], X->x[1], X->x[2]}, l, i, j}; /* the patch: with_patch */
             if (b->lo[0] <= b->hi[0] && node_span(&s->c, b, &C.x[0]))
-                push(s, C);
+                push(s, &C);
         }
         return;
     }
@@ -1056,7 +1058,7 @@ static void step_node(search *s, const box *X)
     quad_span(&s->c, &tr->quad[rl_param_tree_node(X->lvl, X->i, X->j)], X->x[0], ta, tb, ok);
     for (int m = 0; m < 4; m++)
         if (ok[m])
-            push(s, (box){{rl_iv(ta[m], tb[m]), X->x[1], X->x[2]}, l, 2 * X->i + (m >> 1), 2 * X->j + (m & 1)});
+            push(s, &(box){{rl_iv(ta[m], tb[m]), X->x[1], X->x[2]}, l, 2 * X->i + (m >> 1), 2 * X->j + (m & 1)});
 }
 
 /* The tree when it was built from this fn's domain. */
@@ -1079,7 +1081,7 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     for (int i = 0; i < 3; i++) {
         s.c.qa[i] = qa[i];
         s.c.inv[i] = 1 / va[i];
-        s.c.fast = s.c.fast && fabs(va[i]) >= 1e-20 && isfinite(va[i]);
+        s.c.fast = s.c.fast && fabs(va[i]) >= 1e-20 && isfinite(va[i]) && fabs(qa[i]) < 1e270;
     }
     if (!(s.o.eps > 0) || !(t0 <= t1) || isnan(t0) || isnan(t1) || !fn->eval_iv)
         return -RL_EINVAL;
@@ -1117,7 +1119,7 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
         root.lvl = 0;
     box first[HEAP_FIRST];
     s.h = (heap){first, first, 0, HEAP_FIRST};
-    if (!heap_push(&s.h, root))
+    if (!heap_push(&s.h, &root))
         return -RL_ENOMEM;
     box X;
     while (heap_pop(&s.h, &X)) {

@@ -117,8 +117,11 @@ static void build_quads(rl_param_tree *t)
                 rl_param_tree_quad *q = &t->quad[rl_param_tree_node(l, i, j)];
                 for (int m = 0; m < 4; m++) {
                     const rl_param_tree_box *c = &t->box[rl_param_tree_node(l + 1, 2 * i + (m >> 1), 2 * j + (m & 1))];
-                    for (int k = 0; k < 3; k++)
-                        q->lo[k][m] = c->lo[k], q->hi[k][m] = c->hi[k];
+                    bool empty = !(c->lo[0] <= c->hi[0]);
+                    for (int k = 0; k < 3; k++) {
+                        q->lo[k][m] = empty ? RL_PARAM_TREE_NONE : c->lo[k];
+                        q->hi[k][m] = empty ? -RL_PARAM_TREE_NONE : c->hi[k];
+                    }
                 }
             }
 }

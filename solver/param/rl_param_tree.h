@@ -42,7 +42,9 @@
  *   quad[rl_param_tree_node(l, i, j)], l < depth: the boxes of node (l, i,
  *       j)'s four children (child m: (2 i + (m >> 1), 2 j + (m & 1))), the
  *       same doubles as box, laid out axis by axis for the traversal's
- *       four-at-once test.
+ *       four-at-once test; an empty child as lo = RL_PARAM_TREE_NONE, hi =
+ *       -RL_PARAM_TREE_NONE on every axis, a box no ray meets whose slab
+ *       ends stay finite (1 / |V| <= 1e20 on that path: 1e300 at most).
  * A tree is never written after init: threads read it without locks.  It
  * describes the fn it was built from only: domain recorded, checked by the
  * reader.
@@ -55,6 +57,7 @@
 #include "rl_param.h"
 
 #define RL_PARAM_TREE_MAX_DEPTH 9
+#define RL_PARAM_TREE_NONE 1e280
 
 typedef struct rl_param_tree_box {
     double lo[3], hi[3];
