@@ -4,8 +4,9 @@
 # of one run each; POV-Ray at accuracy 1e-3, 1e-6 and 1e-9 for the numeric
 # surfaces.  Writes OUT/images.csv: scene,size,program,setting,cpu_s,peak_kb
 #   RAYLAB=build/raylab sh bench/images.sh OUT
-# Example 1.8 is rendered at 160x120 (its POV-Ray render takes about a
-# minute there, so 640x480 would take a quarter of an hour per accuracy).
+# Example 1.8 is rendered at 160x120 (its POV-Ray render takes 20 to 30 s
+# there); IMAGES_FULL=1 adds it at 640x480, the issue's image, at
+# accuracy 1e-6 only (six minutes of POV-Ray).
 # The raylab image is rendered with the structures on and off (`solver {
 # accel off }` also turns off the tracer's object hierarchy).  spheres-1000
 # is not in scenes/: bench/spheres.sh writes it (1000 spheres over a plane,
@@ -14,7 +15,7 @@
 set -u
 RAYLAB=${RAYLAB:-build/raylab}
 OUT=${1:-bench}
-POV_TIMEOUT=${POV_TIMEOUT:-240}  # seconds a POV-Ray render may take ("fail" past it)
+POV_TIMEOUT=${POV_TIMEOUT:-240}  # seconds a POV-Ray render may take ("fail" past it; IMAGES_FULL's: POV_FULL_TIMEOUT, 900)
 mkdir -p "$OUT"
 csv="$OUT/images.csv"
 echo "scene,size,program,setting,cpu_s,peak_kb" > "$csv"
@@ -33,18 +34,23 @@ cpu() {
 }
 
 sh bench/spheres.sh "$tmp/spheres-1000.rl" 1000 || exit 1
-for spec in example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics:640x480 spheres-1000:640x480; do
-  name=${spec%%:*} size=${spec#*:}
+specs="example-1.7:640x480 example-1.8:160x120 example-1.9:640x480 quadrics:640x480 spheres-1000:640x480"
+[ "${IMAGES_FULL:-0}" = 1 ] && specs="$specs example-1.8:640x480:0.000001"
+for spec in $specs; do
+  name=${spec%%:*} rest=${spec#*:} size=${rest%%:*} only=${rest#*:}
+  [ "$only" = "$rest" ] && only=""
   w=${size%x*} h=${size#*x}
   scene=scenes/$name.rl
   [ -f "$scene" ] || scene=$tmp/$name.rl
   [ -f "$scene" ] || continue
   "$RAYLAB" povgen "$scene" --pass beauty --size "$size" -o "$tmp/in.pov" > /dev/null || continue
-  if grep -q "accuracy " "$tmp/in.pov"; then accs="0.001 0.000001 0.000000001"; else accs="closed"; fi
+  if grep -q "accuracy " "$tmp/in.pov"; then accs=${only:-"0.001 0.000001 0.000000001"}; else accs="closed"; fi
   for a in $accs; do
     if [ "$a" = closed ]; then cp "$tmp/in.pov" "$tmp/a.pov"
     else sed "s/accuracy [0-9.e+-]*/accuracy $a/" "$tmp/in.pov" > "$tmp/a.pov"; fi
-    r=$(cd "$tmp" && cpu timeout "$POV_TIMEOUT" povray +Ia.pov +Oa.png -D -A +FN16 File_Gamma=1.0 -GA +W"$w" +H"$h")
+    to=$POV_TIMEOUT
+    [ -n "$only" ] && to=${POV_FULL_TIMEOUT:-900}
+    r=$(cd "$tmp" && cpu timeout "$to" povray +Ia.pov +Oa.png -D -A +FN16 File_Gamma=1.0 -GA +W"$w" +H"$h")
     echo "$name,$size,povray,accuracy $a,$(echo "$r" | tr ' ' ',')" >> "$csv"
     echo "images: $name $size povray accuracy $a: $r"
   done

@@ -33,9 +33,9 @@ r="$OUT/report.md"
     echo
     echo "| scene | size | program | setting | CPU s | peak KiB | POV-Ray at 1e-6 (or closed) / this |"
     echo "|---|---|---|---|---:|---:|---:|"
-    awk -F, 'NR > 1 { row[NR] = $0; if ($3 == "povray" && ($4 == "accuracy 0.000001" || $4 == "accuracy closed")) ref[$1] = $5 }
-      END { for (i = 2; i <= NR; i++) { split(row[i], f, ",");
-        ratio = (f[5] > 0 && ref[f[1]] > 0) ? sprintf("%.2f", ref[f[1]] / f[5]) : "-";
+    awk -F, 'NR > 1 { row[NR] = $0; if ($3 == "povray" && ($4 == "accuracy 0.000001" || $4 == "accuracy closed")) ref[$1 "," $2] = $5 }
+      END { for (i = 2; i <= NR; i++) { split(row[i], f, ","); k = f[1] "," f[2];
+        ratio = (f[5] > 0 && ref[k] > 0) ? sprintf("%.2f", ref[k] / f[5]) : "-";
         printf "| %s | %s | %s | %s | %s | %s | %s |\n", f[1], f[2], f[3], f[4], f[5], f[6], ratio } }' "$OUT/images.csv"
     echo
   fi
