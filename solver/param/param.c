@@ -181,30 +181,63 @@ static bool better(const rl_param_sol *a, const rl_param_sol *b)
 
 /* Same point on the line: within the given tolerance, else within the
  * error bounds of both (so two real crossings 1e-4 apart, as a ray near
- * tangency makes, stay two, while two runs to one root become one). */
+ * tangency makes, stay two, while two runs to one root become one).  Two
+ * certified solutions are one only where their proven enclosures [t -
+ * err, t + err] meet (up to the rounding of the test): a root proven
+ * twice lies in both, and distinct roots closer than the estimate rule's
+ * absolute 64 ulps of 1 (a ray of length 1e6 crossing a sheet 1e-10
+ * thick: its two roots 3e-16 apart in t) stay two. */
 static bool same_t(const rl_param_sol *a, const rl_param_sol *b, double tol)
 {
-    if (!(tol > 0))
+    if (!(tol > 0) && (a->flags & b->flags & RL_PSOL_CERTIFIED))
+        tol = (a->err + b->err) * (1 + 4 * DBL_EPSILON) + 4 * DBL_EPSILON * fabs(a->t);
+    else if (!(tol > 0))
         tol = 4 * (a->err + b->err) + 64 * DBL_EPSILON * (1 + fabs(a->t));
     return fabs(a->t - b->t) <= tol;
+}
+
+/* a and b, unresolved both, as one: the hull of their spans, at the point
+ * nearer the surface. */
+static void join_unresolved(rl_param_sol *a, const rl_param_sol *b)
+{
+    double lo = fmin(a->t - a->err, b->t - b->err), hi = fmax(a->t + a->err, b->t + b->err);
+    if (b->J < a->J) {
+        a->u = b->u, a->v = b->v, a->J = b->J;
+        a->has_partials = b->has_partials, a->pu = b->pu, a->pv = b->pv;
+    }
+    a->t = 0.5 * lo + 0.5 * hi;
+    a->err = fmax(hi - a->t, a->t - lo);
 }
 
 int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, double tol,
                     rl_param_stats *st)
 {
     for (int i = 0; i < n; i++) {
-        if (same_t(&sols[i], s, tol)) {
-            if (st)
-                st->merged++;
-            if (better(s, &sols[i])) {
-                int start = sols[i].start;
-                sols[i] = *s;
-                /* "first start that reached it" survives a better representative */
-                if (start >= 0 && (s->start < 0 || start < s->start))
-                    sols[i].start = start;
+        /* an undecided span is never dropped for another solution: two
+         * become their hull, one beside a certified root stays beside it */
+        int u = ((sols[i].flags & RL_PSOL_UNRESOLVED) != 0) + ((s->flags & RL_PSOL_UNRESOLVED) != 0);
+        if (u == 1 || !same_t(&sols[i], s, tol))
+            continue;
+        if (st)
+            st->merged++;
+        if (u == 2) {
+            join_unresolved(&sols[i], s);
+            for (int k = i; k + 1 < n && sols[k].t > sols[k + 1].t; k++) {
+                rl_param_sol w = sols[k];
+                sols[k] = sols[k + 1], sols[k + 1] = w;
             }
-            return n;
+            for (int k = i; k > 0 && sols[k - 1].t > sols[k].t; k--) {
+                rl_param_sol w = sols[k];
+                sols[k] = sols[k - 1], sols[k - 1] = w;
+            }
+        } else if (better(s, &sols[i])) {
+            int start = sols[i].start;
+            sols[i] = *s;
+            /* "first start that reached it" survives a better representative */
+            if (start >= 0 && (s->start < 0 || start < s->start))
+                sols[i].start = start;
         }
+        return n;
     }
     int k = n;
     while (k > 0 && sols[k - 1].t > s->t)
