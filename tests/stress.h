@@ -9,6 +9,9 @@
  *       singular matrices), rays random, tangent, grazing (1e-1..1e-14 off)
  *       and starting on the surface; as a quadric, an implicit surface, or
  *       the implicit square g^2 (multiple roots, normals checked)
+ *   stress_ellipsoid_kind(run, i, kind)  the same by kind, and as a
+ *       parametric surface (STRESS_PARAMETRIC: longitude and colatitude,
+ *       poles where p_u = 0, the default guaranteed method and its tree)
  *   stress_plane_case     rays within 1e-15..1 of parallel to a plane
  *   stress_tir_case       refraction within 1e-15..1e-1 of total reflection
  *   stress_spawn_case     secondary rays from quadric (or implicit) spheres
@@ -36,6 +39,8 @@ typedef struct stress_run {
 } stress_run;
 
 void stress_ellipsoid_case(stress_run *run, int i, bool implicit, bool squared);
+typedef enum stress_kind { STRESS_QUADRIC, STRESS_IMPLICIT, STRESS_SQUARED, STRESS_PARAMETRIC } stress_kind;
+void stress_ellipsoid_kind(stress_run *run, int i, stress_kind kind);
 void stress_plane_case(stress_run *run, int i);
 void stress_tir_case(stress_run *run, int i);
 void stress_spawn_case(stress_run *run, int i, bool implicit);

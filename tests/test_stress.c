@@ -33,6 +33,7 @@ static void quadric_case(stress_run *r, int i) { stress_ellipsoid_case(r, i, fal
 static void implicit_case(stress_run *r, int i) { stress_ellipsoid_case(r, i, true, false); }
 static void multiple_case(stress_run *r, int i) { stress_ellipsoid_case(r, i, true, true); }
 static void spawn_case(stress_run *r, int i) { stress_spawn_case(r, i, i % 5 == 4); }
+static void parametric_case(stress_run *r, int i) { stress_ellipsoid_kind(r, i, STRESS_PARAMETRIC); }
 
 /* One family: its cases per unit of STRESS_SIZE (a negative count divides:
  * tangent rays on g^2 run into the work cap, about 2 s each, reported
@@ -47,6 +48,7 @@ static const family families[] = {
     {"quadric", 10, quadric_case}, {"implicit", 1, implicit_case}, {"multiple", -4, multiple_case},
     {"plane", 10, stress_plane_case}, {"tir", 25, stress_tir_case}, {"spawn", 5, spawn_case},
     {"pole", 1, stress_pole_case}, {"thin", 1, stress_thin_case}, {"many", -10, stress_many_roots_case},
+    {"parametric", 2, parametric_case},
 };
 
 static void test_family(void **st)

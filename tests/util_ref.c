@@ -46,12 +46,12 @@ static void line_coeffs(const double k[10], rl_vec3 q, rl_vec3 V, q128 c3[3], q1
     }
 }
 
-void ref_quadric_roots(const double k[10], rl_vec3 q, rl_vec3 V, ref_roots *r)
+/* The roots of a t^2 + 2 b t + c (c3), each coefficient within g U times
+ * the sum of its terms' magnitudes (m3). */
+static void line_roots(const q128 c3[3], const q128 m3[3], q128 g, ref_roots *r)
 {
-    q128 c3[3], m3[3];
-    line_coeffs(k, q, V, c3, m3);
     q128 a = c3[0], b = c3[1], c = c3[2];
-    q128 ea = 8 * U * m3[0], eb = 8 * U * m3[1], ec = 8 * U * m3[2];
+    q128 ea = g * U * m3[0], eb = g * U * m3[1], ec = g * U * m3[2];
     r->n = 0;
     r->ambiguous = false;
     if (qabs(a) <= ea) {
@@ -85,6 +85,30 @@ void ref_quadric_roots(const double k[10], rl_vec3 q, rl_vec3 V, ref_roots *r)
         r->err[i] = (double)e + qabs(ts[i] - (q128)r->t[i]);
     }
     r->n = 2;
+}
+
+void ref_quadric_roots(const double k[10], rl_vec3 q, rl_vec3 V, ref_roots *r)
+{
+    q128 c3[3], m3[3];
+    line_coeffs(k, q, V, c3, m3);
+    line_roots(c3, m3, 8, r);
+}
+
+/* Each term is a product of at most four __float128 roundings of exact
+ * doubles (the difference q - c, the quotients by r, the products):
+ * within 6 U of its value, 16 U of the magnitudes covers them and the
+ * sums. */
+void ref_ellipsoid_roots(rl_vec3 c, rl_vec3 rad, rl_vec3 q, rl_vec3 V, ref_roots *r)
+{
+    const double qa[3] = {q.x, q.y, q.z}, va[3] = {V.x, V.y, V.z}, ca[3] = {c.x, c.y, c.z}, ra[3] = {rad.x, rad.y, rad.z};
+    q128 c3[3] = {0, 0, -1}, m3[3] = {0, 0, 1};
+    for (int i = 0; i < 3; i++) {
+        q128 d = ((q128)qa[i] - (q128)ca[i]) / ra[i], v = (q128)va[i] / ra[i];
+        q128 t[3] = {v * v, d * v, d * d};
+        for (int j = 0; j < 3; j++)
+            c3[j] += t[j], m3[j] += qabs(t[j]);
+    }
+    line_roots(c3, m3, 16, r);
 }
 
 double ref_plane_t(rl_vec3 p0, rl_vec3 N, rl_vec3 q, rl_vec3 V, double *err)

@@ -52,6 +52,15 @@ static rl_ray make_ray(const ellipsoid *e, int i)
     return r;
 }
 
+/* The same ellipsoid as a parametric surface, u the longitude (periodic)
+ * and v the colatitude from the y pole: p_u vanishes at both poles. */
+static rl_scene *parametric_of(const ellipsoid *e)
+{
+    return stress_scene("object s {\n parametric\n x = %.17g + %.17g * sin(v) * cos(u)\n y = %.17g + %.17g * cos(v)\n"
+                        " z = %.17g + %.17g * sin(v) * sin(u)\n u 0 2*pi period 2*pi\n v 0 pi\n}\n",
+                        e->c.x, e->r.x, e->c.y, e->r.y, e->c.z, e->r.z);
+}
+
 static rl_scene *scene_of(const ellipsoid *e, bool implicit, bool squared)
 {
     const double *k = e->k;
@@ -85,22 +94,36 @@ static void check_normal(stress_run *run, int i, const ellipsoid *e, const rl_hi
 
 void stress_ellipsoid_case(stress_run *run, int i, bool implicit, bool squared)
 {
+    stress_ellipsoid_kind(run, i, implicit ? (squared ? STRESS_SQUARED : STRESS_IMPLICIT) : STRESS_QUADRIC);
+}
+
+void stress_ellipsoid_kind(stress_run *run, int i, stress_kind kind)
+{
+    bool squared = kind == STRESS_SQUARED;
     ellipsoid e = make_ellipsoid(i);
     rl_ray r = make_ray(&e, i);
-    rl_scene *s = scene_of(&e, implicit, squared);
+    rl_scene *s = kind == STRESS_PARAMETRIC ? parametric_of(&e) : scene_of(&e, kind != STRESS_QUADRIC, squared);
     rl_trace_opts o = {{0}, -INFINITY, false};
     rl_hit h[RL_MAX_HITS];
     rl_trace_stats st = {0};
     int n = rl_object_line_hits(s, 0, r, &o, h, RL_MAX_HITS, &st);
     ref_roots ref;
-    ref_quadric_roots(e.k, r.q, r.v, &ref);
+    /* the parametric surface is the ellipsoid of c and r itself, which
+     * the rounded coefficients k are not: a flat one's k moved it by
+     * several of its hits' error bounds */
+    if (kind == STRESS_PARAMETRIC)
+        ref_ellipsoid_roots(e.c, e.r, r.q, r.v, &ref);
+    else
+        ref_quadric_roots(e.k, r.q, r.v, &ref);
     int match[2];
     int before = run->fails;
     stress_check_roots(run, i, r, h, n, &ref, match);
     for (int k = 0; squared && k < n; k++)
         check_normal(run, i, &e, &h[k]);
     if (run->fails > before)
-        printf("  ray %.17g %.17g %.17g %.17g %.17g %.17g, coeffs %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
-               r.q.x, r.q.y, r.q.z, r.v.x, r.v.y, r.v.z, e.k[0], e.k[1], e.k[2], e.k[6], e.k[7], e.k[8], e.k[9]);
+        printf("  ray %.17g %.17g %.17g %.17g %.17g %.17g, coeffs %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n"
+               "  centre %.17g %.17g %.17g, semi-axes %.17g %.17g %.17g\n",
+               r.q.x, r.q.y, r.q.z, r.v.x, r.v.y, r.v.z, e.k[0], e.k[1], e.k[2], e.k[6], e.k[7], e.k[8], e.k[9], e.c.x,
+               e.c.y, e.c.z, e.r.x, e.r.y, e.r.z);
     rl_scene_free(s);
 }
