@@ -367,11 +367,15 @@ static void test_every_pass_renders(void **state)
             }
         }
         /* the passes of one scene in parallel: most of a tiny render is
-         * POV-Ray's start-up */
+         * POV-Ray's start-up.  Seven at once on a loaded machine once
+         * made POV-Ray give up ("Timed out waiting for worker thread
+         * startup", exit 1): such a render, which says nothing of the
+         * SDL, is run again, once. */
         char cmd[1024];
         snprintf(cmd, sizeof cmd,
                  "cd %s && for p in beauty position object shadow mirror refraction probe; do "
-                 "(HOME=. povray -D -GA -A +FN16 File_Gamma=1.0 +W16 +H12 +I$p.pov +O$p.png >$p.log 2>&1;"
+                 "(r() { HOME=. povray -D -GA -A +FN16 File_Gamma=1.0 +W16 +H12 +I$p.pov +O$p.png >$p.log 2>&1; };"
+                 " r || { grep -q 'Timed out waiting for worker thread startup' $p.log && r; };"
                  " echo $? >$p.rc) & done; wait",
                  dir);
         assert_int_equal(system(cmd), 0);
