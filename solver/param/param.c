@@ -209,6 +209,18 @@ static void join_unresolved(rl_param_sol *a, const rl_param_sol *b)
     a->err = fmax(hi - a->t, a->t - lo);
 }
 
+void rl_param_resort(rl_param_sol *sols, int n, int i)
+{
+    for (int k = i; k + 1 < n && sols[k].t > sols[k + 1].t; k++) {
+        rl_param_sol w = sols[k];
+        sols[k] = sols[k + 1], sols[k + 1] = w;
+    }
+    for (int k = i; k > 0 && sols[k - 1].t > sols[k].t; k--) {
+        rl_param_sol w = sols[k];
+        sols[k] = sols[k - 1], sols[k - 1] = w;
+    }
+}
+
 int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, double tol,
                     rl_param_stats *st)
 {
@@ -222,14 +234,7 @@ int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, d
             st->merged++;
         if (u == 2) {
             join_unresolved(&sols[i], s);
-            for (int k = i; k + 1 < n && sols[k].t > sols[k + 1].t; k++) {
-                rl_param_sol w = sols[k];
-                sols[k] = sols[k + 1], sols[k + 1] = w;
-            }
-            for (int k = i; k > 0 && sols[k - 1].t > sols[k].t; k--) {
-                rl_param_sol w = sols[k];
-                sols[k] = sols[k - 1], sols[k - 1] = w;
-            }
+            rl_param_resort(sols, n, i);
         } else if (better(s, &sols[i])) {
             int start = sols[i].start;
             sols[i] = *s;

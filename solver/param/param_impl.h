@@ -16,7 +16,10 @@
  *   rl_param_t_error(fn, q, V, x, st)  error estimate of t at a converged x
  *   rl_param_insert(sols, n, max, s, tol, st)   merge-or-insert, sorted by t
  *                                    (tol 0: by the err of both); returns
- *                                    the new count
+ *                                    the new count; an unresolved solution
+ *                                    is joined only to another (their hull)
+ *   rl_param_resort(sols, n, i)      sols[i], whose t changed, moved to its
+ *                                    place in the order by t
  *   rl_param_multistart(...)         the driver of newton and gradient
  *   rl_param_inflate(x)              x widened on both sides by 2 % of its
  *                                    width and a few ulps: the box the interval
@@ -44,6 +47,7 @@ double rl_param_t_error(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, const doubl
                         rl_param_stats *st);
 int rl_param_insert(rl_param_sol *sols, int n, int max, const rl_param_sol *s, double tol,
                     rl_param_stats *st);
+void rl_param_resort(rl_param_sol *sols, int n, int i);
 int rl_param_multistart(const rl_param_method *m, const rl_param_fn *fn, rl_vec3 q, rl_vec3 V,
                         double t0, double t1, const rl_param_opts *opts, rl_param_sol *sols,
                         int max, rl_param_stats *stats);

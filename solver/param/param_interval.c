@@ -609,14 +609,7 @@ static int emit_unresolved(const ctx *c, const box *X, double t0, double t1, dou
         sols[i].err = 0.5 * (b - a);
         if (c->st)
             c->st->merged++;
-        for (int k = i; k + 1 < n && sols[k].t > sols[k + 1].t; k++) {
-            rl_param_sol tmp = sols[k];
-            sols[k] = sols[k + 1], sols[k + 1] = tmp;
-        }
-        for (int k = i; k > 0 && sols[k - 1].t > sols[k].t; k--) {
-            rl_param_sol tmp = sols[k];
-            sols[k] = sols[k - 1], sols[k - 1] = tmp;
-        }
+        rl_param_resort(sols, n, i);
         return n;
     }
     return emit(c, X, RL_PSOL_UNRESOLVED, t0, t1, eps, o, sols, n, max);
