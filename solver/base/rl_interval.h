@@ -29,12 +29,12 @@ static inline bool rl_iv_is_empty(rl_interval a) { return !(a.lo <= a.hi); }
 static inline bool rl_iv_contains(rl_interval a, double x) { return a.lo <= x && x <= a.hi; }
 static inline double rl_iv_mid(rl_interval a) { return 0.5 * a.lo + 0.5 * a.hi; }
 static inline double rl_iv_width(rl_interval a) { return a.hi - a.lo; }
-/* the largest |x| over a (for bounds); the sign every point of a has (1, -1; 0 when a holds 0; not for an empty a) */
 /* fmax and fmin inline (libm's are calls, 1 % of a parametric render):
  * a NaN argument gives the other, as theirs do. */
 static inline double rl_fmax(double x, double y) { return x > y || y != y ? x : y; }
 static inline double rl_fmin(double x, double y) { return x < y || y != y ? x : y; }
 
+/* the largest |x| over a (for bounds); the sign every point of a has (1, -1; 0 when a holds 0; not for an empty a) */
 static inline double rl_iv_mag(rl_interval a) { return rl_fmax(fabs(a.lo), fabs(a.hi)); }
 static inline int rl_iv_sign(rl_interval a) { return a.lo > 0 ? 1 : a.hi < 0 ? -1 : 0; }
 

@@ -10,9 +10,9 @@
 #include <assert.h>
 #include "expr_impl.h"
 
-_Thread_local rl_expr_sc rl_expr_sc_cache;
-
 #include <math.h>
+
+_Thread_local rl_expr_sc rl_expr_sc_cache;
 
 double rl_expr_apply(rl_expr_op op, int arg, double a, double b)
 {

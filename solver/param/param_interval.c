@@ -227,10 +227,11 @@ static inline double radius_of(rl_interval a, double m)
  * product) put it above; k = [a - E, a + E] rounded outward, E the sum
  * of the three bounds.  No interval product instead of forty-five, the
  * same K to a few ulps; a bound or centre that is not finite (an
- * overflow, NaN) gives no information, not an exclusion. */
-/* The bound of |I - Y M| that krawczyk_at's third term takes, R[3 i +
- * l] = mag_il (see above): it depends on M and Y only, so the repeated
- * steps on one F' (again, newton_proof) compute it once. */
+ * overflow, NaN) gives no information, not an exclusion.
+ *
+ * In two parts: krawczyk_mag, the bound R[3 i + l] = mag_il of |I - Y M|,
+ * which depends on M and Y only, so the repeated steps on one F' (again,
+ * newton_proof) compute it once; krawczyk_r, the step from it. */
 static void krawczyk_mag(const rl_interval M[9], const double Y[9], double R[9])
 {
     double m[9], rad[9];
@@ -516,14 +517,13 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], const dou
             }
             /* mid M's inverse, not the point Jacobian's: J(x) may sit
              * at a corner of M, and I - Y M is then up to twice as wide */
-            double Ym[9], Rm[9];
-            if (Y0 && R0) {
-                memcpy(Ym, Y0, sizeof Ym);
-                memcpy(Rm, R0, sizeof Rm);
-            } else if (mid_inverse(M, Ym)) {
-                krawczyk_mag(M, Ym, Rm);
-            } else {
-                return false;
+            double Yo[9], Ro[9];
+            const double *Ym = Y0, *Rm = R0;
+            if (!Ym || !Rm) {
+                if (!mid_inverse(M, Yo))
+                    return false;
+                krawczyk_mag(M, Yo, Ro);
+                Ym = Yo, Rm = Ro;
             }
             box B, K;
             B.lvl = K.lvl = -1;
@@ -897,9 +897,10 @@ static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interv
  * are within gamma_3 of the sums of their terms' magnitudes, 4 u of the
  * computed sums with their own rounding; then (s - nq) / nv with each end
  * moved outside its roundings (out_lo, out_hi: one subtraction and one
- * more for the bound; each quotient one).  Where nv may be 0, or anything
- * is not finite, the rounded interval arithmetic decides, on nq + nv T
- * (a ray nearly parallel to the slab still crosses it far away). */
+ * more for the bound; each quotient one).  Anything not finite constrains
+ * nothing; where nv may be 0 the rounded interval arithmetic decides, on
+ * nq + nv T (a ray nearly parallel to the slab still crosses it far
+ * away). */
 static bool leaf_slab(const rl_param_tree_leaf *L, const double q[3], const double V[3], rl_interval *T)
 {
     double nq = 0, nv = 0, aq = 0, av = 0;
@@ -910,12 +911,10 @@ static bool leaf_slab(const rl_param_tree_leaf *L, const double q[3], const doub
     double eq = 4 * U_ * aq + 1e-300, ev = 4 * U_ * av + 1e-300;
     double r1 = L->s.lo - nq, r2 = L->s.hi - nq, n_lo = out_lo(r1, r1 - eq), n_hi = out_hi(r2, r2 + eq);
     double d_lo = out_lo(0, nv - ev), d_hi = out_hi(0, nv + ev);
-    if (!(isfinite(n_lo) && isfinite(n_hi) && isfinite(d_lo) && isfinite(d_hi)) || (d_lo <= 0 && d_hi >= 0)) {
-        rl_interval D = rl_iv(d_lo, d_hi), N = rl_iv(n_lo, n_hi);
-        if (!(isfinite(d_lo) && isfinite(d_hi) && isfinite(n_lo) && isfinite(n_hi)))
-            return true; /* no bound: no constraint */
-        return rl_iv_contains(rl_iv_sub(N, rl_iv_mul(D, *T)), 0.0);
-    }
+    if (!(isfinite(n_lo) && isfinite(n_hi) && isfinite(d_lo) && isfinite(d_hi)))
+        return true; /* no bound: no constraint */
+    if (d_lo <= 0 && d_hi >= 0)
+        return rl_iv_contains(rl_iv_sub(rl_iv(n_lo, n_hi), rl_iv_mul(rl_iv(d_lo, d_hi), *T)), 0.0);
     double a = n_lo / d_lo, b = n_lo / d_hi, c = n_hi / d_lo, d = n_hi / d_hi;
     double ab = a < b ? a : b, cd = c < d ? c : d, AB = a > b ? a : b, CD = c > d ? c : d;
     double lo = ab < cd ? ab : cd, hi = AB > CD ? AB : CD;
@@ -974,6 +973,9 @@ static void step_leaf(search *s, const box *Xn)
  * take: an axis that cannot be bounded constrains nothing, it never
  * excludes.  Below |v| = 1e-20 in any axis, or from |q| >= 1e270 (c->fast
  * false), the rounded interval arithmetic of span_in is used instead. */
+static inline double span_lo(double x) { return x - (8 * DBL_EPSILON * fabs(x) + 1e-300); }
+static inline double span_hi(double x) { return x + (8 * DBL_EPSILON * fabs(x) + 1e-300); }
+
 static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interval *T)
 {
     if (!c->fast) {
@@ -989,8 +991,7 @@ static inline bool node_span(const ctx *c, const rl_param_tree_box *b, rl_interv
     }
     /* widened once: x - 8 eps |x| - 1e-300 rises with x, so widening the
      * largest lower end is widening each and taking the largest */
-    lo -= 8 * DBL_EPSILON * fabs(lo) + 1e-300;
-    hi += 8 * DBL_EPSILON * fabs(hi) + 1e-300;
+    lo = span_lo(lo), hi = span_hi(hi);
     double ta = lo > T->lo ? lo : T->lo, tb = hi < T->hi ? hi : T->hi;
     *T = rl_iv(ta, tb);
     return ta <= tb;
@@ -1017,8 +1018,7 @@ static inline void quad_span(const ctx *c, const rl_param_tree_quad *q, rl_inter
         }
     }
     for (int m = 0; m < 4; m++) {
-        double l = lo[m] - (8 * DBL_EPSILON * fabs(lo[m]) + 1e-300);
-        double h = hi[m] + (8 * DBL_EPSILON * fabs(hi[m]) + 1e-300);
+        double l = span_lo(lo[m]), h = span_hi(hi[m]);
         ta[m] = l > T.lo ? l : T.lo;
         tb[m] = h < T.hi ? h : T.hi;
         ok[m] = ta[m] <= tb[m];
