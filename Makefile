@@ -39,9 +39,23 @@ OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sani
 LDSAN   := -fsanitize=address,undefined
 else
 BUILD   ?= build
-OPT     := -O2 -g
+# -O3, and link-time optimization for the raylab binary alone: the hot
+# paths cross files (trace -> surface -> structure -> root solve ->
+# expression), and inlining across them took 7 % off Example 1.8's render
+# (docs/benchmarks.md).  The objects are fat, so the tests and benchmarks
+# link their ordinary code without a link-time pass of their own (one each
+# made the test build nine times slower); their own code stays at -O2,
+# where GCC 12's -O3 warns of uninitialized values and dangling pointers
+# that are not there.
+OPT     := -O3 -g -flto=auto -ffat-lto-objects
+LTO_LINK := -flto=auto -O3 -g -Wall -Wextra -Werror
+TEST_OPT := -O2 -g
 LDSAN   :=
 endif
+LTO_LINK ?=
+TEST_OPT ?= $(OPT)
+$(BUILD)/tests/%.o $(BUILD)/bench/%.o: OPT := $(TEST_OPT)
+NO_LTO  := $(if $(LTO_LINK),-fno-lto)
 
 PNG_CFLAGS := $(shell pkg-config --cflags libpng 2>/dev/null)
 PNG_LIBS   := $(shell pkg-config --libs libpng 2>/dev/null || echo -lpng)
@@ -99,17 +113,17 @@ $(TLIB): $(TOOLS_OBJ)
 	rm -f $@ && ar rcs $@ $(TOOLS_OBJ)
 
 $(RAYLAB): $(CLI_OBJ) $(TLIB) $(LIB)
-	$(CC) $(LDSAN) -o $@ $(CLI_OBJ) $(TLIB) $(LIB) $(LDLIBS)
+	$(CC) $(LDSAN) $(LTO_LINK) -o $@ $(CLI_OBJ) $(TLIB) $(LIB) $(LDLIBS)
 
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(TEST_UTIL_OBJ) $(TLIB) $(LIB)
-	$(CC) $(LDSAN) -o $@ $< $(TEST_UTIL_OBJ) $(TLIB) $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
+	$(CC) $(LDSAN) $(NO_LTO) -o $@ $< $(TEST_UTIL_OBJ) $(TLIB) $(LIB) $(CMOCKA_LIBS) $(LDLIBS)
 
 $(BUILD)/tests/tool_%: $(BUILD)/tests/tool_%.o $(TLIB) $(LIB)
-	$(CC) $(LDSAN) -o $@ $< $(TLIB) $(LIB) $(LDLIBS)
+	$(CC) $(LDSAN) $(NO_LTO) -o $@ $< $(TLIB) $(LIB) $(LDLIBS)
 
 # The corpus replay feeds tests/fuzz/corpus/ to the fuzzers' entry points.
 $(BUILD)/tests/test_fuzz_replay: $(BUILD)/tests/test_fuzz_replay.o $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB)
-	$(CC) $(LDSAN) -o $@ $< $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB) $(LDLIBS)
+	$(CC) $(LDSAN) $(NO_LTO) -o $@ $< $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB) $(LDLIBS)
 
 $(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB)
 	@mkdir -p $(dir $@)
@@ -120,7 +134,7 @@ $(BUILD)/bench/%.o: bench/%.c
 	$(CC) $(CFLAGS) $(BENCH_CFLAGS) -MMD -MP -c $< -o $@
 
 $(BUILD)/bench/%: $(BUILD)/bench/%.o $(TLIB) $(LIB)
-	$(CC) $(LDSAN) -o $@ $< $(TLIB) $(LIB) $(LDLIBS) $(BENCH_LIBS)
+	$(CC) $(LDSAN) $(NO_LTO) -o $@ $< $(TLIB) $(LIB) $(LDLIBS) $(BENCH_LIBS)
 
 deps:
 	@sh .ci/deps.sh

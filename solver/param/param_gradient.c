@@ -27,7 +27,7 @@ static int gradient_run(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, const rl_pa
                         double x[3], double *Jout, int *iters, rl_param_stats *st)
 {
     rl_param_opts o = rl_param_opts_resolve(opts, GRADIENT_DEFAULT_ITER);
-    double F[3], xn[3], Fn[3];
+    double F[3], xn[3] = {0}, Fn[3];
     rl_vec3 pu, pv, pun, pvn;
     double J = rl_param_residual(fn, q, V, x, F, &pu, &pv, st);
     double gamma = 0;
