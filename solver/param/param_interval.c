@@ -644,72 +644,81 @@ static bool span_in(const ctx *c, const rl_interval P[3], rl_interval *T)
     return !rl_iv_is_empty(*T);
 }
 
-/* A binary min-heap of boxes by their lowest t, in the caller's `first`
- * (not cleared: cap boxes) until it outgrows it (most rays: a tree search
- * keeps a few dozen boxes waiting, and a malloc and free a ray were 1% of
- * a render). */
+/* Binary min-heaps by the lowest t of their entries' x[0], in the
+ * caller's `first` (not cleared: cap entries) until they outgrow it (most
+ * rays: a tree search keeps a few dozen waiting, and a malloc and free a
+ * ray were 1% of a render).  Two of them: boxes of (t, u, v), and the
+ * tree's nodes, which carry only their span (the traversal reads no more:
+ * with_patch), in half the bytes: the sifts move a node at a time and were
+ * a twentieth of Example 1.8's render. */
 #define HEAP_FIRST 64
 
-typedef struct heap {
-    box *b, *first;
-    size_t n, cap;
-} heap;
+typedef struct node {
+    rl_interval x[1];   /* the ray's span in the node's box */
+    int lvl, i, j;
+} node;
 
-static bool heap_push(heap *h, const box *x)
-{
-    if (h->n == h->cap) {
-        size_t cap = 2 * h->cap;
-        if (cap > IV_HEAP_MAX)
-            return false;
-        box *nb = h->b == h->first ? malloc(cap * sizeof *nb) : realloc(h->b, cap * sizeof *nb);
-        if (!nb)
-            return false;
-        if (h->b == h->first)
-            memcpy(nb, h->first, h->n * sizeof *nb);
-        h->b = nb;
-        h->cap = cap;
+#define HEAP_OF(name, T)                                                                  \
+    typedef struct name {                                                                 \
+        T *b, *first;                                                                     \
+        size_t n, cap;                                                                    \
+    } name;                                                                               \
+                                                                                          \
+    static bool name##_push(name *h, const T *x)                                          \
+    {                                                                                     \
+        if (h->n == h->cap) {                                                             \
+            size_t cap = 2 * h->cap;                                                      \
+            if (cap > IV_HEAP_MAX)                                                        \
+                return false;                                                             \
+            T *nb = h->b == h->first ? malloc(cap * sizeof *nb) : realloc(h->b, cap * sizeof *nb); \
+            if (!nb)                                                                      \
+                return false;                                                             \
+            if (h->b == h->first)                                                         \
+                memcpy(nb, h->first, h->n * sizeof *nb);                                  \
+            h->b = nb;                                                                    \
+            h->cap = cap;                                                                 \
+        }                                                                                 \
+        size_t i = h->n++;                                                                \
+        while (i > 0) {                                                                   \
+            size_t p = (i - 1) / 2;                                                       \
+            if (h->b[p].x[0].lo <= x->x[0].lo)                                            \
+                break;                                                                    \
+            h->b[i] = h->b[p];                                                            \
+            i = p;                                                                        \
+        }                                                                                 \
+        h->b[i] = *x;                                                                     \
+        return true;                                                                      \
+    }                                                                                     \
+                                                                                          \
+    static void name##_pop(name *h, T *out)                                               \
+    {                                                                                     \
+        *out = h->b[0];                                                                   \
+        T last = h->b[--h->n];                                                            \
+        size_t i = 0;                                                                     \
+        for (;;) {                                                                        \
+            size_t l = 2 * i + 1, r = l + 1, m = i;                                       \
+            double key = last.x[0].lo;                                                    \
+            if (l < h->n && h->b[l].x[0].lo < key)                                        \
+                m = l, key = h->b[l].x[0].lo;                                             \
+            if (r < h->n && h->b[r].x[0].lo < key)                                        \
+                m = r;                                                                    \
+            if (m == i)                                                                   \
+                break;                                                                    \
+            h->b[i] = h->b[m];                                                            \
+            i = m;                                                                        \
+        }                                                                                 \
+        if (h->n)                                                                         \
+            h->b[i] = last;                                                               \
+    }                                                                                     \
+                                                                                          \
+    static void name##_free(name *h)                                                      \
+    {                                                                                     \
+        if (h->b != h->first)                                                             \
+            free(h->b);                                                                   \
     }
-    size_t i = h->n++;
-    while (i > 0) {
-        size_t p = (i - 1) / 2;
-        if (h->b[p].x[0].lo <= x->x[0].lo)
-            break;
-        h->b[i] = h->b[p];
-        i = p;
-    }
-    h->b[i] = *x;
-    return true;
-}
 
-static bool heap_pop(heap *h, box *out)
-{
-    if (h->n == 0)
-        return false;
-    *out = h->b[0];
-    box last = h->b[--h->n];
-    size_t i = 0;
-    for (;;) {
-        size_t l = 2 * i + 1, r = l + 1, m = i;
-        double key = last.x[0].lo;
-        if (l < h->n && h->b[l].x[0].lo < key)
-            m = l, key = h->b[l].x[0].lo;
-        if (r < h->n && h->b[r].x[0].lo < key)
-            m = r;
-        if (m == i)
-            break;
-        h->b[i] = h->b[m];
-        i = m;
-    }
-    if (h->n)
-        h->b[i] = last;
-    return true;
-}
-
-static void heap_free(heap *h)
-{
-    if (h->b != h->first)
-        free(h->b);
-}
+HEAP_OF(heap, box)
+HEAP_OF(nheap, node)
 
 /* One search: the ray, its options, the heap and the answer so far. */
 typedef struct search {
@@ -719,36 +728,47 @@ typedef struct search {
     double t0, t1, floor_, gap;
     double stop_t;              /* first_only: nothing after this matters */
     long budget;
-    heap h;
+    heap h;                     /* boxes */
+    nheap hn;                   /* the tree's nodes */
     rl_param_sol *sols;
     int n, max;
 } search;
 
-/* A node of the tree is pushed with its span only (the traversal reads
- * no more); its patch, the union of its leaves', is filled in here when
- * it is needed: at a leaf, or to report the node unresolved. */
-static box with_patch(const search *s, const box *X)
+/* A node's patch, the union of its leaves', filled in where it is
+ * needed: at a leaf, or to report the node unresolved. */
+static box with_patch(const search *s, const node *N)
 {
-    box B = *X;
-    if (X->lvl < 0 || !s->tree)
-        return B;
     const rl_param_tree *tr = s->tree;
-    int sh = tr->depth - X->lvl;
-    B.x[1] = rl_iv(tr->eu[X->i << sh], tr->eu[(X->i + 1) << sh]);
-    B.x[2] = rl_iv(tr->ev[X->j << sh], tr->ev[(X->j + 1) << sh]);
-    return B;
+    int sh = tr->depth - N->lvl;
+    return (box){{N->x[0], rl_iv(tr->eu[N->i << sh], tr->eu[(N->i + 1) << sh]),
+                  rl_iv(tr->ev[N->j << sh], tr->ev[(N->j + 1) << sh])},
+                 N->lvl, N->i, N->j};
 }
 
+/* X: a (t, u, v) box, or a leaf's with its patch. */
 static void unresolved(search *s, const box *X)
 {
-    box B = with_patch(s, X);
-    s->n = emit_unresolved(&s->c, &B, s->t0, s->t1, s->o.eps, s->gap, &s->o, s->sols, s->n, s->max);
+    s->n = emit_unresolved(&s->c, X, s->t0, s->t1, s->o.eps, s->gap, &s->o, s->sols, s->n, s->max);
 }
 
-static void push(search *s, const box *X)
+static void unresolved_node(search *s, const node *N)
+{
+    box B = with_patch(s, N);
+    unresolved(s, &B);
+}
+
+/* Out of memory: what cannot be searched is reported, not lost. */
+static void push_node(search *s, const node *N)
+{
+    if (!nheap_push(&s->hn, N)) {
+        s->c.st->truncated = true;
+        unresolved_node(s, N);
+    }
+}
+
+static void push_box(search *s, const box *X)
 {
     if (!heap_push(&s->h, X)) {
-        /* out of memory: what cannot be searched is reported, not lost */
         s->c.st->truncated = true;
         unresolved(s, X);
     }
@@ -822,10 +842,8 @@ static void decide(search *s, box X, const rl_interval M[9], const double *Y, co
     box lo = X, hi = X;
     lo.x[k].hi = m;
     hi.x[k].lo = m;
-    if (!heap_push(&s->h, &lo) || !heap_push(&s->h, &hi)) {
-        s->c.st->truncated = true;
-        unresolved(s, &X);
-    }
+    push_box(s, &lo);
+    push_box(s, &hi);
 }
 
 /* A (t, u, v) box, with fresh enclosures. */
@@ -925,10 +943,10 @@ static bool leaf_slab(const rl_param_tree_leaf *L, const double q[3], const doub
 /* A leaf of the tree: the same step as step_box on [ta, tb] x patch, with
  * the enclosures the tree holds for every ray (rl_param_tree.h) in place of
  * fresh ones; the centre of the widened box is (mid t, cu, cv). */
-static void step_leaf(search *s, const box *Xn)
+static void step_leaf(search *s, const node *N)
 {
     const rl_param_tree *tr = s->tree;
-    const box X0 = with_patch(s, Xn), *X = &X0;
+    const box X0 = with_patch(s, N), *X = &X0;
     const rl_param_tree_box *b = &tr->box[rl_param_tree_node(X->lvl, X->i, X->j)];
     const rl_param_tree_leaf *L = &tr->leaf[X->i * tr->n + X->j];
     const double q[3] = {s->c.q.x, s->c.q.y, s->c.q.z}, V[3] = {s->c.V.x, s->c.V.y, s->c.V.z};
@@ -1027,7 +1045,7 @@ static inline void quad_span(const ctx *c, const rl_param_tree_quad *q, rl_inter
 
 /* The tree's node X (lvl, i, j) at the ray's span X.x[0]: its children
  * whose boxes the ray meets there, or, for a leaf, step_leaf. */
-static void step_node(search *s, const box *X)
+static void step_node(search *s, const node *X)
 {
     const rl_param_tree *tr = s->tree;
     if (X->lvl == tr->depth) {
@@ -1040,9 +1058,9 @@ static void step_node(search *s, const box *X)
         for (int m = 0; m < 4; m++) {
             int i = 2 * X->i + (m >> 1), j = 2 * X->j + (m & 1);
             const rl_param_tree_box *b = &tr->box[rl_param_tree_node(l, i, j)];
-            box C = {{X->x[0], X->x[1], X->x[2]}, l, i, j}; /* the patch: with_patch */
+            node C = {{X->x[0]}, l, i, j};
             if (b->lo[0] <= b->hi[0] && node_span(&s->c, b, &C.x[0]))
-                push(s, &C);
+                push_node(s, &C);
         }
         return;
     }
@@ -1051,7 +1069,42 @@ static void step_node(search *s, const box *X)
     quad_span(&s->c, &tr->quad[rl_param_tree_node(X->lvl, X->i, X->j)], X->x[0], ta, tb, ok);
     for (int m = 0; m < 4; m++)
         if (ok[m])
-            push(s, &(box){{rl_iv(ta[m], tb[m]), X->x[1], X->x[2]}, l, 2 * X->i + (m >> 1), 2 * X->j + (m & 1)});
+            push_node(s, &(node){{rl_iv(ta[m], tb[m])}, l, 2 * X->i + (m >> 1), 2 * X->j + (m & 1)});
+}
+
+/* Best-first over both heaps: the node or box with the lowest t, until
+ * none is left or none can hold anything before s->stop_t. */
+static void run(search *s)
+{
+    for (;;) {
+        bool nodes = s->hn.n > 0, boxes = s->h.n > 0;
+        bool budget = s->c.st->iters >= s->budget;
+        if (nodes && (!boxes || s->hn.b[0].x[0].lo <= s->h.b[0].x[0].lo)) {
+            node N;
+            nheap_pop(&s->hn, &N);
+            if (N.x[0].lo > s->stop_t)
+                return; /* best-first: everything left starts later */
+            s->c.st->truncated |= budget;
+            if (budget)
+                unresolved_node(s, &N);
+            else
+                step_node(s, &N);
+        } else if (boxes) {
+            box X;
+            heap_pop(&s->h, &X);
+            if (X.x[0].lo > s->stop_t)
+                return;
+            s->c.st->truncated |= budget;
+            if (budget) {
+                unresolved(s, &X);
+            } else {
+                s->c.st->iters++;
+                step_box(s, X);
+            }
+        } else {
+            return;
+        }
+    }
 }
 
 /* The tree when it was built from this fn's domain. */
@@ -1107,28 +1160,17 @@ static int interval_solve(const rl_param_fn *fn, rl_vec3 q, rl_vec3 V, double t0
     s.budget = 1000L * s.o.max_iter;
     s.floor_ = rl_fmax(s.o.eps, 1e-10 * (isfinite(size) && size > 0 ? size : 1));
     s.gap = 16 * s.floor_ / rl_fmax(rl_v3_len(V), 1e-300);
-    box root = {{T, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}, -1, 0, 0};
-    if (s.tree)
-        root.lvl = 0;
     box first[HEAP_FIRST];
+    node nfirst[HEAP_FIRST];
     s.h = (heap){first, first, 0, HEAP_FIRST};
-    if (!heap_push(&s.h, &root))
-        return -RL_ENOMEM;
-    box X;
-    while (heap_pop(&s.h, &X)) {
-        if (X.x[0].lo > s.stop_t)
-            break; /* best-first: every box left starts later */
-        if (s.c.st->iters >= s.budget) {
-            s.c.st->truncated = true;
-            unresolved(&s, &X);
-        } else if (X.lvl >= 0) {
-            step_node(&s, &X);
-        } else {
-            s.c.st->iters++;
-            step_box(&s, X);
-        }
-    }
+    s.hn = (nheap){nfirst, nfirst, 0, HEAP_FIRST};
+    if (s.tree)
+        push_node(&s, &(node){{T}, 0, 0, 0});
+    else
+        push_box(&s, &(box){{T, rl_iv(fn->umin, fn->umax), rl_iv(fn->vmin, fn->vmax)}, -1, 0, 0});
+    run(&s);
     heap_free(&s.h);
+    nheap_free(&s.hn);
     return s.n;
 }
 
