@@ -100,7 +100,9 @@ RAYLAB := $(BUILD)/raylab
 .PHONY: all test validate validate-merge validate-shards bench stress docs deps install clean baseline mutate mutate-shards fuzz fuzz-bins
 all: $(RAYLAB) $(LIB)
 
-$(BUILD)/%.o: %.c
+# The Makefile is a prerequisite: a change of flags rebuilds every object
+# (else a build directory mixes objects of two settings).
+$(BUILD)/%.o: %.c Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -MMD -MP -c $< -o $@
 
@@ -129,7 +131,7 @@ $(BUILD)/fuzz/fuzz_%: $(BUILD)/tests/fuzz/fuzz_%.o $(FUZZ_TARGETS_OBJ) $(TLIB) $
 	@mkdir -p $(dir $@)
 	$(CC) -fsanitize=fuzzer,address,undefined -o $@ $< $(FUZZ_TARGETS_OBJ) $(TLIB) $(LIB) $(LDLIBS)
 
-$(BUILD)/bench/%.o: bench/%.c
+$(BUILD)/bench/%.o: bench/%.c Makefile
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(BENCH_CFLAGS) -MMD -MP -c $< -o $@
 
