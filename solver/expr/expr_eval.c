@@ -152,11 +152,11 @@ static inline void chain2(dual *a, int nv, double ca, const dual *b, double cb)
     }
 }
 
-double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
+static inline __attribute__((always_inline)) double eval_grad_n(const rl_expr *e, const double *vars, double *grad,
+                                                                int nv)
 {
     dual st[RL_EXPR_STACK];
     dual *sp = st;  /* next free slot */
-    int nv = e->nvars;
     for (const rl_expr_fast *in = e->fast, *end = e->fast + e->nfast; in < end; in++) {
         double x, y, v;
         switch (in->op) {
@@ -249,4 +249,15 @@ double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
     for (int k = 0; k < nv; k++)
         grad[k] = st[0].d[k];
     return st[0].v;
+}
+
+/* Two variables (every surface p(u, v), every y = f(x, z)) get their own
+ * copy, the loops over the partials unrolled, as rl_expr_eval_err_grad's:
+ * the same operations on the same numbers, and Newton's steps on Example
+ * 1.8 need not pay for certified values to be cheaper. */
+double rl_expr_eval_grad(const rl_expr *e, const double *vars, double *grad)
+{
+    if (e->nvars == 2)
+        return eval_grad_n(e, vars, grad, 2);
+    return eval_grad_n(e, vars, grad, e->nvars);
 }

@@ -464,6 +464,19 @@ typedef struct newton_pt {
     rl_vec3 pu, pv;
 } newton_pt;
 
+/* Newton's values at x: p within e (eval_err) when err, else eval's,
+ * e unset; false where eval_err has no bound. */
+static bool newton_eval(const rl_param_fn *fn, const double x[3], bool err, double p[3], double e[3], rl_vec3 *pu,
+                        rl_vec3 *pv)
+{
+    if (err)
+        return fn->eval_err(fn->ctx, x[1], x[2], p, e, pu, pv);
+    rl_vec3 P;
+    fn->eval(fn->ctx, x[1], x[2], &P, pu, pv);
+    p[0] = P.x, p[1] = P.y, p[2] = P.z;
+    return true;
+}
+
 /* narrow_fast without its two extra evaluations, where fn->eval_err
  * gives certified point values: Newton from X's middle on those values,
  * and at the iterate x whose step is down to the rounding scale of
@@ -490,10 +503,16 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], const dou
     double qs = rl_fmax(fabs(q[0]), rl_fmax(fabs(q[1]), fabs(q[2])));
     double vs = rl_fmax(fabs(V[0]), rl_fmax(fabs(V[1]), fabs(V[2])));
     double x[3] = {rl_iv_mid(X->x[0]), rl_iv_mid(X->x[1]), rl_iv_mid(X->x[2])};
+    /* The certified values cost more than eval's: they are asked for only
+     * where the step is expected at the rounding scale (the steps' ratio
+     * predicts the next; a wrong guess costs one evaluation more, or none
+     * saved), and the proof always runs on them. */
+    bool err = false;
+    double s_prev = 0;
     for (int it = 0; it < 12; it++) {
         double p[3], e[3], F[3], Y[9], dx[3];
         rl_vec3 pu, pv;
-        if (!fn->eval_err(fn->ctx, x[1], x[2], p, e, &pu, &pv))
+        if (!newton_eval(fn, x, err, p, e, &pu, &pv))
             return false;
         c->st->evals++;
         for (int i = 0; i < 3; i++)
@@ -504,9 +523,16 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], const dou
         double ps = rl_fmax(fabs(p[0]), rl_fmax(fabs(p[1]), fabs(p[2])));
         double scale[3] = {(ps + qs) / vs, fn->umax - fn->umin, fn->vmax - fn->vmin};
         bool tiny = true;
+        double sn = 0;  /* the step in units of the rounding scale's base */
         for (int k = 0; k < 3; k++) {
             dx[k] = -(Y[3 * k] * F[0] + Y[3 * k + 1] * F[1] + Y[3 * k + 2] * F[2]);
             tiny = tiny && fabs(dx[k]) <= 8 * DBL_EPSILON * (fabs(x[k]) + scale[k]);
+            sn = rl_fmax(sn, fabs(dx[k]) / (fabs(x[k]) + scale[k]));
+        }
+        if (tiny && !err) {
+            err = true;  /* the same point again, certified */
+            it--;
+            continue;
         }
         if (tiny) {
             rl_interval Fc[3];
@@ -545,6 +571,10 @@ static bool newton_proof(const ctx *c, box *X, const rl_interval M[9], const dou
             if (!rl_iv_contains(X->x[k], x[k]))
                 return false;
         }
+        /* quadratic convergence: s_next ~ sn^2 (sn / s_prev)^2 */
+        double next = s_prev > 0 ? sn * sn * sn / (s_prev * s_prev) : sn * sn;
+        err = next <= 128 * DBL_EPSILON;
+        s_prev = sn;
     }
     return false;
 }
