@@ -21,7 +21,8 @@
  * The bisection cuts the side with the largest width times the largest
  * |column| of F'(X), i.e. the variable that moves F the most.
  *
- * Order and budget.  Boxes are taken best-first by their lowest t (a heap),
+ * Order and budget.  Boxes are taken best-first by their lowest t (a heap;
+ * with a tree, a second one for its nodes, and the lower top goes first),
  * so the earliest solutions are settled first; a first-hit query
  * (opts->first_only) stops as soon as no box left can hold anything before
  * the first solution found.  A box is given up as unresolved once it is
@@ -679,8 +680,8 @@ static bool span_in(const ctx *c, const rl_interval P[3], rl_interval *T)
  * rays: a tree search keeps a few dozen waiting, and a malloc and free a
  * ray were 1% of a render).  Two of them: boxes of (t, u, v), and the
  * tree's nodes, which carry only their span (the traversal reads no more:
- * with_patch), in half the bytes: the sifts move a node at a time and were
- * a twentieth of Example 1.8's render. */
+ * with_patch), so that a popped node goes on as a node: turning it back
+ * into a box at every pop cost a store-forwarding stall (run). */
 #define HEAP_FIRST 64
 
 typedef struct node {
