@@ -161,20 +161,26 @@ static int monotone_root(const rl_root_fn *fn, double a, double b, double eps, r
 /* The signs at lo <= t <= hi from one point enclosure H at t, where
  * g = sd h grows at least as fast as slope > 0 (so by the mean-value
  * theorem g(hi) >= g(t) + slope (hi - t), g(lo) <= g(t) - slope (t - lo)):
- * true when those bounds, in outward-rounded intervals, are of strictly
- * opposite signs, so that the one root of the monotone span is in
- * [lo, hi].  Saves one of the two point enclosures of the plain proof. */
+ * true when those bounds are of strictly opposite signs, so that the one
+ * root of the monotone span is in [lo, hi].  Saves one of the two point
+ * enclosures of the plain proof.  In round to nearest: A = slope (hi - t)
+ * in doubles is within 2.01 u A of the product of the exact difference
+ * (two roundings, A >= 0), and the sum S = G.lo + A within u (|G.lo| + A);
+ * S > 4 u (|G.lo| + A) + 1e-300 leaves G.lo + slope (hi - t) > 0 (the
+ * 1e-300 covers an underflow), and the same of G.hi - slope (t - lo) < 0.
+ * Four outward-rounded interval operations cost ten times as much (2 % of
+ * Example 1.7's render). */
 static bool slope_proof(const rl_root_fn *fn, double t, double lo, double hi, int sd, double slope,
                         const double *bound, rl_root_stats *st)
 {
-    if (!(slope > 0))
+    if (!(slope > 0) || !(lo <= t && t <= hi))
         return false;
-    rl_interval g = at_b(fn, t, bound, true, st);
-    if (sd < 0)
-        g = rl_iv_neg(g);
-    rl_interval up = rl_iv_mul_point(slope, rl_iv_sub(rl_iv_point(hi), rl_iv_point(t)));
-    rl_interval dn = rl_iv_mul_point(slope, rl_iv_sub(rl_iv_point(t), rl_iv_point(lo)));
-    return rl_iv_add(g, up).lo > 0 && rl_iv_sub(g, dn).hi < 0;
+    rl_interval H = at_b(fn, t, bound, true, st);
+    double gl = sd < 0 ? -H.hi : H.lo, gh = sd < 0 ? -H.lo : H.hi;
+    double A = slope * (hi - t), B = slope * (t - lo);
+    double up = gl + A, dn = gh - B;
+    const double u4 = 2 * DBL_EPSILON;
+    return up > u4 * (fabs(gl) + A) + 1e-300 && dn < -(u4 * (fabs(gh) + B) + 1e-300);
 }
 
 /* Regula falsi's bracket [*l, *u] in [a, b] with values *fl, *fu (of h's
