@@ -113,11 +113,13 @@ static void cap_rest(rl_root *last, double t1)
 /* Default: 1e-12 in distance along the ray (interval Newton converges
  * quadratically, so the last digits are cheap), relative to the box when it
  * is smaller than 1: a surface of size 1e-30 is resolved too. */
+/* rl_fmin and rl_fmax (inline, the same answers as libm's on these
+ * non-negative values): libm's are calls, four a ray. */
 static double default_eps(const rl_object *o, rl_ray r)
 {
     rl_vec3 ext = rl_v3_sub(o->bounds.hi, o->bounds.lo);
-    double size = fmin(1, fmax(ext.x, fmax(ext.y, ext.z)));
-    return 1e-12 * size / fmax(rl_v3_len(r.v), 1e-300);
+    double size = rl_fmin(1, rl_fmax(ext.x, rl_fmax(ext.y, ext.z)));
+    return 1e-12 * size / rl_fmax(rl_v3_len(r.v), 1e-300);
 }
 
 static int implicit_hits(const rl_object *o, rl_ray r, const rl_solve_opts *cfg, const rl_trace_opts *opts,
