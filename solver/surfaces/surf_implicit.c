@@ -112,9 +112,9 @@ static void cap_rest(rl_root *last, double t1)
 
 /* Default: 1e-12 in distance along the ray (interval Newton converges
  * quadratically, so the last digits are cheap), relative to the box when it
- * is smaller than 1: a surface of size 1e-30 is resolved too. */
-/* rl_fmin and rl_fmax (inline, the same answers as libm's on these
- * non-negative values): libm's are calls, four a ray. */
+ * is smaller than 1: a surface of size 1e-30 is resolved too.  rl_fmin
+ * and rl_fmax: inline, the same answers as libm's on these non-negative
+ * values, where libm's are calls, four a ray. */
 static double default_eps(const rl_object *o, rl_ray r)
 {
     rl_vec3 ext = rl_v3_sub(o->bounds.hi, o->bounds.lo);
