@@ -56,6 +56,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "param_heap.h"
 #include "param_impl.h"
 #include "rl_param_tree.h"
 #include "rl_status.h"
@@ -675,10 +676,7 @@ static bool span_in(const ctx *c, const rl_interval P[3], rl_interval *T)
     return !rl_iv_is_empty(*T);
 }
 
-/* Binary min-heaps by the lowest t of their entries' x[0], in the
- * caller's `first` (not cleared: cap entries) until they outgrow it (most
- * rays: a tree search keeps a few dozen waiting, and a malloc and free a
- * ray were 1% of a render).  Two of them: boxes of (t, u, v), and the
+/* The search's two heaps (param_heap.h): boxes of (t, u, v), and the
  * tree's nodes, which carry only their span (the traversal reads no more:
  * with_patch), so that a popped node goes on as a node: turning it back
  * into a box at every pop cost a store-forwarding stall (run). */
@@ -689,67 +687,8 @@ typedef struct node {
     int lvl, i, j;
 } node;
 
-#define HEAP_OF(name, T)                                                                  \
-    typedef struct name {                                                                 \
-        T *b, *first;                                                                     \
-        size_t n, cap;                                                                    \
-    } name;                                                                               \
-                                                                                          \
-    static bool name##_push(name *h, const T *x)                                          \
-    {                                                                                     \
-        if (h->n == h->cap) {                                                             \
-            size_t cap = 2 * h->cap;                                                      \
-            if (cap > IV_HEAP_MAX)                                                        \
-                return false;                                                             \
-            T *nb = h->b == h->first ? malloc(cap * sizeof *nb) : realloc(h->b, cap * sizeof *nb); \
-            if (!nb)                                                                      \
-                return false;                                                             \
-            if (h->b == h->first)                                                         \
-                memcpy(nb, h->first, h->n * sizeof *nb);                                  \
-            h->b = nb;                                                                    \
-            h->cap = cap;                                                                 \
-        }                                                                                 \
-        size_t i = h->n++;                                                                \
-        while (i > 0) {                                                                   \
-            size_t p = (i - 1) / 2;                                                       \
-            if (h->b[p].x[0].lo <= x->x[0].lo)                                            \
-                break;                                                                    \
-            h->b[i] = h->b[p];                                                            \
-            i = p;                                                                        \
-        }                                                                                 \
-        h->b[i] = *x;                                                                     \
-        return true;                                                                      \
-    }                                                                                     \
-                                                                                          \
-    static void name##_pop(name *h, T *out)                                               \
-    {                                                                                     \
-        *out = h->b[0];                                                                   \
-        T last = h->b[--h->n];                                                            \
-        size_t i = 0;                                                                     \
-        for (;;) {                                                                        \
-            size_t l = 2 * i + 1, r = l + 1, m = i;                                       \
-            double key = last.x[0].lo;                                                    \
-            if (l < h->n && h->b[l].x[0].lo < key)                                        \
-                m = l, key = h->b[l].x[0].lo;                                             \
-            if (r < h->n && h->b[r].x[0].lo < key)                                        \
-                m = r;                                                                    \
-            if (m == i)                                                                   \
-                break;                                                                    \
-            h->b[i] = h->b[m];                                                            \
-            i = m;                                                                        \
-        }                                                                                 \
-        if (h->n)                                                                         \
-            h->b[i] = last;                                                               \
-    }                                                                                     \
-                                                                                          \
-    static void name##_free(name *h)                                                      \
-    {                                                                                     \
-        if (h->b != h->first)                                                             \
-            free(h->b);                                                                   \
-    }
-
-HEAP_OF(heap, box)
-HEAP_OF(nheap, node)
+HEAP_OF(heap, box, IV_HEAP_MAX)
+HEAP_OF(nheap, node, IV_HEAP_MAX)
 
 /* One search: the ray, its options, the heap and the answer so far. */
 typedef struct search {
