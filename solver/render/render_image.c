@@ -46,5 +46,15 @@ rl_status rl_render_image(const rl_render_scene *rs, const rl_render_opts *o, fl
             o->progress(o->progress_ctx, (int)(now / w), h);
         }
     }
+#ifdef _OPENMP
+    /* The pool's threads would spin on after the image, waiting for the
+     * next parallel region, while the caller goes on alone (the PNG's
+     * compression): libgomp's default spin took 5 % of Example 1.7's CPU
+     * time and 3 % of 1.8's.  Released, they cost a thread start at the
+     * next render.  Not inside an enclosing parallel region: those
+     * threads are not this render's to free. */
+    if (!omp_in_parallel())
+        omp_pause_resource_all(omp_pause_soft);
+#endif
     return RL_OK;
 }
