@@ -1047,32 +1047,30 @@ static void step_node(search *s, const node *X)
 static void run(search *s)
 {
     for (;;) {
-        bool nodes = s->hn.n > 0, boxes = s->h.n > 0;
+        bool nodes = s->hn.n > 0 && (s->h.n == 0 || s->hn.b[0].x[0].lo <= s->h.b[0].x[0].lo);
+        if (!nodes && s->h.n == 0)
+            return;
+        if ((nodes ? s->hn.b[0].x[0].lo : s->h.b[0].x[0].lo) > s->stop_t)
+            return; /* best-first: everything left starts later */
         bool budget = s->c.st->iters >= s->budget;
-        if (nodes && (!boxes || s->hn.b[0].x[0].lo <= s->h.b[0].x[0].lo)) {
+        if (budget)
+            s->c.st->truncated = true;
+        if (nodes) {
             node N;
             nheap_pop(&s->hn, &N);
-            if (N.x[0].lo > s->stop_t)
-                return; /* best-first: everything left starts later */
-            s->c.st->truncated |= budget;
             if (budget)
                 unresolved_node(s, &N);
             else
                 step_node(s, &N);
-        } else if (boxes) {
+        } else {
             box X;
             heap_pop(&s->h, &X);
-            if (X.x[0].lo > s->stop_t)
-                return;
-            s->c.st->truncated |= budget;
             if (budget) {
                 unresolved(s, &X);
             } else {
                 s->c.st->iters++;
                 step_box(s, X);
             }
-        } else {
-            return;
         }
     }
 }
